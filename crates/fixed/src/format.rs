@@ -5,7 +5,7 @@
 //! these types: each operation names its rounding and saturation.
 
 use crate::profile::Formats;
-use crate::round::{saturate, shr_round_half_up};
+use crate::round::{round_half_away, saturate, shr_round_half_up};
 
 /// A value that cannot be encoded in its format (the caller names where it came from).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -28,7 +28,7 @@ fn encode_unit(x: f64, bits: u32, what: &'static str) -> Result<u32, RangeError>
             hi: 1.0,
         });
     }
-    Ok((x * (1u64 << bits) as f64).round() as u32)
+    Ok(round_half_away(x * (1u64 << bits) as f64) as u32)
 }
 
 macro_rules! unit_format {
@@ -111,7 +111,7 @@ impl VecComp {
     pub fn encode(x: f64, f: &Formats) -> Result<VecComp, RangeError> {
         let scale = (1u64 << f.vector_frac_bits) as f64;
         let (lo, hi) = VecComp::bounds(f);
-        let r = (x * scale).round();
+        let r = round_half_away(x * scale);
         if !x.is_finite() || r < lo as f64 || r > hi as f64 {
             return Err(RangeError {
                 what: "a vector component",

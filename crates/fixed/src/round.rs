@@ -64,6 +64,21 @@ pub fn mantissa(x: u64, f: u32) -> u64 {
     }
 }
 
+/// `f64::round` (to nearest, halves away from zero) by integer truncation and an exact
+/// fractional part, without the libm call the x86-64 baseline makes of `round` (it is paid for
+/// every encoded component). Equal to `f64::round` except that a zero result is always `+0`.
+#[inline]
+pub fn round_half_away(x: f64) -> f64 {
+    const EXACT: f64 = (1u64 << 52) as f64;
+    if !(x.abs() < EXACT) {
+        return x; // already an integer (or not a number)
+    }
+    let t = x as i64;
+    // `x - t` is exact: the fraction bits of `x` within its own exponent.
+    let f = x - t as f64;
+    (t + (f >= 0.5) as i64 - (f <= -0.5) as i64) as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,5 +114,50 @@ mod tests {
         assert_eq!(mantissa(0b1011_0000, 3), 0b011);
         // 0b101 = 2^2 * (1 + 0.01b): 4-bit mantissa 0100b
         assert_eq!(mantissa(0b101, 4), 0b0100);
+    }
+
+    #[test]
+    fn round_half_away_is_std_round() {
+        let mut cases = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            -1.5,
+            2.5,
+            -2.5,
+            0.49999999999999994,
+            -0.49999999999999994,
+            4503599627370495.5,
+            -4503599627370495.5,
+            4503599627370496.0,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            8191.5,
+            -8192.5,
+            1.0 - f64::EPSILON / 4.0,
+        ];
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let bits = state;
+            let v = f64::from_bits(bits);
+            if v.is_finite() {
+                cases.push(v);
+            }
+            // Values near the halves of the scales that are encoded (2^8 .. 2^16).
+            let k = (bits >> 40) as f64 / 16.0 - 2.0e5;
+            cases.extend([k, k + 0.5, -(k + 0.5)]);
+        }
+        for x in cases {
+            let (a, b) = (round_half_away(x), x.round());
+            assert!(a == b, "{x:e}: {a} against {b}");
+        }
+        assert!(round_half_away(f64::NAN).is_nan());
     }
 }
