@@ -9,13 +9,13 @@
 //! from that centre along an axis, and at least 1 (the printed highlight vector needs
 //! `extent > 0.5` in the paper profile; 1 keeps small scenes from that edge).
 
-use crate::{Fragment, ObjectStage};
+use crate::{Fragment, ObjectStage, SurfaceFragment};
 use proof_fixed::Profile;
 use proof_scene::math::{sub, V3};
 use proof_scene::{Camera, Highlight, Scene};
 use proof_stream::{
-    Command, EncodeError, Encoder, Header, Object, ProcessorVersion, ShadowPolygon, WorldLight,
-    FORMAT_VERSION,
+    Command, EncodeError, Encoder, Header, Object, ProcessorVersion, ShadowPolygon, Surface,
+    WorldLight, FORMAT_VERSION,
 };
 
 /// The world → stream encoding of one frame.
@@ -54,19 +54,23 @@ impl StreamEncoder {
             processor,
             light_pairs: stage.lights.len() as u16,
         };
-        let materials = stage
-            .sources
-            .iter()
-            .map(|t| {
-                let m = &t.material;
-                encoder
+        // Neighbouring triangles mostly share their material: each run is encoded once.
+        let mut materials = Vec::with_capacity(stage.sources.len());
+        let mut last: Option<(proof_scene::Material, proof_stream::Material)> = None;
+        for t in &stage.sources {
+            let m = &t.material;
+            let encoded = match last {
+                Some((world, encoded)) if world == *m => encoded,
+                _ => encoder
                     .material(m.ka, m.kd, m.ks, m.m)
                     .map_err(|e| EncodeError {
                         field: format!("object {}: {}", t.object, e.field),
                         message: e.message,
-                    })
-            })
-            .collect::<Result<_, _>>()?;
+                    })?,
+            };
+            last = Some((*m, encoded));
+            materials.push(encoded);
+        }
         Ok(StreamEncoder {
             encoder,
             centre,
@@ -107,6 +111,20 @@ impl StreamEncoder {
         Ok(out)
     }
 
+    /// A surface fragment's object: its interpolated `N` and `P` (in the centred cube), its
+    /// triangle's material, its coverage mask as the tag.
+    #[inline]
+    pub fn surface(
+        &self,
+        stage: &ObjectStage,
+        s: &SurfaceFragment,
+    ) -> Result<Surface, EncodeError> {
+        let (n, p, _) = stage.surface(s);
+        let material = self.materials[s.tri as usize];
+        self.encoder
+            .surface_with(n, sub(p, self.centre), material, s.mask)
+    }
+
     /// The commands of one pixel: *new pixel* and its objects.
     pub fn pixel(
         &self,
@@ -117,16 +135,7 @@ impl StreamEncoder {
         out.push(Command::NewPixel);
         for f in list {
             out.push(Command::Object(match f {
-                Fragment::Surface(s) => {
-                    let (n, p, _) = stage.surface(s);
-                    let material = self.materials[s.tri as usize];
-                    Object::Surface(self.encoder.surface_with(
-                        n,
-                        sub(p, self.centre),
-                        material,
-                        s.mask,
-                    )?)
-                }
+                Fragment::Surface(s) => Object::Surface(self.surface(stage, s)?),
                 Fragment::Shadow(s) => Object::Shadow(ShadowPolygon {
                     light: s.light,
                     opens: s.opens,
