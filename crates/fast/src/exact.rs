@@ -291,6 +291,21 @@ impl Surfaces {
     pub fn is_empty(&self) -> bool {
         self.m.is_empty()
     }
+    /// Room for `n` more surfaces.
+    pub fn reserve(&mut self, n: usize) {
+        for v in self
+            .normal
+            .iter_mut()
+            .chain(&mut self.point)
+            .chain(&mut self.ka)
+            .chain(&mut self.kd)
+            .chain(&mut self.ks)
+            .chain(&mut self.lit)
+        {
+            v.reserve(n);
+        }
+        self.m.reserve(n);
+    }
     pub fn clear(&mut self) {
         for v in self
             .normal

@@ -104,17 +104,38 @@ impl FastPipeline {
                     }
                 }
                 Command::Object(Object::Surface(s)) => {
-                    let lit = counters[1..]
-                        .iter()
-                        .enumerate()
-                        .fold(0u64, |m, (i, &c)| m | ((c == 0) as u64) << i);
-                    batch.push(&s, lit);
+                    batch.push(&s, lit_mask(&counters));
                     places.push(Place { at, tag: s.tag });
                 }
             }
         }
         self.flush(layout, &lights, &mut batch, &mut places, &mut out);
         Some(out)
+    }
+
+    /// The lanes of a frame whose lights are all loaded by `loading` (its *define*,
+    /// *redefine* and *delete* commands) before its first pixel, for a caller that lays out
+    /// the surfaces itself (the renderer: straight from the object stage's lists, with no
+    /// commands); `None` where [`FastPipeline::run_commands`] would use the golden model.
+    pub fn loaded<'a>(&self, header: &Header, loading: impl Iterator<Item = &'a Command>) -> Option<Loaded<'_>> {
+        let layout = self.layout.as_ref()?;
+        let mut slots: Vec<Option<LightData>> = vec![None; header.light_pairs as usize + 1];
+        for c in loading {
+            match *c {
+                Command::Define { slot, light } | Command::Redefine { slot, light } => {
+                    slots[slot as usize] = Some(light)
+                }
+                Command::Delete { slot } => slots[slot as usize] = None,
+                _ => {}
+            }
+        }
+        Some(Loaded {
+            layout,
+            lights: Lights::new(header.processor, &slots)?,
+            counter_bits: self.profile.formats.shadow_counter_bits,
+            pairs: slots.len() - 1,
+            threads: self.threads,
+        })
     }
 
     fn flush(
@@ -139,6 +160,48 @@ impl FastPipeline {
         }));
         batch.clear();
         places.clear();
+    }
+}
+
+/// The lit mask of a surface that arrives with the shadow `counters` (slot 0 the ambient
+/// processor's, unused): bit `l - 1` set where pair `l`'s counter is 0.
+pub fn lit_mask(counters: &[i32]) -> u64 {
+    counters[1..]
+        .iter()
+        .enumerate()
+        .fold(0u64, |m, (i, &c)| m | ((c == 0) as u64) << i)
+}
+
+/// The fast path with a frame's lights loaded ([`FastPipeline::loaded`]).
+#[derive(Debug, Clone)]
+pub struct Loaded<'a> {
+    layout: &'a Layout,
+    lights: Lights,
+    counter_bits: u32,
+    pairs: usize,
+    threads: usize,
+}
+
+impl Loaded<'_> {
+    /// Shadow counters for a new pixel: slot 0 (ambient, never counted) and one per pair.
+    pub fn counters(&self) -> Vec<i32> {
+        vec![0; self.pairs + 1]
+    }
+
+    /// A shadow polygon of pair `light` passes (`count_shadow`; a saturating counter keeps
+    /// its value, as in the processors).
+    #[inline]
+    pub fn shadow(&self, counters: &mut [i32], light: u16, opens: bool) {
+        let c = &mut counters[light as usize];
+        if let Some(next) = count_shadow(*c, opens, self.counter_bits) {
+            *c = next;
+        }
+    }
+
+    /// Shade `s` into `out` (one RGB per surface, raw intensities), bit-identical to the
+    /// golden model.
+    pub fn shade(&self, s: &Surfaces, out: &mut [[i32; 3]]) {
+        shade_parallel(self.layout, &self.lights, s, out, self.threads);
     }
 }
 
