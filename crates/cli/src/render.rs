@@ -3,15 +3,11 @@
 
 use crate::output::write_atomic;
 use anyhow::{bail, Context, Result};
-use proof_filter::{encode_png, FilterStage, ReconstructionFilter, Resolved};
+use proof_filter::encode_png;
 use proof_fixed::Profile;
-use proof_object::stream::StreamEncoder;
-use proof_object::{Band, Fragment, ObjectStage, BAND_ROWS};
-use proof_reference::Model;
+use proof_object::{Band, Fragment, BAND_ROWS};
+use proof_render::{Frame, Options, Stats};
 use proof_scene::{Encoding, Filter, Interpolation, Scene, ShadingChoice};
-use proof_shading::{Pipeline, Saturations};
-use proof_stream::{Command, ProcessorVersion, WorldLight, WorldSurface};
-use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -73,20 +69,6 @@ pub struct Args {
     pub pixel: Option<String>,
 }
 
-/// What one band gives back.
-#[derive(Default)]
-struct BandOut {
-    commands: Vec<Command>,
-    entries: Vec<([f32; 3], u64)>,
-    counts: Vec<u32>,
-    saturations: Saturations,
-    surfaces: u64,
-    shadows: u64,
-    max_surfaces: u32,
-    max_shadows: u32,
-    covered: u64,
-}
-
 fn parse_pair(s: &str, sep: char, what: &str) -> Result<(u32, u32)> {
     let (a, b) = s
         .split_once(sep)
@@ -95,15 +77,6 @@ fn parse_pair(s: &str, sep: char, what: &str) -> Result<(u32, u32)> {
         a.trim().parse().with_context(|| format!("{what} `{s}`"))?,
         b.trim().parse().with_context(|| format!("{what} `{s}`"))?,
     ))
-}
-
-/// The frame's light list as the reference sees it: the summed ambient light, then slots 1...
-fn reference_lights(stage: &ObjectStage) -> Vec<WorldLight> {
-    let mut v = vec![WorldLight::Ambient {
-        intensity: stage.ambient.unwrap_or([0.0; 3]),
-    }];
-    v.extend(stage.lights.iter().copied());
-    v
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -195,59 +168,13 @@ pub fn run(a: Args) -> Result<()> {
         }
     };
     phase("scene loaded");
-    let stage = ObjectStage::new(&scene, !a.no_shadows);
+    let frame = Frame::new(&scene, &profile, !a.no_shadows)?;
     phase("object stage set up");
-    let processor = if choice == ShadingChoice::Simple {
-        ProcessorVersion::Simple
-    } else {
-        ProcessorVersion::Normalizing
-    };
-    let enc = StreamEncoder::new(&scene, &stage, &profile, processor, scene.shading.highlight)
-        .context("stream encoding")?;
-    let defines = enc.defines(&stage).context("loading the lights")?;
-    let mut base = Pipeline::new(&enc.header, &profile);
-    for c in defines.iter().chain([&Command::NewFrame]) {
-        base.command(c);
-    }
-    let model = Model {
-        eye: scene.camera.eye_direction(),
-        highlight: scene.shading.highlight,
-        normalize: true,
-    };
-    let lights = reference_lights(&stage);
-    // Gouraud: each light's term at every vertex, evaluated once.
-    let gouraud: Vec<[f32; 3]> = if choice == ShadingChoice::Gouraud {
-        stage
-            .sources
-            .par_iter()
-            .flat_map_iter(|t| {
-                let lights = &lights;
-                (0..3).flat_map(move |k| {
-                    let ws = WorldSurface {
-                        normal: t.n[k],
-                        point: t.p[k],
-                        ka: t.material.ka,
-                        kd: t.material.kd,
-                        ks: t.material.ks,
-                        m: t.material.m,
-                    };
-                    lights.iter().map(move |l| {
-                        model
-                            .shade(&ws, std::slice::from_ref(l), &[true])
-                            .map(|c| c as f32)
-                    })
-                })
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let record = a.stream.is_some();
-    let formats = profile.formats.clone();
 
-    // 3. Bands: object stage → command stream → shading stage, in parallel, in order.
+    // 3. Bands: object stage → shading stage, in parallel, in order (crates/render). --stats
+    // shades on the golden model, which counts saturations.
     let bar = if terminal {
-        indicatif::ProgressBar::new(stage.bands() as u64)
+        indicatif::ProgressBar::new(frame.stage.bands() as u64)
     } else {
         indicatif::ProgressBar::hidden()
     };
@@ -256,138 +183,16 @@ pub fn run(a: Args) -> Result<()> {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_message("rendering");
-    // The exact and simple choices run on the fast path (bit-identical to the golden model,
-    // crates/fast); --stats and --pixel use the golden model, which counts saturations.
-    let fast = (!a.stats).then(|| proof_fast::FastPipeline::new(&profile).with_threads(1));
-    let float_lights =
-        proof_fast::float::FloatLights::new(&lights, model.eye, model.highlight, true);
-    let outs: Vec<Result<BandOut>> = (0..stage.bands())
-        .into_par_iter()
-        .map(|b| {
-            let band = stage.band(b);
-            let mut pipe = base.clone();
-            let mut out = BandOut::default();
-            let mut cmds = Vec::new();
-            // The band's commands (fast exact path) or float samples (fast float path).
-            let mut band_cmds = Vec::new();
-            let mut floats = proof_fast::float::FloatSurfaces::default();
-            let mut masks = Vec::new();
-            for y in band.y0..band.y1 {
-                out.commands.push(Command::NewScanline);
-                band_cmds.push(Command::NewScanline);
-                pipe.command(&Command::NewScanline);
-                for x in 0..band.width {
-                    let list = band.pixel(x, y);
-                    cmds.clear();
-                    enc.pixel(&stage, list, &mut cmds)
-                        .map_err(|e| anyhow::anyhow!("pixel {x},{y}: {e}"))?;
-                    let s = list
-                        .iter()
-                        .filter(|f| matches!(f, Fragment::Surface(_)))
-                        .count() as u32;
-                    let sh = list.len() as u32 - s;
-                    match (choice, &fast) {
-                        (ShadingChoice::Exact | ShadingChoice::Simple, Some(_)) => {
-                            // A pixel without surfaces gives no output, and its shadow
-                            // polygons only move counters the next *new pixel* resets: the
-                            // fast path needs none of its commands (the recorded stream keeps
-                            // them all).
-                            if s > 0 {
-                                band_cmds.extend_from_slice(&cmds);
-                            }
-                            out.counts.push(s);
-                        }
-                        (ShadingChoice::Float, _) => {
-                            float_samples(&stage, lights.len(), list, &mut floats, &mut masks);
-                            out.counts.push(s);
-                        }
-                        _ => {
-                            let before = out.entries.len();
-                            shade_pixel(
-                                choice,
-                                &lights,
-                                &gouraud,
-                                &formats,
-                                list,
-                                &cmds,
-                                &mut pipe,
-                                &mut out.entries,
-                            );
-                            out.counts.push((out.entries.len() - before) as u32);
-                        }
-                    }
-                    if s > 0 {
-                        out.covered += 1;
-                    }
-                    out.surfaces += s as u64;
-                    out.shadows += sh as u64;
-                    out.max_surfaces = out.max_surfaces.max(s);
-                    out.max_shadows = out.max_shadows.max(sh);
-                    if record {
-                        out.commands.extend_from_slice(&cmds);
-                    }
-                }
-            }
-            if let (ShadingChoice::Exact | ShadingChoice::Simple, Some(fast)) = (choice, &fast) {
-                let shaded = fast.run_commands(
-                    &enc.header,
-                    defines.iter().chain([&Command::NewFrame]).chain(&band_cmds),
-                );
-                out.entries = shaded
-                    .iter()
-                    .map(|o| (o.intensity.map(|i| i.to_f64(&formats) as f32), o.tag))
-                    .collect();
-            }
-            if !floats.is_empty() {
-                let mut rgb = vec![[0.0f32; 3]; floats.len()];
-                proof_fast::float::shade(&float_lights, &floats, 0, &mut rgb);
-                out.entries = rgb
-                    .iter()
-                    .zip(&masks)
-                    .map(|(c, &m)| (c.map(|v| v.clamp(0.0, 1.0)), m))
-                    .collect();
-            }
-            out.saturations = pipe.saturations;
-            bar.inc(1);
-            Ok(out)
-        })
-        .collect();
+    let options = Options {
+        golden: a.stats,
+        record: a.stream.is_some(),
+    };
+    let shaded = frame.shade(options, &|| bar.inc(1))?;
     bar.finish_and_clear();
     phase("object and shading stages");
-    let mut resolved = Resolved::new(scene.image.width, scene.image.height);
-    let mut sat = Saturations::default();
-    let (mut surfaces, mut shadows, mut max_s, mut max_sh, mut covered) =
-        (0u64, 0u64, 0u32, 0u32, 0u64);
-    let mut bands = Vec::with_capacity(outs.len());
-    for o in outs {
-        let o = o?;
-        resolved.extend(&o.counts, &o.entries);
-        sat.intensity += o.saturations.intensity;
-        sat.dot += o.saturations.dot;
-        sat.vector += o.saturations.vector;
-        sat.counter += o.saturations.counter;
-        surfaces += o.surfaces;
-        shadows += o.shadows;
-        max_s = max_s.max(o.max_surfaces);
-        max_sh = max_sh.max(o.max_shadows);
-        covered += o.covered;
-        bands.push(o.commands);
-    }
 
     // 4. Filter stage, in parallel bands of rows, and the PNG.
-    let filter = match scene.image.filter {
-        Filter::Box => ReconstructionFilter::Box,
-        Filter::Tent => ReconstructionFilter::Tent,
-        Filter::Mitchell => ReconstructionFilter::Mitchell,
-    };
-    let pixels = FilterStage::new(
-        scene.image.width,
-        scene.image.height,
-        &stage.pattern,
-        filter,
-        scene.image.background,
-    )
-    .image(&resolved);
+    let pixels = frame.filter(&shaded.resolved);
     phase("filter stage");
     let encoding = match scene.image.encoding {
         Encoding::Srgb8 => proof_filter::Encoding::Srgb8,
@@ -399,15 +204,11 @@ pub fn run(a: Args) -> Result<()> {
     })?;
     if let Some(path) = &a.stream {
         // The form follows the extension, as everywhere a stream is written (`.txt`: text).
-        let commands = defines
-            .iter()
-            .chain([&Command::NewFrame])
-            .chain(bands.iter().flatten());
         crate::stream_cmd::write_commands(
             path,
             crate::stream_cmd::form_of(path),
-            &enc.header,
-            commands,
+            &frame.enc.header,
+            shaded.commands.iter(),
         )?;
     }
     let elapsed = start.elapsed().as_secs_f64();
@@ -425,6 +226,15 @@ pub fn run(a: Args) -> Result<()> {
             a.output.display()
         );
     }
+    let (stage, enc) = (&frame.stage, &frame.enc);
+    let Stats {
+        covered,
+        surfaces,
+        shadows,
+        max_surfaces: max_s,
+        max_shadows: max_sh,
+        saturations: sat,
+    } = shaded.stats;
     // 5. --stats and --pixel.
     if a.stats {
         let c = covered.max(1) as f64;
@@ -464,10 +274,10 @@ pub fn run(a: Args) -> Result<()> {
         let band: Band = stage.band(y / BAND_ROWS);
         let list = band.pixel(x, y);
         let mut cmds = Vec::new();
-        enc.pixel(&stage, list, &mut cmds)
+        enc.pixel(stage, list, &mut cmds)
             .map_err(|e| anyhow::anyhow!("pixel {x},{y}: {e}"))?;
         println!("pixel {x},{y}: {} objects, front to back", list.len());
-        let mut pipe = base.clone();
+        let mut pipe = frame.golden_pipeline();
         let one = profile.formats.intensity_bits;
         for (f, c) in list.iter().zip(cmds.iter().skip(1)) {
             match f {
@@ -515,98 +325,4 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// A pixel's surfaces front to back, each with its lit mask (bit `l - 1`: light `l` reaches
-/// it), the shadow counters kept as the processors keep them (reference paths; the exact
-/// paths count in the processors).
-fn lit_surfaces(
-    lights: usize,
-    list: &[Fragment],
-) -> impl Iterator<Item = (&proof_object::SurfaceFragment, u64)> {
-    let mut counter = vec![0i32; lights];
-    list.iter().filter_map(move |f| match f {
-        Fragment::Shadow(s) => {
-            if let Some(k) = counter.get_mut(s.light as usize) {
-                *k += if s.opens { 1 } else { -1 };
-            }
-            None
-        }
-        Fragment::Surface(s) => {
-            let lit = counter
-                .iter()
-                .skip(1)
-                .enumerate()
-                .fold(0u64, |m, (i, &k)| m | ((k == 0) as u64) << i);
-            Some((s, lit))
-        }
-    })
-}
-
-/// One pixel's surfaces as float samples with their lit masks; `masks` gets the coverage
-/// masks.
-fn float_samples(
-    stage: &ObjectStage,
-    lights: usize,
-    list: &[Fragment],
-    floats: &mut proof_fast::float::FloatSurfaces,
-    masks: &mut Vec<u64>,
-) {
-    for (s, lit) in lit_surfaces(lights, list) {
-        let (n, p, m) = stage.surface(s);
-        let ws = WorldSurface {
-            normal: n,
-            point: p,
-            ka: m.ka,
-            kd: m.kd,
-            ks: m.ks,
-            m: m.m,
-        };
-        floats.push(&ws, lit);
-        masks.push(s.mask);
-    }
-}
-
-/// Shade one pixel's objects on the golden model (exact, simple: for --stats, which counts
-/// saturations) or by Gouraud interpolation, appending (linear RGB, mask) per surface.
-#[allow(clippy::too_many_arguments)]
-fn shade_pixel(
-    choice: ShadingChoice,
-    lights: &[WorldLight],
-    gouraud: &[[f32; 3]],
-    formats: &proof_fixed::profile::Formats,
-    list: &[Fragment],
-    cmds: &[Command],
-    pipe: &mut Pipeline,
-    entries: &mut Vec<([f32; 3], u64)>,
-) {
-    match choice {
-        // The golden processors consume the pixel's commands.
-        ShadingChoice::Exact | ShadingChoice::Simple => {
-            for c in cmds {
-                if let Some(o) = pipe.command(c) {
-                    entries.push((o.intensity.map(|i| i.to_f64(formats) as f32), o.tag));
-                }
-            }
-        }
-        // Gouraud: the vertices' terms, with each light's shadow counter kept as the processors
-        // keep it. (Float runs on the fast float path, `float_samples`.)
-        ShadingChoice::Float | ShadingChoice::Gouraud => {
-            for (s, lit) in lit_surfaces(lights.len(), list) {
-                // Light 0 (ambient) always reaches; light l > 0 where its counter is 0.
-                let reaches = |li: usize| li == 0 || (lit >> (li - 1)) & 1 == 1;
-                let base = s.tri as usize * 3 * lights.len();
-                let mut c = [0.0f32; 3];
-                for li in (0..lights.len()).filter(|&li| reaches(li)) {
-                    for (k, &w) in s.weights.iter().enumerate() {
-                        let v = gouraud[base + k * lights.len() + li];
-                        for ch in 0..3 {
-                            c[ch] += w as f32 * v[ch];
-                        }
-                    }
-                }
-                entries.push((c.map(|c| c.clamp(0.0, 1.0)), s.mask));
-            }
-        }
-    }
 }

@@ -70,7 +70,7 @@ pub fn mantissa(x: u64, f: u32) -> u64 {
 #[inline]
 pub fn round_half_away(x: f64) -> f64 {
     const EXACT: f64 = (1u64 << 52) as f64;
-    if !(x.abs() < EXACT) {
+    if x.is_nan() || x.abs() >= EXACT {
         return x; // already an integer (or not a number)
     }
     let t = x as i64;

@@ -1,0 +1,437 @@
+//! One frame through the paper's three stages (section 2): the object stage's per-pixel lists,
+//! the shading stage, the filter stage. `proof render` and the `render` benchmark both run
+//! frames through here, so that the benchmark measures what the command does. See
+//! docs/render.md.
+//!
+//! The shading stage runs, per band of rows and bands in parallel:
+//! - `exact` and `simple`: the fast bit-exact lanes (`proof_fast`), fed straight from the
+//!   object lists — each surface encoded as its *object* command would be, with the lit mask
+//!   its shadow counters give — so no command is built unless the stream is recorded;
+//! - the same on the golden model (`Options::golden`: it counts saturations), or where the
+//!   lanes do not serve the profile or the lights;
+//! - `float` on the fast float path, `gouraud` from the terms at the vertices.
+
+use proof_fast::exact::Surfaces;
+use proof_fast::float::{FloatLights, FloatSurfaces};
+use proof_fast::pipeline::{lit_mask, Loaded};
+use proof_fast::FastPipeline;
+use proof_filter::{FilterStage, ReconstructionFilter, Resolved};
+use proof_fixed::{Intensity, Profile};
+use proof_object::stream::StreamEncoder;
+use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment};
+use proof_reference::Model;
+use proof_scene::{Filter, Scene, ShadingChoice};
+use proof_shading::{Pipeline, Saturations};
+use proof_stream::{Command, EncodeError, ProcessorVersion, WorldLight, WorldSurface};
+use rayon::prelude::*;
+
+/// Why a frame could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum FrameError {
+    #[error("stream encoding: {0}")]
+    Encode(EncodeError),
+    #[error("loading the lights: {0}")]
+    Lights(EncodeError),
+    #[error("pixel {x},{y}: {source}")]
+    Pixel { x: u32, y: u32, source: EncodeError },
+}
+
+/// What to do besides the image.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Options {
+    /// Shade `exact` and `simple` on the golden model, which counts saturations.
+    pub golden: bool,
+    /// Keep the frame's command stream (loading mode, *new frame*, every pixel).
+    pub record: bool,
+}
+
+/// The stream's figures over a frame.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Stats {
+    /// Pixels with at least one surface.
+    pub covered: u64,
+    pub surfaces: u64,
+    pub shadows: u64,
+    pub max_surfaces: u32,
+    pub max_shadows: u32,
+    /// Counted by the golden model only (`Options::golden`).
+    pub saturations: Saturations,
+}
+
+impl Stats {
+    fn pixel(&mut self, surfaces: u32, shadows: u32) {
+        self.covered += (surfaces > 0) as u64;
+        self.surfaces += surfaces as u64;
+        self.shadows += shadows as u64;
+        self.max_surfaces = self.max_surfaces.max(surfaces);
+        self.max_shadows = self.max_shadows.max(shadows);
+    }
+
+    fn add(&mut self, o: &Stats) {
+        self.covered += o.covered;
+        self.surfaces += o.surfaces;
+        self.shadows += o.shadows;
+        self.max_surfaces = self.max_surfaces.max(o.max_surfaces);
+        self.max_shadows = self.max_shadows.max(o.max_shadows);
+        let (s, t) = (&mut self.saturations, &o.saturations);
+        s.intensity += t.intensity;
+        s.dot += t.dot;
+        s.vector += t.vector;
+        s.counter += t.counter;
+    }
+}
+
+/// The shading stage's output over a frame.
+pub struct Shaded {
+    /// Every pixel's shaded surfaces with their coverage masks, for the filter stage.
+    pub resolved: Resolved,
+    /// With `Options::record`: the frame's command stream from its loading mode on.
+    pub commands: Vec<Command>,
+    pub stats: Stats,
+}
+
+/// A frame prepared: the object stage set up, the stream encoding and loading mode fixed.
+pub struct Frame {
+    pub stage: ObjectStage,
+    pub enc: StreamEncoder,
+    /// Loading mode: a *define* per light, slot 0 the summed ambient light.
+    pub defines: Vec<Command>,
+    pub profile: Profile,
+    pub choice: ShadingChoice,
+    /// The frame's light list as the f64 reference sees it: the ambient light, then slots 1...
+    pub lights: Vec<WorldLight>,
+    pub model: Model,
+    width: u32,
+    height: u32,
+    filter: ReconstructionFilter,
+    background: [f64; 3],
+    fast: FastPipeline,
+    float_lights: FloatLights,
+    /// Gouraud: each light's term at every vertex (triangle-major), evaluated once.
+    gouraud: Vec<[f32; 3]>,
+}
+
+/// How a band's surfaces are shaded.
+enum Mode<'a> {
+    Lanes(&'a Loaded<'a>),
+    Golden,
+    Float,
+    Gouraud,
+}
+
+/// What one band gives back.
+#[derive(Default)]
+struct BandOut {
+    commands: Vec<Command>,
+    entries: Vec<([f32; 3], u64)>,
+    counts: Vec<u32>,
+    stats: Stats,
+}
+
+impl Frame {
+    /// Set up the object stage for `scene` (with `shadows` off it makes no shadow polygon) and
+    /// the stream's encoding under `profile`.
+    pub fn new(scene: &Scene, profile: &Profile, shadows: bool) -> Result<Frame, FrameError> {
+        let stage = ObjectStage::new(scene, shadows);
+        let choice = scene.shading.choice;
+        let processor = if choice == ShadingChoice::Simple {
+            ProcessorVersion::Simple
+        } else {
+            ProcessorVersion::Normalizing
+        };
+        let enc = StreamEncoder::new(scene, &stage, profile, processor, scene.shading.highlight)
+            .map_err(FrameError::Encode)?;
+        let defines = enc.defines(&stage).map_err(FrameError::Lights)?;
+        let model = Model {
+            eye: scene.camera.eye_direction(),
+            highlight: scene.shading.highlight,
+            normalize: true,
+        };
+        let mut lights = vec![WorldLight::Ambient {
+            intensity: stage.ambient.unwrap_or([0.0; 3]),
+        }];
+        lights.extend(stage.lights.iter().copied());
+        let gouraud = if choice == ShadingChoice::Gouraud {
+            vertex_terms(&stage, &lights, &model)
+        } else {
+            Vec::new()
+        };
+        let float_lights = FloatLights::new(&lights, model.eye, model.highlight, true);
+        Ok(Frame {
+            width: scene.image.width,
+            height: scene.image.height,
+            filter: match scene.image.filter {
+                Filter::Box => ReconstructionFilter::Box,
+                Filter::Tent => ReconstructionFilter::Tent,
+                Filter::Mitchell => ReconstructionFilter::Mitchell,
+            },
+            background: scene.image.background,
+            // Bands run in parallel: each shades on its own thread.
+            fast: FastPipeline::new(profile).with_threads(1),
+            stage,
+            enc,
+            defines,
+            profile: profile.clone(),
+            choice,
+            lights,
+            model,
+            float_lights,
+            gouraud,
+        })
+    }
+
+    /// The golden pipeline after the loading mode and *new frame*.
+    pub fn golden_pipeline(&self) -> Pipeline {
+        let mut p = Pipeline::new(&self.enc.header, &self.profile);
+        for c in self.defines.iter().chain([&Command::NewFrame]) {
+            p.command(c);
+        }
+        p
+    }
+
+    /// The shading stage over every band, in parallel; `progress` is called once per band.
+    pub fn shade(&self, opts: Options, progress: &(dyn Fn() + Sync)) -> Result<Shaded, FrameError> {
+        let lanes = match self.choice {
+            ShadingChoice::Exact | ShadingChoice::Simple if !opts.golden => {
+                self.fast.loaded(&self.enc.header, self.defines.iter())
+            }
+            _ => None,
+        };
+        let base = self.golden_pipeline();
+        let outs: Vec<Result<BandOut, FrameError>> = (0..self.stage.bands())
+            .into_par_iter()
+            .map(|b| {
+                let mode = match (&lanes, self.choice) {
+                    (Some(l), _) => Mode::Lanes(l),
+                    (None, ShadingChoice::Exact | ShadingChoice::Simple) => Mode::Golden,
+                    (None, ShadingChoice::Float) => Mode::Float,
+                    (None, ShadingChoice::Gouraud) => Mode::Gouraud,
+                };
+                let out = self.band(&self.stage.band(b), mode, &base, opts.record);
+                progress();
+                out
+            })
+            .collect();
+        let mut resolved = Resolved::new(self.width, self.height);
+        let mut stats = Stats::default();
+        let mut commands = Vec::new();
+        if opts.record {
+            commands.extend(self.defines.iter().copied());
+            commands.push(Command::NewFrame);
+        }
+        for o in outs {
+            let o = o?;
+            resolved.extend(&o.counts, &o.entries);
+            stats.add(&o.stats);
+            commands.extend_from_slice(&o.commands);
+        }
+        Ok(Shaded {
+            resolved,
+            commands,
+            stats,
+        })
+    }
+
+    /// The filter stage: the image in linear RGB, row-major, top row first.
+    pub fn filter(&self, resolved: &Resolved) -> Vec<[f32; 3]> {
+        FilterStage::new(
+            self.width,
+            self.height,
+            &self.stage.pattern,
+            self.filter,
+            self.background,
+        )
+        .image(resolved)
+    }
+
+    /// One band through the shading stage.
+    fn band(
+        &self,
+        band: &Band,
+        mode: Mode,
+        base: &Pipeline,
+        record: bool,
+    ) -> Result<BandOut, FrameError> {
+        let mut out = BandOut::default();
+        let pixels = ((band.y1 - band.y0) * band.width) as usize;
+        out.counts.reserve(pixels);
+        let formats = &self.profile.formats;
+        let mut pipe = matches!(mode, Mode::Golden).then(|| base.clone());
+        let commands = record || pipe.is_some();
+        let mut cmds = Vec::new();
+        let mut lanes = Surfaces::default();
+        let mut floats = FloatSurfaces::default();
+        let mut masks = Vec::new();
+        if let Mode::Lanes(_) = mode {
+            lanes.reserve(band.fragments.len());
+            masks.reserve(band.fragments.len());
+        }
+        let mut counters = match &mode {
+            Mode::Lanes(l) => l.counters(),
+            _ => Vec::new(),
+        };
+        for y in band.y0..band.y1 {
+            if record {
+                out.commands.push(Command::NewScanline);
+            }
+            if let Some(p) = &mut pipe {
+                p.command(&Command::NewScanline);
+            }
+            for x in 0..band.width {
+                let list = band.pixel(x, y);
+                let surfaces = list
+                    .iter()
+                    .filter(|f| matches!(f, Fragment::Surface(_)))
+                    .count() as u32;
+                out.stats.pixel(surfaces, list.len() as u32 - surfaces);
+                let at = |source| FrameError::Pixel { x, y, source };
+                if commands {
+                    cmds.clear();
+                    self.enc.pixel(&self.stage, list, &mut cmds).map_err(at)?;
+                }
+                let before = out.entries.len();
+                match &mode {
+                    // A pixel without surfaces gives no output, and its shadow polygons only
+                    // move counters that the next *new pixel* resets.
+                    Mode::Lanes(l) if surfaces > 0 => {
+                        counters.iter_mut().for_each(|c| *c = 0);
+                        for f in list {
+                            match f {
+                                Fragment::Shadow(s) => l.shadow(&mut counters, s.light, s.opens),
+                                Fragment::Surface(s) => {
+                                    let object = self.enc.surface(&self.stage, s).map_err(at)?;
+                                    lanes.push(&object, lit_mask(&counters));
+                                    masks.push(s.mask);
+                                }
+                            }
+                        }
+                    }
+                    Mode::Lanes(_) => {}
+                    Mode::Float => {
+                        for (s, lit) in lit_surfaces(self.lights.len(), list) {
+                            floats.push(&self.world_surface(s), lit);
+                            masks.push(s.mask);
+                        }
+                    }
+                    Mode::Golden => {
+                        let p = pipe.as_mut().expect("the golden mode has a pipeline");
+                        for c in &cmds {
+                            if let Some(o) = p.command(c) {
+                                let rgb = o.intensity.map(|i| i.to_f64(formats) as f32);
+                                out.entries.push((rgb, o.tag));
+                            }
+                        }
+                    }
+                    Mode::Gouraud => self.gouraud_pixel(list, &mut out.entries),
+                }
+                let shaded = match mode {
+                    Mode::Lanes(_) | Mode::Float => surfaces,
+                    Mode::Golden | Mode::Gouraud => (out.entries.len() - before) as u32,
+                };
+                out.counts.push(shaded);
+                if record {
+                    out.commands.extend_from_slice(&cmds);
+                }
+            }
+        }
+        match &mode {
+            Mode::Lanes(l) => {
+                let mut rgb = vec![[0i32; 3]; lanes.len()];
+                l.shade(&lanes, &mut rgb);
+                out.entries = rgb
+                    .iter()
+                    .zip(&masks)
+                    .map(|(c, &m)| (c.map(|v| Intensity(v as u32).to_f64(formats) as f32), m))
+                    .collect();
+            }
+            Mode::Float => {
+                let mut rgb = vec![[0.0f32; 3]; floats.len()];
+                proof_fast::float::shade(&self.float_lights, &floats, 0, &mut rgb);
+                out.entries = rgb
+                    .iter()
+                    .zip(&masks)
+                    .map(|(c, &m)| (c.map(|v| v.clamp(0.0, 1.0)), m))
+                    .collect();
+            }
+            Mode::Golden => {
+                out.stats.saturations = pipe.map(|p| p.saturations).unwrap_or_default();
+            }
+            Mode::Gouraud => {}
+        }
+        Ok(out)
+    }
+
+    /// A surface fragment in world units.
+    fn world_surface(&self, s: &SurfaceFragment) -> WorldSurface {
+        let (n, p, m) = self.stage.surface(s);
+        WorldSurface {
+            normal: n,
+            point: p,
+            ka: m.ka,
+            kd: m.kd,
+            ks: m.ks,
+            m: m.m,
+        }
+    }
+
+    /// Gouraud: per surface the vertices' terms of the lights that reach it, interpolated.
+    fn gouraud_pixel(&self, list: &[Fragment], entries: &mut Vec<([f32; 3], u64)>) {
+        let n = self.lights.len();
+        for (s, lit) in lit_surfaces(n, list) {
+            // Light 0 (ambient) always reaches; light l > 0 where its counter is 0.
+            let reaches = |li: usize| li == 0 || (lit >> (li - 1)) & 1 == 1;
+            let base = s.tri as usize * 3 * n;
+            let mut c = [0.0f32; 3];
+            for li in (0..n).filter(|&li| reaches(li)) {
+                for (k, &w) in s.weights.iter().enumerate() {
+                    let v = self.gouraud[base + k * n + li];
+                    for ch in 0..3 {
+                        c[ch] += w as f32 * v[ch];
+                    }
+                }
+            }
+            entries.push((c.map(|c| c.clamp(0.0, 1.0)), s.mask));
+        }
+    }
+}
+
+/// Each light's term at every vertex of every source triangle, on the f64 reference.
+fn vertex_terms(stage: &ObjectStage, lights: &[WorldLight], model: &Model) -> Vec<[f32; 3]> {
+    stage
+        .sources
+        .par_iter()
+        .flat_map_iter(|t| {
+            (0..3).flat_map(move |k| {
+                let ws = WorldSurface {
+                    normal: t.n[k],
+                    point: t.p[k],
+                    ka: t.material.ka,
+                    kd: t.material.kd,
+                    ks: t.material.ks,
+                    m: t.material.m,
+                };
+                lights.iter().map(move |l| {
+                    model
+                        .shade(&ws, std::slice::from_ref(l), &[true])
+                        .map(|c| c as f32)
+                })
+            })
+        })
+        .collect()
+}
+
+/// A pixel's surfaces front to back, each with its lit mask (bit `l - 1`: light `l` reaches
+/// it), the shadow counters kept unbounded (the float and Gouraud paths; the exact paths count
+/// as the processors do).
+fn lit_surfaces(lights: usize, list: &[Fragment]) -> impl Iterator<Item = (&SurfaceFragment, u64)> {
+    let mut counter = vec![0i32; lights];
+    list.iter().filter_map(move |f| match f {
+        Fragment::Shadow(s) => {
+            if let Some(k) = counter.get_mut(s.light as usize) {
+                *k += if s.opens { 1 } else { -1 };
+            }
+            None
+        }
+        Fragment::Surface(s) => Some((s, lit_mask(&counter))),
+    })
+}
