@@ -3,6 +3,7 @@
 //! structure-of-arrays batches, the datapath in 32-bit lanes (16 per AVX-512 register, tables
 //! held in registers and read with permutes, not gathers), batches split over the cores.
 
+pub mod encode;
 pub mod exact;
 pub mod float;
 pub mod lanes;
