@@ -108,19 +108,26 @@ impl VecComp {
         (-m, m - 1)
     }
     /// Encode a real component, rounding to nearest; out-of-range values are refused.
+    #[inline]
     pub fn encode(x: f64, f: &Formats) -> Result<VecComp, RangeError> {
         let scale = (1u64 << f.vector_frac_bits) as f64;
         let (lo, hi) = VecComp::bounds(f);
         let r = round_half_away(x * scale);
         if !x.is_finite() || r < lo as f64 || r > hi as f64 {
-            return Err(RangeError {
-                what: "a vector component",
-                value: x,
-                lo: lo as f64 / scale,
-                hi: hi as f64 / scale,
-            });
+            return Err(VecComp::outside(x, f));
         }
         Ok(VecComp(r as i32))
+    }
+    #[cold]
+    fn outside(x: f64, f: &Formats) -> RangeError {
+        let scale = (1u64 << f.vector_frac_bits) as f64;
+        let (lo, hi) = VecComp::bounds(f);
+        RangeError {
+            what: "a vector component",
+            value: x,
+            lo: lo as f64 / scale,
+            hi: hi as f64 / scale,
+        }
     }
     /// Saturate a raw value into the format; the flag says whether it had to.
     pub fn saturating(raw: i64, f: &Formats) -> (VecComp, bool) {
@@ -144,6 +151,7 @@ pub struct Vector(pub [VecComp; 3]);
 impl Vector {
     pub const ZERO: Vector = Vector([VecComp(0); 3]);
 
+    #[inline]
     pub fn encode(v: [f64; 3], f: &Formats) -> Result<Vector, RangeError> {
         Ok(Vector([
             VecComp::encode(v[0], f)?,

@@ -62,11 +62,18 @@ pub fn length(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+#[inline]
 fn finite(field: &str, v: &[f64]) -> Result<(), EncodeError> {
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(x) => Err(err(field, format!("{x} is not a finite number"))),
-        None => Ok(()),
+    if v.iter().all(|x| x.is_finite()) {
+        return Ok(());
     }
+    Err(not_finite(field, v))
+}
+
+#[cold]
+fn not_finite(field: &str, v: &[f64]) -> EncodeError {
+    let x = v.iter().find(|x| !x.is_finite()).copied().unwrap_or(f64::NAN);
+    err(field, format!("{x} is not a finite number"))
 }
 
 fn unit(field: &str, v: [f64; 3]) -> Result<[f64; 3], EncodeError> {
@@ -147,6 +154,7 @@ impl Encoder {
     }
 
     /// A point, scaled into the extent cube.
+    #[inline]
     fn point(&self, field: &str, p: [f64; 3]) -> Result<Vector, EncodeError> {
         finite(field, &p)?;
         if let Some(c) = p.iter().find(|c| c.abs() > self.extent) {
@@ -162,6 +170,7 @@ impl Encoder {
         Vector::encode(s, &self.profile.formats).map_err(|e| range(field, e))
     }
 
+    #[inline]
     fn vector(&self, field: &str, v: [f64; 3]) -> Result<Vector, EncodeError> {
         finite(field, &v)?;
         Vector::encode(v, &self.profile.formats).map_err(|e| range(field, e))
@@ -250,6 +259,7 @@ impl Encoder {
     }
 
     /// A surface object from its normal, point and an already encoded material.
+    #[inline]
     pub fn surface_with(
         &self,
         normal: [f64; 3],
