@@ -111,6 +111,12 @@ impl StreamEncoder {
         Ok(out)
     }
 
+    /// Source triangle `tri`'s encoded material.
+    #[inline]
+    pub fn material(&self, tri: u32) -> proof_stream::Material {
+        self.materials[tri as usize]
+    }
+
     /// A surface fragment's object: its interpolated `N` and `P` (in the centred cube), its
     /// triangle's material, its coverage mask as the tag.
     #[inline]
