@@ -85,10 +85,12 @@ impl Resolved {
 
     /// Append pixels in row-major order: pixel `k` takes the next `counts[k]` of `entries`.
     pub fn extend(&mut self, counts: &[u32], entries: &[([f32; 3], u64)]) {
-        for c in counts {
-            let last = *self.offsets.last().unwrap_or(&0);
-            self.offsets.push(last + c);
-        }
+        let mut last = *self.offsets.last().unwrap_or(&0);
+        self.offsets.reserve(counts.len());
+        self.offsets.extend(counts.iter().map(|c| {
+            last += c;
+            last
+        }));
         self.entries.extend_from_slice(entries);
     }
 }
@@ -135,7 +137,7 @@ impl FilterStage {
             .into_par_iter()
             .map(|b| self.rows(r, b * IMAGE_BAND, ((b + 1) * IMAGE_BAND).min(h)))
             .collect();
-        rows.into_iter().flatten().collect()
+        rows.concat()
     }
 
     /// The colour of each subsample of pixel `i`.
@@ -159,18 +161,29 @@ impl FilterStage {
         let mut out = Vec::with_capacity(((y1 - y0) as i64 * w) as usize);
         let rad = self.filter.radius();
         if rad == 0 {
-            // Box: the mean of the pixel's own subsamples.
+            // Box: the mean of the pixel's own subsamples, summed in subsample order.
             let mut sub = vec![[0.0f32; 3]; n];
+            let mean = |sub: &[[f32; 3]]| {
+                let mut c = [0.0f32; 3];
+                for s in sub {
+                    for k in 0..3 {
+                        c[k] += s[k];
+                    }
+                }
+                c.map(|v| (v / n as f32).clamp(0.0, 1.0))
+            };
+            // A pixel without objects (most, in a mesh's frame) is the background's mean.
+            sub.iter_mut().for_each(|c| *c = self.background);
+            let empty = mean(&sub);
             for y in y0..y1 {
                 for x in 0..w {
-                    self.subsamples(r, (y as i64 * w + x) as usize, &mut sub);
-                    let mut c = [0.0f32; 3];
-                    for s in &sub {
-                        for k in 0..3 {
-                            c[k] += s[k];
-                        }
+                    let i = (y as i64 * w + x) as usize;
+                    if r.offsets[i] == r.offsets[i + 1] {
+                        out.push(empty);
+                        continue;
                     }
-                    out.push(c.map(|v| (v / n as f32).clamp(0.0, 1.0)));
+                    self.subsamples(r, i, &mut sub);
+                    out.push(mean(&sub));
                 }
             }
             return out;

@@ -11,6 +11,7 @@
 //!   lanes do not serve the profile or the lights;
 //! - `float` on the fast float path, `gouraud` from the terms at the vertices.
 
+use proof_fast::encode::WorldSurfaces;
 use proof_fast::exact::Surfaces;
 use proof_fast::float::{FloatLights, FloatSurfaces};
 use proof_fast::pipeline::{lit_mask, Loaded};
@@ -259,12 +260,14 @@ impl Frame {
         let mut pipe = matches!(mode, Mode::Golden).then(|| base.clone());
         let commands = record || pipe.is_some();
         let mut cmds = Vec::new();
-        let mut lanes = Surfaces::default();
+        let mut world = WorldSurfaces::default();
+        let mut places = Vec::new();
         let mut floats = FloatSurfaces::default();
         let mut masks = Vec::new();
         if let Mode::Lanes(_) = mode {
-            lanes.reserve(band.fragments.len());
+            world.reserve(band.fragments.len());
             masks.reserve(band.fragments.len());
+            places.reserve(band.fragments.len());
         }
         let mut counters = match &mode {
             Mode::Lanes(l) => l.counters(),
@@ -277,8 +280,14 @@ impl Frame {
             if let Some(p) = &mut pipe {
                 p.command(&Command::NewScanline);
             }
+            let row = ((y - band.y0) * band.width) as usize;
             for x in 0..band.width {
-                let list = band.pixel(x, y);
+                let i = row + x as usize;
+                let list = &band.fragments[band.offsets[i] as usize..band.offsets[i + 1] as usize];
+                if list.is_empty() && !commands {
+                    out.counts.push(0); // most pixels: nothing to shade, count or record
+                    continue;
+                }
                 let surfaces = list
                     .iter()
                     .filter(|f| matches!(f, Fragment::Surface(_)))
@@ -299,9 +308,13 @@ impl Frame {
                             match f {
                                 Fragment::Shadow(s) => l.shadow(&mut counters, s.light, s.opens),
                                 Fragment::Surface(s) => {
-                                    let object = self.enc.surface(&self.stage, s).map_err(at)?;
-                                    lanes.push(&object, lit_mask(&counters));
+                                    // What `enc.surface` encodes, encoded in bulk below.
+                                    let (n, p, _) = self.stage.surface(s);
+                                    let p = [0, 1, 2].map(|k| p[k] - self.enc.centre[k]);
+                                    let m = self.enc.material(s.tri);
+                                    world.push(n, p, m, lit_mask(&counters));
                                     masks.push(s.mask);
+                                    places.push((x, y, *s));
                                 }
                             }
                         }
@@ -336,6 +349,17 @@ impl Frame {
         }
         match &mode {
             Mode::Lanes(l) => {
+                let mut lanes = Surfaces::default();
+                lanes.reserve(world.len());
+                if let Err(i) = world.encode_into(&self.enc.encoder, &mut lanes) {
+                    // The encoder refuses surface i: it says why.
+                    let (x, y, s) = places[i];
+                    let source = match self.enc.surface(&self.stage, &s) {
+                        Err(e) => e,
+                        Ok(_) => unreachable!("the bulk encoding refuses what the encoder refuses"),
+                    };
+                    return Err(FrameError::Pixel { x, y, source });
+                }
                 let mut rgb = vec![[0i32; 3]; lanes.len()];
                 l.shade(&lanes, &mut rgb);
                 out.entries = rgb
