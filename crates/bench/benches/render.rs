@@ -50,11 +50,10 @@ fn proof_renderer(view: &MeshView, width: u32, height: u32, samples: u32) -> Opt
             return None;
         }
     };
-    let fast = proof_fast::FastPipeline::new(&profile).with_threads(1);
     let path = peer_dir().join(format!("dragon-proof-{samples}x.png"));
     let mut first = true;
     Some(Box::new(move || {
-        let pixels = proof_frame(&scene, &profile, &fast);
+        let pixels = proof_frame(&scene, &profile);
         if std::mem::take(&mut first) {
             // The first frame's PNG, untimed in effect (the warm-up), for `cmp` with
             // `proof render` of the same scene (target/peer/render-bench.toml).
@@ -109,80 +108,18 @@ fn proof_scene_text(view: &MeshView, width: u32, height: u32, samples: u32) -> S
     s
 }
 
-/// One band's shaded surfaces (linear RGB, coverage mask) and surfaces per pixel.
-type ShadedBand = (Vec<([f32; 3], u64)>, Vec<u32>);
-
-/// One frame as `proof render` makes it for the exact choice (crates/cli/src/render.rs): the
-/// object stage (transform, clip, set-up, bands of rasterization and z-resolve), the command
-/// stream, the fast bit-exact shading path per band in parallel, and the filter stage; linear
-/// RGB, top row first. Not included: loading the mesh, encoding the PNG.
-fn proof_frame(
-    scene: &proof_scene::Scene,
-    profile: &proof_fixed::Profile,
-    fast: &proof_fast::FastPipeline,
-) -> Vec<[f32; 3]> {
-    use proof_stream::{Command, ProcessorVersion};
-    use rayon::prelude::*;
-    let stage = proof_object::ObjectStage::new(scene, false);
-    let enc = proof_object::stream::StreamEncoder::new(
-        scene,
-        &stage,
-        profile,
-        ProcessorVersion::Normalizing,
-        scene.shading.highlight,
-    )
-    .expect("the benchmark scene encodes");
-    let defines = enc.defines(&stage).expect("the lights encode");
-    let formats = &profile.formats;
-    // Per band: its pixels' commands, shaded; (entries, surfaces per pixel).
-    let bands: Vec<ShadedBand> = (0..stage.bands())
-        .into_par_iter()
-        .map(|b| {
-            let band = stage.band(b);
-            // Every command of the band: a *new scanline* per row, a *new pixel* per pixel, an
-            // object per fragment (reserved at once: no regrowing of a large vector).
-            let rows = (band.y1 - band.y0) as usize;
-            let pixels = rows * band.width as usize;
-            let mut cmds = Vec::with_capacity(rows + pixels + band.fragments.len());
-            let mut counts = Vec::with_capacity(pixels);
-            for y in band.y0..band.y1 {
-                cmds.push(Command::NewScanline);
-                for x in 0..band.width {
-                    let list = band.pixel(x, y);
-                    let surfaces = list
-                        .iter()
-                        .filter(|f| matches!(f, proof_object::Fragment::Surface(_)))
-                        .count() as u32;
-                    // As `proof render`: a pixel without surfaces needs no commands here.
-                    if surfaces > 0 {
-                        enc.pixel(&stage, list, &mut cmds).expect("a pixel encodes");
-                    }
-                    counts.push(surfaces);
-                }
-            }
-            let shaded = fast.run_commands(
-                &enc.header,
-                defines.iter().chain([&Command::NewFrame]).chain(&cmds),
-            );
-            let entries = shaded
-                .iter()
-                .map(|o| (o.intensity.map(|i| i.to_f64(formats) as f32), o.tag))
-                .collect();
-            (entries, counts)
-        })
-        .collect();
-    let mut resolved = proof_filter::Resolved::new(scene.image.width, scene.image.height);
-    for (entries, counts) in bands {
-        resolved.extend(&counts, &entries);
-    }
-    proof_filter::FilterStage::new(
-        scene.image.width,
-        scene.image.height,
-        &stage.pattern,
-        proof_filter::ReconstructionFilter::Box,
-        scene.image.background,
-    )
-    .image(&resolved)
+/// One frame as `proof render` makes it for the exact choice, through the same library
+/// (`proof_render::Frame`): the object stage (transform, clip, set-up, bands of rasterization
+/// and z-resolve), the fast bit-exact shading lanes fed from the object lists, band by band
+/// in parallel, and the filter stage; linear RGB, top row first. Not included: loading the
+/// mesh, encoding the PNG.
+fn proof_frame(scene: &proof_scene::Scene, profile: &proof_fixed::Profile) -> Vec<[f32; 3]> {
+    let frame =
+        proof_render::Frame::new(scene, profile, false).expect("the benchmark scene encodes");
+    let shaded = frame
+        .shade(proof_render::Options::default(), &|| {})
+        .expect("the benchmark frame shades");
+    frame.filter(&shaded.resolved)
 }
 // ---------------------------------------------------------------------------------------------
 
