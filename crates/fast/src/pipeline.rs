@@ -165,6 +165,7 @@ impl FastPipeline {
 
 /// The lit mask of a surface that arrives with the shadow `counters` (slot 0 the ambient
 /// processor's, unused): bit `l - 1` set where pair `l`'s counter is 0.
+#[inline]
 pub fn lit_mask(counters: &[i32]) -> u64 {
     counters[1..]
         .iter()

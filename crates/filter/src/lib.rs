@@ -133,11 +133,15 @@ impl FilterStage {
     pub fn image(&self, r: &Resolved) -> Vec<[f32; 3]> {
         use rayon::prelude::*;
         let h = self.height;
-        let rows: Vec<Vec<[f32; 3]>> = (0..h.div_ceil(IMAGE_BAND))
-            .into_par_iter()
-            .map(|b| self.rows(r, b * IMAGE_BAND, ((b + 1) * IMAGE_BAND).min(h)))
-            .collect();
-        rows.concat()
+        let mut image = vec![[0.0f32; 3]; self.width as usize * h as usize];
+        image
+            .par_chunks_mut((self.width * IMAGE_BAND) as usize)
+            .enumerate()
+            .for_each(|(b, part)| {
+                let y0 = b as u32 * IMAGE_BAND;
+                self.rows_into(r, y0, (y0 + IMAGE_BAND).min(h), part)
+            });
+        image
     }
 
     /// The colour of each subsample of pixel `i`.
@@ -157,8 +161,17 @@ impl FilterStage {
 
     /// Filter rows `y0..y1` into linear RGB (row-major, `width` per row), clamped to [0, 1].
     pub fn rows(&self, r: &Resolved, y0: u32, y1: u32) -> Vec<[f32; 3]> {
+        let mut out = vec![[0.0f32; 3]; ((y1 - y0) * self.width) as usize];
+        self.rows_into(r, y0, y1, &mut out);
+        out
+    }
+
+    /// [`FilterStage::rows`] into `out` (`(y1 - y0) · width` pixels).
+    pub fn rows_into(&self, r: &Resolved, y0: u32, y1: u32, out: &mut [[f32; 3]]) {
         let (w, h, n) = (self.width as i64, self.height as i64, self.pattern.len());
-        let mut out = Vec::with_capacity(((y1 - y0) as i64 * w) as usize);
+        assert_eq!(out.len(), ((y1 - y0) as i64 * w) as usize);
+        let mut at = out.iter_mut();
+        let mut put = |c: [f32; 3]| *at.next().expect("out holds the rows") = c;
         let rad = self.filter.radius();
         if rad == 0 {
             // Box: the mean of the pixel's own subsamples, summed in subsample order.
@@ -179,14 +192,14 @@ impl FilterStage {
                 for x in 0..w {
                     let i = (y as i64 * w + x) as usize;
                     if r.offsets[i] == r.offsets[i + 1] {
-                        out.push(empty);
+                        put(empty);
                         continue;
                     }
                     self.subsamples(r, i, &mut sub);
-                    out.push(mean(&sub));
+                    put(mean(&sub));
                 }
             }
-            return out;
+            return;
         }
         // Weights of each neighbour offset's subsamples, relative to the pixel centre.
         let side = (2 * rad + 1) as usize;
@@ -246,7 +259,7 @@ impl FilterStage {
                 let acc = lanes::sums(&sub, &terms, reach, x * 4);
                 for l in 0..LANES.min(w as usize - x) {
                     let total = acc[4 * l + 3];
-                    out.push([0, 1, 2].map(|ch| {
+                    put([0, 1, 2].map(|ch| {
                         if total > 0.0 {
                             (acc[4 * l + ch] / total).clamp(0.0, 1.0)
                         } else {
@@ -257,7 +270,6 @@ impl FilterStage {
                 x += LANES;
             }
         }
-        out
     }
 }
 
