@@ -273,13 +273,14 @@ impl FilterStage {
     }
 }
 
-/// Pixels filtered at once: 8 RGB1 quadruples, 8 independent chains of vector adds.
-const LANES: usize = 8;
+/// Pixels filtered at once: 64 RGB1 quadruples (16 AVX-512 registers of independent sums).
+const LANES: usize = 64;
 
 /// The sums `Σ wt · sub[at + p + i]` over `terms` (in order), for `i < 4 · LANES`: a multiply
 /// then an add per term and element (never a fused multiply-add, whose single rounding would
-/// change the sums), in AVX registers where the processor has them, else in SSE registers
-/// (the x86-64 baseline); the compiler leaves the plain loop scalar.
+/// change the sums), in AVX-512, AVX or SSE registers as the processor has them (SSE is the
+/// x86-64 baseline); the compiler leaves the plain loop scalar. Each element's sum takes the
+/// terms in order whatever the register width, so every width gives the same bits.
 #[cfg(target_arch = "x86_64")]
 mod lanes {
     use super::LANES;
@@ -289,48 +290,77 @@ mod lanes {
     pub fn sums(sub: &[f32], terms: &[(usize, f32)], reach: usize, at: usize) -> [f32; 4 * LANES] {
         // Every load below stays within `sub`.
         assert!(reach + at + 4 * LANES <= sub.len());
-        if is_x86_feature_detected!("avx") {
+        let mut out = [0.0f32; 4 * LANES];
+        if is_x86_feature_detected!("avx512f") {
+            // SAFETY: AVX-512 F is present (checked); the loads lie within `sub` (asserted).
+            unsafe { sums_avx512(sub, terms, at, &mut out) }
+        } else if is_x86_feature_detected!("avx") {
             // SAFETY: AVX is present (checked); the loads lie within `sub` (asserted).
-            unsafe { sums_avx(sub, terms, at) }
+            unsafe { sums_avx(sub, terms, at, &mut out) }
         } else {
             // SAFETY: SSE is part of the x86-64 baseline; the loads lie within `sub`.
-            unsafe { sums_sse(sub, terms, at) }
+            unsafe { sums_sse(sub, terms, at, &mut out) }
+        }
+        out
+    }
+
+    /// All 256 sums in 16 registers: enough independent chains to hide the adds' latency.
+    #[target_feature(enable = "avx512f")]
+    unsafe fn sums_avx512(
+        sub: &[f32],
+        terms: &[(usize, f32)],
+        at: usize,
+        out: &mut [f32; 4 * LANES],
+    ) {
+        let mut acc = [_mm512_setzero_ps(); 4 * LANES / 16];
+        let base = sub.as_ptr().add(at);
+        for &(p, wt) in terms {
+            let w = _mm512_set1_ps(wt);
+            for (i, a) in acc.iter_mut().enumerate() {
+                let v = _mm512_loadu_ps(base.add(p + 16 * i));
+                *a = _mm512_add_ps(*a, _mm512_mul_ps(w, v));
+            }
+        }
+        for (i, a) in acc.iter().enumerate() {
+            _mm512_storeu_ps(out.as_mut_ptr().add(16 * i), *a);
         }
     }
 
+    /// In blocks of 64 sums (8 registers), each over every term.
     #[target_feature(enable = "avx")]
-    unsafe fn sums_avx(sub: &[f32], terms: &[(usize, f32)], at: usize) -> [f32; 4 * LANES] {
-        let mut acc = [_mm256_setzero_ps(); LANES / 2];
-        let base = sub.as_ptr().add(at);
-        for &(p, wt) in terms {
-            let w = _mm256_set1_ps(wt);
-            for (i, a) in acc.iter_mut().enumerate() {
-                let v = _mm256_loadu_ps(base.add(p + 8 * i));
-                *a = _mm256_add_ps(*a, _mm256_mul_ps(w, v));
+    unsafe fn sums_avx(sub: &[f32], terms: &[(usize, f32)], at: usize, out: &mut [f32; 4 * LANES]) {
+        for block in 0..4 * LANES / 64 {
+            let mut acc = [_mm256_setzero_ps(); 8];
+            let base = sub.as_ptr().add(at + 64 * block);
+            for &(p, wt) in terms {
+                let w = _mm256_set1_ps(wt);
+                for (i, a) in acc.iter_mut().enumerate() {
+                    let v = _mm256_loadu_ps(base.add(p + 8 * i));
+                    *a = _mm256_add_ps(*a, _mm256_mul_ps(w, v));
+                }
+            }
+            for (i, a) in acc.iter().enumerate() {
+                _mm256_storeu_ps(out.as_mut_ptr().add(64 * block + 8 * i), *a);
             }
         }
-        let mut out = [0.0f32; 4 * LANES];
-        for (i, a) in acc.iter().enumerate() {
-            _mm256_storeu_ps(out.as_mut_ptr().add(8 * i), *a);
-        }
-        out
     }
 
-    unsafe fn sums_sse(sub: &[f32], terms: &[(usize, f32)], at: usize) -> [f32; 4 * LANES] {
-        let mut acc = [_mm_setzero_ps(); LANES];
-        let base = sub.as_ptr().add(at);
-        for &(p, wt) in terms {
-            let w = _mm_set1_ps(wt);
-            for (i, a) in acc.iter_mut().enumerate() {
-                let v = _mm_loadu_ps(base.add(p + 4 * i));
-                *a = _mm_add_ps(*a, _mm_mul_ps(w, v));
+    /// In blocks of 32 sums (8 registers), each over every term.
+    unsafe fn sums_sse(sub: &[f32], terms: &[(usize, f32)], at: usize, out: &mut [f32; 4 * LANES]) {
+        for block in 0..4 * LANES / 32 {
+            let mut acc = [_mm_setzero_ps(); 8];
+            let base = sub.as_ptr().add(at + 32 * block);
+            for &(p, wt) in terms {
+                let w = _mm_set1_ps(wt);
+                for (i, a) in acc.iter_mut().enumerate() {
+                    let v = _mm_loadu_ps(base.add(p + 4 * i));
+                    *a = _mm_add_ps(*a, _mm_mul_ps(w, v));
+                }
+            }
+            for (i, a) in acc.iter().enumerate() {
+                _mm_storeu_ps(out.as_mut_ptr().add(32 * block + 4 * i), *a);
             }
         }
-        let mut out = [0.0f32; 4 * LANES];
-        for (i, a) in acc.iter().enumerate() {
-            _mm_storeu_ps(out.as_mut_ptr().add(4 * i), *a);
-        }
-        out
     }
 
     #[cfg(test)]
@@ -353,11 +383,19 @@ mod lanes {
             }
         }
         let bits = |v: [f32; 4 * LANES]| v.map(f32::to_bits);
-        // SAFETY: SSE is baseline; the loads lie within `sub` (p + 8 + 32 < 4096).
-        assert_eq!(bits(unsafe { sums_sse(&sub, &terms, 8) }), bits(scalar));
+        let mut out = [0.0f32; 4 * LANES];
+        // SAFETY: SSE is baseline; the loads lie within `sub` (p + 8 + 256 < 4096).
+        unsafe { sums_sse(&sub, &terms, 8, &mut out) };
+        assert_eq!(bits(out), bits(scalar));
         if is_x86_feature_detected!("avx") {
             // SAFETY: AVX checked; the same loads.
-            assert_eq!(bits(unsafe { sums_avx(&sub, &terms, 8) }), bits(scalar));
+            unsafe { sums_avx(&sub, &terms, 8, &mut out) };
+            assert_eq!(bits(out), bits(scalar));
+        }
+        if is_x86_feature_detected!("avx512f") {
+            // SAFETY: AVX-512 F checked; the same loads.
+            unsafe { sums_avx512(&sub, &terms, 8, &mut out) };
+            assert_eq!(bits(out), bits(scalar));
         }
     }
 }

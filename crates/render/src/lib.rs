@@ -304,7 +304,7 @@ impl Frame {
                     // move counters that the next *new pixel* resets.
                     Mode::Lanes(l) if surfaces > 0 => {
                         counters.iter_mut().for_each(|c| *c = 0);
-                        for f in list {
+                        for (k, f) in list.iter().enumerate() {
                             match f {
                                 Fragment::Shadow(s) => l.shadow(&mut counters, s.light, s.opens),
                                 Fragment::Surface(s) => {
@@ -314,7 +314,7 @@ impl Frame {
                                     let m = self.enc.material(s.tri);
                                     world.push(n, p, m, lit_mask(&counters));
                                     masks.push(s.mask);
-                                    places.push((x, y, *s));
+                                    places.push(band.offsets[i] + k as u32);
                                 }
                             }
                         }
@@ -352,12 +352,15 @@ impl Frame {
                 let mut lanes = Surfaces::default();
                 lanes.reserve(world.len());
                 if let Err(i) = world.encode_into(&self.enc.encoder, &mut lanes) {
-                    // The encoder refuses surface i: it says why.
-                    let (x, y, s) = places[i];
-                    let source = match self.enc.surface(&self.stage, &s) {
-                        Err(e) => e,
-                        Ok(_) => unreachable!("the bulk encoding refuses what the encoder refuses"),
-                    };
+                    // The encoder refuses surface i: it says why, of its pixel.
+                    let at = places[i];
+                    let pixel = band.offsets.partition_point(|&o| o <= at) as u32 - 1;
+                    let (x, y) = (pixel % band.width, band.y0 + pixel / band.width);
+                    let source = match band.fragments[at as usize] {
+                        Fragment::Surface(s) => self.enc.surface(&self.stage, &s).err(),
+                        Fragment::Shadow(_) => None,
+                    }
+                    .expect("the bulk encoding refuses a surface the encoder refuses");
                     return Err(FrameError::Pixel { x, y, source });
                 }
                 let mut rgb = vec![[0i32; 3]; lanes.len()];
