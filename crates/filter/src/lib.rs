@@ -73,25 +73,40 @@ pub struct Resolved {
 }
 
 impl Resolved {
-    /// A frame with no pixels yet.
-    pub fn new(width: u32, height: u32) -> Resolved {
+    /// The frame from its bands of pixels in row-major order, each `(counts, entries)`: pixel
+    /// `k` of a band takes the next `counts[k]` of its entries. The bands are copied in
+    /// parallel.
+    pub fn from_bands(width: u32, height: u32, bands: &[(&[u32], &[([f32; 3], u64)])]) -> Resolved {
+        use rayon::prelude::*;
+        let pixels: usize = bands.iter().map(|b| b.0.len()).sum();
+        let total: usize = bands.iter().map(|b| b.1.len()).sum();
+        let mut offsets = vec![0u32; pixels + 1];
+        let mut entries = vec![([0.0f32; 3], 0u64); total];
+        // Each band's share of both vectors, and the entries before it.
+        let mut parts = Vec::with_capacity(bands.len());
+        let (mut o, mut e, mut before) = (&mut offsets[1..], &mut entries[..], 0u32);
+        for &(counts, band) in bands {
+            let (oa, ob) = std::mem::take(&mut o).split_at_mut(counts.len());
+            let (ea, eb) = std::mem::take(&mut e).split_at_mut(band.len());
+            parts.push((oa, ea, counts, band, before));
+            (o, e) = (ob, eb);
+            before += band.len() as u32;
+        }
+        parts
+            .into_par_iter()
+            .for_each(|(oa, ea, counts, band, mut last)| {
+                for (slot, c) in oa.iter_mut().zip(counts) {
+                    last += c;
+                    *slot = last;
+                }
+                ea.copy_from_slice(band);
+            });
         Resolved {
             width,
             height,
-            offsets: vec![0],
-            entries: Vec::new(),
+            offsets,
+            entries,
         }
-    }
-
-    /// Append pixels in row-major order: pixel `k` takes the next `counts[k]` of `entries`.
-    pub fn extend(&mut self, counts: &[u32], entries: &[([f32; 3], u64)]) {
-        let mut last = *self.offsets.last().unwrap_or(&0);
-        self.offsets.reserve(counts.len());
-        self.offsets.extend(counts.iter().map(|c| {
-            last += c;
-            last
-        }));
-        self.entries.extend_from_slice(entries);
     }
 }
 
@@ -456,6 +471,17 @@ pub fn encode_png(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bands_assemble_into_the_frames_offsets_and_entries() {
+        let e = |v: f32, m: u64| ([v; 3], m);
+        let a = [e(0.1, 1), e(0.2, 2), e(0.3, 4)];
+        let b = [e(0.4, 8)];
+        let r = Resolved::from_bands(3, 2, &[(&[2, 0, 1], &a), (&[0, 0, 1], &b)]);
+        assert_eq!(r.offsets, vec![0, 2, 2, 3, 3, 3, 4]);
+        assert_eq!(r.entries, vec![a[0], a[1], a[2], b[0]]);
+        assert_eq!((r.width, r.height), (3, 2));
+    }
 
     fn stage(filter: ReconstructionFilter) -> FilterStage {
         FilterStage {

@@ -213,19 +213,22 @@ impl Frame {
                 out
             })
             .collect();
-        let mut resolved = Resolved::new(self.width, self.height);
+        let outs = outs.into_iter().collect::<Result<Vec<_>, _>>()?;
         let mut stats = Stats::default();
         let mut commands = Vec::new();
         if opts.record {
             commands.extend(self.defines.iter().copied());
             commands.push(Command::NewFrame);
         }
-        for o in outs {
-            let o = o?;
-            resolved.extend(&o.counts, &o.entries);
+        for o in &outs {
             stats.add(&o.stats);
             commands.extend_from_slice(&o.commands);
         }
+        let bands: Vec<_> = outs
+            .iter()
+            .map(|o| (&o.counts[..], &o.entries[..]))
+            .collect();
+        let resolved = Resolved::from_bands(self.width, self.height, &bands);
         Ok(Shaded {
             resolved,
             commands,
