@@ -61,6 +61,9 @@ pub enum Encoding {
     Linear16,
 }
 
+/// A shaded object: its linear RGB intensity and its coverage mask.
+pub type Entry = ([f32; 3], u64);
+
 /// The shaded objects of every pixel of a frame: `entries[offsets[i]..offsets[i+1]]` are
 /// pixel `i`'s (row-major) objects, each a linear RGB intensity and its coverage mask.
 /// Masks of one pixel are disjoint (the object stage resolved depth per subsample).
@@ -69,14 +72,14 @@ pub struct Resolved {
     pub width: u32,
     pub height: u32,
     pub offsets: Vec<u32>,
-    pub entries: Vec<([f32; 3], u64)>,
+    pub entries: Vec<Entry>,
 }
 
 impl Resolved {
     /// The frame from its bands of pixels in row-major order, each `(counts, entries)`: pixel
     /// `k` of a band takes the next `counts[k]` of its entries. The bands are copied in
     /// parallel.
-    pub fn from_bands(width: u32, height: u32, bands: &[(&[u32], &[([f32; 3], u64)])]) -> Resolved {
+    pub fn from_bands(width: u32, height: u32, bands: &[(&[u32], &[Entry])]) -> Resolved {
         use rayon::prelude::*;
         let pixels: usize = bands.iter().map(|b| b.0.len()).sum();
         let total: usize = bands.iter().map(|b| b.1.len()).sum();
