@@ -291,34 +291,23 @@ impl Surfaces {
     pub fn is_empty(&self) -> bool {
         self.m.is_empty()
     }
-    /// Room for `n` more surfaces.
-    pub fn reserve(&mut self, n: usize) {
-        for v in self
-            .normal
+    /// Every column of the structure of arrays.
+    fn columns(&mut self) -> impl Iterator<Item = &mut Vec<i32>> {
+        self.normal
             .iter_mut()
             .chain(&mut self.point)
             .chain(&mut self.ka)
             .chain(&mut self.kd)
             .chain(&mut self.ks)
             .chain(&mut self.lit)
-        {
-            v.reserve(n);
-        }
-        self.m.reserve(n);
+            .chain([&mut self.m])
+    }
+    /// Room for `n` more surfaces.
+    pub fn reserve(&mut self, n: usize) {
+        self.columns().for_each(|v| v.reserve(n));
     }
     pub fn clear(&mut self) {
-        for v in self
-            .normal
-            .iter_mut()
-            .chain(&mut self.point)
-            .chain(&mut self.ka)
-            .chain(&mut self.kd)
-            .chain(&mut self.ks)
-        {
-            v.clear();
-        }
-        self.m.clear();
-        self.lit.iter_mut().for_each(Vec::clear);
+        self.columns().for_each(Vec::clear);
     }
     pub fn push(&mut self, s: &proof_stream::Surface, lit: u64) {
         let (n, p) = (s.normal.raw(), s.point.raw());
