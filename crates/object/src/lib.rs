@@ -45,8 +45,8 @@ pub struct ObjectStage {
     pub lights: Vec<WorldLight>,
     /// The sum of the scene's ambient lights (slot 0), if it has any.
     pub ambient: Option<[f64; 3]>,
-    pub(crate) surfaces: Vec<ScreenTri>,
-    pub(crate) shadows: Vec<ScreenTri>,
+    pub(crate) surfaces: Tris,
+    pub(crate) shadows: Tris,
     pub(crate) surface_bins: Vec<Vec<u32>>,
     pub(crate) shadow_bins: Vec<Vec<u32>>,
     /// Shadow triangles before clipping (for statistics).
@@ -76,8 +76,8 @@ impl ObjectStage {
             sources: Vec::new(),
             lights: Vec::new(),
             ambient: None,
-            surfaces: Vec::new(),
-            shadows: Vec::new(),
+            surfaces: Tris::default(),
+            shadows: Tris::default(),
             surface_bins: vec![Vec::new(); img.height.div_ceil(BAND_ROWS) as usize],
             shadow_bins: vec![Vec::new(); img.height.div_ceil(BAND_ROWS) as usize],
             shadow_triangles: 0,
@@ -95,39 +95,44 @@ impl ObjectStage {
             }
         }
         // Surfaces: every triangle of every object, set up in parallel chunks and binned in
-        // order (the same screen triangles, in the same order, as one thread's).
-        for (oi, o) in scene.objects.iter().enumerate() {
-            let m = &o.mesh;
-            stage.sources.extend(m.triangles.iter().map(|t| {
-                SourceTri {
-                    p: t.p.map(|i| m.positions[i as usize]),
-                    n: t.n.map(|i| m.normals[i as usize]),
-                    material: m
-                        .materials
-                        .get(t.material as usize)
-                        .copied()
-                        .unwrap_or_default(),
-                    object: oi as u32,
-                }
-            }));
-        }
+        // order (the same screen triangles, in the same order, as one thread's). The set-up
+        // reads the meshes, not `sources`, so that the two are built side by side.
         let (w, h) = (img.width, img.height);
-        let chunks: Vec<(usize, &[SourceTri])> = stage
-            .sources
-            .chunks(SETUP_CHUNK)
-            .enumerate()
-            .map(|(i, c)| (i * SETUP_CHUNK, c))
-            .collect();
-        let surfaces = par_map(&chunks, |&(first, c)| {
-            let mut out = Vec::with_capacity(c.len());
-            for (i, src) in c.iter().enumerate() {
-                raster::setup_into(&clip, src.p, w, h, (first + i) as u32, None, &mut out);
+        let bands = stage.surface_bins.len();
+        let mut jobs = vec![Job::Sources];
+        let mut first = 0u32;
+        for (oi, o) in scene.objects.iter().enumerate() {
+            let n = o.mesh.triangles.len();
+            for a in (0..n).step_by(SETUP_CHUNK) {
+                let b = (a + SETUP_CHUNK).min(n);
+                jobs.push(Job::Setup(oi, a..b, first));
+                first += (b - a) as u32;
             }
-            out
+        }
+        let done = par_map(&jobs, |job| match job {
+            Job::Sources => Done::Sources(sources(scene)),
+            Job::Setup(oi, range, first) => {
+                let m = &scene.objects[*oi].mesh;
+                let mut out = Chunk::with_capacity(range.len());
+                for (i, t) in m.triangles[range.clone()].iter().enumerate() {
+                    let q = &m.positions;
+                    let p = [
+                        &q[t.p[0] as usize],
+                        &q[t.p[1] as usize],
+                        &q[t.p[2] as usize],
+                    ];
+                    let from = out.tris.len();
+                    raster::setup_refs(&clip, p, w, h, first + i as u32, None, &mut out.tris);
+                    out.bin_from(from, bands);
+                }
+                Done::Setup(out)
+            }
         });
-        stage.surfaces = surfaces.concat();
-        for (id, st) in stage.surfaces.iter().enumerate() {
-            bin(&mut stage.surface_bins, st, id as u32);
+        for d in done {
+            match d {
+                Done::Sources(s) => stage.sources = s,
+                Done::Setup(out) => stage.surfaces.push(out, &mut stage.surface_bins),
+            }
         }
         // Shadow polygons: per light and casting object, the silhouette extruded; the pairs
         // in parallel, binned in order.
@@ -147,20 +152,18 @@ impl ObjectStage {
                 .collect();
             let walls = par_map(&pairs, |&(li, light, o)| {
                 let tris = shadow::volume(&o.mesh, light, 2.0 * diameter);
-                let mut out = Vec::with_capacity(tris.len());
+                let mut out = Chunk::with_capacity(tris.len());
                 for quad_tri in &tris {
                     let slot = Some((li as u16 + 1, true));
-                    raster::setup_into(&clip, *quad_tri, w, h, 0, slot, &mut out);
+                    let from = out.tris.len();
+                    raster::setup_into(&clip, *quad_tri, w, h, 0, slot, &mut out.tris);
+                    out.bin_from(from, bands);
                 }
                 (tris.len(), out)
             });
             for (count, sts) in walls {
                 stage.shadow_triangles += count;
-                for st in sts {
-                    let id = stage.shadows.len() as u32;
-                    bin(&mut stage.shadow_bins, &st, id);
-                    stage.shadows.push(st);
-                }
+                stage.shadows.push(sts, &mut stage.shadow_bins);
             }
         }
         stage
@@ -188,6 +191,119 @@ impl ObjectStage {
 
 /// Source triangles per job of the parallel set-up.
 const SETUP_CHUNK: usize = 4096;
+
+/// A job of the parallel set-up: the source triangles, or the screen triangles of
+/// `triangles[range]` of an object, the first of which is source triangle `first`.
+enum Job {
+    Sources,
+    Setup(usize, std::ops::Range<usize>, u32),
+}
+
+enum Done {
+    Sources(Vec<SourceTri>),
+    Setup(Chunk),
+}
+
+/// The screen triangles of a set-up job, each with the bands it touches (`first..=last`,
+/// none where `first > last`), found while the triangle is at hand.
+struct Chunk {
+    tris: Vec<ScreenTri>,
+    bands: Vec<(u32, u32)>,
+}
+
+impl Chunk {
+    fn with_capacity(n: usize) -> Chunk {
+        Chunk {
+            tris: Vec::with_capacity(n),
+            bands: Vec::with_capacity(n),
+        }
+    }
+
+    /// The bands of the triangles from `from` on, of `bins` bands.
+    fn bin_from(&mut self, from: usize, bins: usize) {
+        for t in &self.tris[from..] {
+            let first = (t.rows.0 / BAND_ROWS as i64).max(0);
+            let last = (t.rows.1 / BAND_ROWS as i64).min(bins as i64 - 1);
+            self.bands.push(if last < 0 {
+                (1, 0)
+            } else {
+                (first as u32, last as u32)
+            });
+        }
+    }
+}
+
+/// Every triangle of every object, as `sources` holds them.
+fn sources(scene: &Scene) -> Vec<SourceTri> {
+    let total: usize = scene.objects.iter().map(|o| o.mesh.triangles.len()).sum();
+    let mut out = Vec::with_capacity(total);
+    for (oi, o) in scene.objects.iter().enumerate() {
+        let m = &o.mesh;
+        let (p, n) = (&m.positions[..], &m.normals[..]);
+        let default = Material::default();
+        out.extend(m.triangles.iter().map(|t| {
+            // (Arrays written element by element: an array `map` here goes through a copy
+            // on the stack that stalls on store forwarding.)
+            let material = match m.materials.get(t.material as usize) {
+                Some(x) => *x,
+                None => default,
+            };
+            SourceTri {
+                p: [p[t.p[0] as usize], p[t.p[1] as usize], p[t.p[2] as usize]],
+                n: [n[t.n[0] as usize], n[t.n[1] as usize], n[t.n[2] as usize]],
+                material,
+                object: oi as u32,
+            }
+        }));
+    }
+    out
+}
+
+/// Bits of a screen triangle's index within its chunk in its id.
+const CHUNK_BITS: u32 = 16;
+
+/// Screen triangles in the chunks their parallel set-up made them in (kept, not copied into
+/// one vector): a triangle's id is `chunk << CHUNK_BITS | index`, so that ids ascend in
+/// set-up order, the order of the bins and of a sequential set-up's indices.
+#[derive(Default)]
+pub(crate) struct Tris {
+    chunks: Vec<Vec<ScreenTri>>,
+    len: usize,
+}
+
+impl Tris {
+    #[inline]
+    pub(crate) fn get(&self, id: u32) -> &ScreenTri {
+        &self.chunks[(id >> CHUNK_BITS) as usize][(id & ((1 << CHUNK_BITS) - 1)) as usize]
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Append `chunk`'s triangles (in order), each id in its bands' bins.
+    fn push(&mut self, chunk: Chunk, bins: &mut [Vec<u32>]) {
+        const MAX: usize = 1 << CHUNK_BITS;
+        if chunk.tris.len() > MAX {
+            for (tris, bands) in chunk.tris.chunks(MAX).zip(chunk.bands.chunks(MAX)) {
+                let (tris, bands) = (tris.to_vec(), bands.to_vec());
+                self.push(Chunk { tris, bands }, bins);
+            }
+            return;
+        }
+        let c = u32::try_from(self.chunks.len())
+            .ok()
+            .filter(|c| *c < (1 << (32 - CHUNK_BITS)) - 1) // u32::MAX is no id
+            .expect("too many screen triangles");
+        for (i, &(first, last)) in chunk.bands.iter().enumerate() {
+            for b in &mut bins[first as usize..=last as usize] {
+                b.push(c << CHUNK_BITS | i as u32);
+            }
+        }
+        self.len += chunk.tris.len();
+        self.chunks.push(chunk.tris);
+    }
+}
 
 /// `items.iter().map(f).collect()`, the items shared among the machine's threads in contiguous
 /// runs (scoped threads, in order: the result is the sequential one).
@@ -220,17 +336,6 @@ fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> 
     });
     done.sort_unstable_by_key(|d| d.0);
     done.into_iter().map(|d| d.1).collect()
-}
-
-fn bin(bins: &mut [Vec<u32>], t: &ScreenTri, id: u32) {
-    let first = (t.rows.0 / BAND_ROWS as i64).max(0) as usize;
-    let last = (t.rows.1 / BAND_ROWS as i64).min(bins.len() as i64 - 1);
-    if last < 0 {
-        return;
-    }
-    for b in &mut bins[first..=last as usize] {
-        b.push(id);
-    }
 }
 
 /// The diagonal of the bounds of every object.

@@ -7,7 +7,7 @@
 //! triangles sharing an edge never both cover, nor both miss, a subsample on it.
 
 use crate::{ObjectStage, BAND_ROWS};
-use proof_scene::math::{mul_h, M4, V3};
+use proof_scene::math::{M4, V3};
 use proof_scene::samples::SUBPIXEL;
 use proof_scene::Interpolation;
 
@@ -68,34 +68,55 @@ pub fn setup_into(
     shadow: Option<(u16, bool)>,
     out: &mut Vec<ScreenTri>,
 ) {
-    // Clip-space vertices with their source barycentrics.
-    type Vertex = ([f64; 4], [f64; 3]);
-    let mut poly: [Vertex; MAX_CLIPPED] = [([0.0; 4], [0.0; 3]); MAX_CLIPPED];
-    for (i, v) in poly.iter_mut().take(3).enumerate() {
-        v.0 = mul_h(clip, p[i]);
-        v.1[i] = 1.0;
-    }
-    let mut len = 3;
-    if poly[..3]
-        .iter()
-        .any(|(c, _)| c.iter().any(|x| !x.is_finite()))
-    {
+    setup_refs(clip, [&p[0], &p[1], &p[2]], width, height, src, shadow, out);
+}
+
+/// `setup_into` of the points `p` where they lie (a mesh's positions), not copied first:
+/// a fresh copy of 24-byte points is read back with wider loads that stall.
+pub(crate) fn setup_refs(
+    clip: &M4,
+    p: [&V3; 3],
+    width: u32,
+    height: u32,
+    src: u32,
+    shadow: Option<(u16, bool)>,
+    out: &mut Vec<ScreenTri>,
+) {
+    // Clip-space vertices.
+    let c = [mul_h(clip, p[0]), mul_h(clip, p[1]), mul_h(clip, p[2])];
+    // (The tests below are and-ed without short cuts: the same answers, fewer branches.)
+    if !c.iter().flatten().fold(true, |ok, x| ok & x.is_finite()) {
         return;
     }
-    // Sutherland-Hodgman against each plane `d(c) >= 0`.
-    let planes: [fn(&[f64; 4]) -> f64; 6] = [
-        |c| c[2] + c[3],         // near
-        |c| c[3] - c[2],         // far
-        |c| GUARD * c[3] - c[0], // right guard
-        |c| GUARD * c[3] + c[0], // left guard
-        |c| GUARD * c[3] - c[1], // top guard
-        |c| GUARD * c[3] + c[1], // bottom guard
-    ];
-    for d in planes {
+    // Every vertex inside every plane (the common case): clipping changes nothing, and the
+    // triangle is its own fan, its vertices' barycentrics the unit ones.
+    let inside = |c: &[f64; 4]| (0..6).fold(true, |ok, k| ok & (plane(k, c) >= 0.0));
+    if inside(&c[0]) & inside(&c[1]) & inside(&c[2]) {
+        let (w, h) = (width as f64, height as f64);
+        let t = [
+            project(&c[0], [1.0, 0.0, 0.0], w, h),
+            project(&c[1], [0.0, 1.0, 0.0], w, h),
+            project(&c[2], [0.0, 0.0, 1.0], w, h),
+        ];
+        fan_triangle(t, height, src, shadow, out);
+        return;
+    }
+    // Clip-space vertices with their source barycentrics.
+    let mut id = [([0.0; 4], [0.0; 3]); 3];
+    for i in 0..3 {
+        id[i].0 = c[i];
+        id[i].1[i] = 1.0;
+    }
+    // Sutherland-Hodgman against each plane `plane(k, c) >= 0`.
+    let mut poly: [Vertex; MAX_CLIPPED] = [([0.0; 4], [0.0; 3]); MAX_CLIPPED];
+    poly[..3].copy_from_slice(&id);
+    let mut len = 3;
+    for k in 0..6 {
+        let d = |c: &[f64; 4]| plane(k, c);
         if len == 0 {
             return;
         }
-        // Every vertex inside: the plane changes nothing (the common case).
+        // Every vertex inside: the plane changes nothing.
         if poly[..len].iter().all(|(c, _)| d(c) >= 0.0) {
             continue;
         }
@@ -122,64 +143,136 @@ pub fn setup_into(
     if len < 3 {
         return;
     }
-    // Viewport transform (y down) and snapping to 1/256 pixel.
-    let (w, h) = (width as f64, height as f64);
-    let verts = poly.map(|(c, b)| {
-        let iw = 1.0 / c[3];
-        let x = (c[0] * iw * 0.5 + 0.5) * w;
-        let y = (0.5 - c[1] * iw * 0.5) * h;
-        (
-            [
-                (x * SUBPIXEL as f64).round() as i64,
-                (y * SUBPIXEL as f64).round() as i64,
-            ],
-            c[2] * iw,
-            iw,
-            b,
-        )
-    });
-    for i in 1..len - 1 {
-        let mut t = [verts[0], verts[i], verts[i + 1]];
-        let area2 = edge(t[0].0, t[1].0, t[2].0);
-        if area2 == 0 {
-            continue; // degenerate on screen: covers no subsample
-        }
-        // y down: a negative area is counter-clockwise in OpenGL's (y up) window coordinates.
-        let front = area2 < 0;
-        if area2 < 0 {
-            t.swap(1, 2);
-        }
-        let ys = t.map(|v| v.0[1]);
-        let rows = (
-            ys.iter().min().copied().unwrap_or(0).div_euclid(SUBPIXEL),
-            ys.iter().max().copied().unwrap_or(0).div_euclid(SUBPIXEL),
-        );
-        if rows.1 < 0 || rows.0 >= height as i64 {
-            continue;
-        }
-        // The depth plane through the three snapped vertices.
-        let s = SUBPIXEL as f64;
-        let p = t.map(|v| [v.0[0] as f64 / s, v.0[1] as f64 / s, v.1]);
-        let e1 = [p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]];
-        let e2 = [p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]];
-        let nz = e1[0] * e2[1] - e1[1] * e2[0];
-        let (a, b) = (
-            (e1[1] * e2[2] - e1[2] * e2[1]) / -nz,
-            (e1[2] * e2[0] - e1[0] * e2[2]) / -nz,
-        );
-        let zplane = [a, b, p[0][2] - a * p[0][0] - b * p[0][1]];
-        out.push(ScreenTri {
-            zplane,
-            v: t.map(|v| v.0),
-            area2: area2.abs(),
-            z: t.map(|v| v.1),
-            inv_w: t.map(|v| v.2),
-            bary: t.map(|v| v.3),
-            src,
-            shadow: shadow.map(|(slot, _)| (slot, front)),
-            rows,
-        });
+    emit(&poly[..len], width, height, src, shadow, out);
+}
+
+/// A clip-space vertex with its barycentric coordinates in the source triangle.
+type Vertex = ([f64; 4], [f64; 3]);
+
+/// The clipping planes, inside where `>= 0`: near, far, then the guard band's right, left,
+/// top and bottom.
+#[inline(always)]
+fn plane(k: usize, c: &[f64; 4]) -> f64 {
+    match k {
+        0 => c[2] + c[3],
+        1 => c[3] - c[2],
+        2 => GUARD * c[3] - c[0],
+        3 => GUARD * c[3] + c[0],
+        4 => GUARD * c[3] - c[1],
+        _ => GUARD * c[3] + c[1],
     }
+}
+
+/// `x.round() as i64` (half away from zero, saturating, NaN → 0) without the library call
+/// `round` is on baseline x86-64, and without a branch on the fraction: `t = trunc(x)` is
+/// exact as an integer and back, `x - t` is exact (the fraction of `x`), and stepping away
+/// from zero where it is at least one half is rounding half away from zero; where `x` is
+/// beyond i64, `t` saturates and so does the step.
+#[inline]
+fn round_i64(x: f64) -> i64 {
+    let t = x as i64;
+    let f = x - t as f64;
+    t.saturating_add((f >= 0.5) as i64 - (f <= -0.5) as i64)
+}
+
+/// `proof_scene::math::mul_h`, the same expression (so the same result), here so that it is
+/// inlined.
+#[inline(always)]
+fn mul_h(m: &M4, p: &V3) -> [f64; 4] {
+    let row = |r: &[f64; 4]| r[0] * p[0] + r[1] * p[1] + r[2] * p[2] + r[3];
+    [row(&m[0]), row(&m[1]), row(&m[2]), row(&m[3])]
+}
+
+/// A projected vertex: snapped position (1/256 pixel), `z_ndc`, `1/w`, and barycentrics.
+type Projected = ([i64; 2], f64, f64, [f64; 3]);
+
+/// Viewport transform (y down) and snapping to 1/256 pixel of clip-space vertex `c`.
+#[inline(always)]
+fn project(c: &[f64; 4], b: [f64; 3], w: f64, h: f64) -> Projected {
+    let iw = 1.0 / c[3];
+    let x = (c[0] * iw * 0.5 + 0.5) * w;
+    let y = (0.5 - c[1] * iw * 0.5) * h;
+    (
+        [
+            round_i64(x * SUBPIXEL as f64),
+            round_i64(y * SUBPIXEL as f64),
+        ],
+        c[2] * iw,
+        iw,
+        b,
+    )
+}
+
+/// Project the clipped polygon `poly` (3 or more vertices) and append its fan's screen
+/// triangles to `out`.
+fn emit(
+    poly: &[Vertex],
+    width: u32,
+    height: u32,
+    src: u32,
+    shadow: Option<(u16, bool)>,
+    out: &mut Vec<ScreenTri>,
+) {
+    let (w, h) = (width as f64, height as f64);
+    let first = project(&poly[0].0, poly[0].1, w, h);
+    let mut prev = project(&poly[1].0, poly[1].1, w, h);
+    for &(c, b) in &poly[2..] {
+        let next = project(&c, b, w, h);
+        fan_triangle([first, prev, next], height, src, shadow, out);
+        prev = next;
+    }
+}
+
+/// Append the screen triangle of the projected vertices `t` to `out`, unless it is
+/// degenerate on screen or outside the image's rows.
+#[inline(always)]
+fn fan_triangle(
+    mut t: [Projected; 3],
+    height: u32,
+    src: u32,
+    shadow: Option<(u16, bool)>,
+    out: &mut Vec<ScreenTri>,
+) {
+    let area2 = edge(t[0].0, t[1].0, t[2].0);
+    if area2 == 0 {
+        return; // degenerate on screen: covers no subsample
+    }
+    // y down: a negative area is counter-clockwise in OpenGL's (y up) window coordinates.
+    let front = area2 < 0;
+    if area2 < 0 {
+        t.swap(1, 2);
+    }
+    let ys = [t[0].0[1], t[1].0[1], t[2].0[1]];
+    let rows = (
+        ys[0].min(ys[1]).min(ys[2]).div_euclid(SUBPIXEL),
+        ys[0].max(ys[1]).max(ys[2]).div_euclid(SUBPIXEL),
+    );
+    if rows.1 < 0 || rows.0 >= height as i64 {
+        return;
+    }
+    // The depth plane through the three snapped vertices.
+    let s = SUBPIXEL as f64;
+    let q = |v: &Projected| [v.0[0] as f64 / s, v.0[1] as f64 / s, v.1];
+    let p = [q(&t[0]), q(&t[1]), q(&t[2])];
+    let e1 = [p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]];
+    let e2 = [p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]];
+    let nz = e1[0] * e2[1] - e1[1] * e2[0];
+    let (a, b) = (
+        (e1[1] * e2[2] - e1[2] * e2[1]) / -nz,
+        (e1[2] * e2[0] - e1[0] * e2[2]) / -nz,
+    );
+    let zplane = [a, b, p[0][2] - a * p[0][0] - b * p[0][1]];
+    out.push(ScreenTri {
+        zplane,
+        v: [t[0].0, t[1].0, t[2].0],
+        area2: area2.abs(),
+        z: [t[0].1, t[1].1, t[2].1],
+        inv_w: [t[0].2, t[1].2, t[2].2],
+        bary: [t[0].3, t[1].3, t[2].3],
+        src,
+        shadow: shadow.map(|(slot, _)| (slot, front)),
+        rows,
+    });
 }
 
 /// Twice the signed area of `(a, b, c)`: the edge function of `a → b` at `c`.
@@ -331,13 +424,20 @@ impl Band {
 /// allocates only its output (a band's z-buffer alone is `width × 8 × samples` depths).
 #[derive(Default)]
 struct Scratch {
+    /// Per subsample the nearest depth and its screen triangle (`u32::MAX`: none), and a bit
+    /// per pixel some subsample of which a surface won: clear between bands.
     zbuf: Vec<f64>,
     owner: Vec<u32>,
-    cands: Vec<(u32, u32)>,
+    touched: Vec<u64>,
+    /// Set while a band runs: one that panicked part-way leaves the buffers above unclear.
+    dirty: bool,
+    /// Phase 1's per-subsample edge offsets and depth-plane y terms.
+    offs: Vec<[i64; 3]>,
+    zy: Vec<f64>,
     last_depth: Vec<f64>,
-    /// Phase 2's surfaces, pixel after pixel, and where each pixel's begin.
+    /// Phase 2's surfaces, pixel after pixel, and each touched pixel with where its begin.
     surfaces: Vec<Fragment>,
-    surface_start: Vec<u32>,
+    touched_pixels: Vec<(u32, u32)>,
     /// Phase 3's shadow polygons in the order found, then bucketed by pixel.
     shadows: Vec<(u32, ShadowFragment)>,
     shadow_start: Vec<u32>,
@@ -348,6 +448,20 @@ struct Scratch {
     /// The farthest last surface per tile of `TILE` pixels: the band's, then each row's.
     tile_max: Vec<f64>,
 }
+
+/// Set the bits `first + j` of `bits` for the bits `j` set in `m`.
+#[inline]
+fn mark(bits: &mut [u64], first: usize, m: u64) {
+    let (w, o) = (first / 64, first % 64);
+    bits[w] |= m << o;
+    if o != 0 && m >> (64 - o) != 0 {
+        bits[w + 1] |= m >> (64 - o);
+    }
+}
+
+/// Columns × subsamples up to which a triangle is scanned over its whole box's columns in
+/// each row rather than over the columns found per row (by three divisions).
+const NARROW: usize = 16;
 
 /// Pixels per tile of the shadow polygons' culling.
 const TILE: usize = 16;
@@ -397,135 +511,65 @@ impl ObjectStage {
         let y1 = (y0 + BAND_ROWS).min(self.height);
         let (w, n) = (self.width as usize, self.samples as usize);
         let pixels = w * (y1 - y0) as usize;
-        refill(&mut sc.zbuf, pixels * n, f64::INFINITY);
-        refill(&mut sc.owner, pixels * n, u32::MAX);
-        let (zbuf, owner) = (&mut sc.zbuf, &mut sc.owner);
-        // Candidates: (screen triangle, pixel) pairs that won a subsample at some point.
-        let cands = &mut sc.cands;
-        cands.clear();
-        let s = SUBPIXEL as f64;
-        // 1. Surfaces: depth test per subsample (a smaller z_ndc is nearer).
-        let mut offs = vec![[0i64; 3]; n];
-        let mut zy = vec![0.0f64; n];
-        let qx: Vec<i64> = self.pattern.iter().map(|p| p.0).collect();
-        for &ti in &self.surface_bins[b as usize] {
-            let t = &self.surfaces[ti as usize];
-            // Edge functions at the pixel's origin, plus each subsample's offset (the bias
-            // makes `>= 0` the top-left rule's test).
-            let [a, bb, c] = t.v;
-            let edges = [(a, bb), (bb, c), (c, a)];
-            let bias = edges.map(|(u, v)| !owns_edge(u, v) as i64);
-            for (si, &(sx, sy)) in self.pattern.iter().enumerate() {
-                for (k, &(u, v)) in edges.iter().enumerate() {
-                    offs[si][k] = (v[0] - u[0]) * sy - (v[1] - u[1]) * sx - bias[k];
-                }
-            }
-            // One pixel to the right: each edge function drops by dy · SUBPIXEL.
-            let step = edges.map(|(u, v)| (v[1] - u[1]) * SUBPIXEL);
-            // Per edge the largest subsample offset: the row's x range per edge below is that
-            // of its most favourable subsample, so that no covering pixel is left out.
-            let reach = [0, 1, 2].map(|k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
-            for y in t.rows.0.max(y0 as i64)..=t.rows.1.min(y1 as i64 - 1) {
-                // Pixels x whose edge functions `e(x) = e(0) - step·x`, plus `reach`, are >= 0
-                // on every edge (exact integers; the tests below decide per subsample).
-                let e_row = edges.map(|(u, v)| edge(u, v, [0, y * SUBPIXEL]));
-                let (mut xa, mut xb) = (0i64, self.width as i64 - 1);
-                for k in 0..3 {
-                    let e = e_row[k] + reach[k];
-                    match step[k].signum() {
-                        0 if e < 0 => xa = xb + 1,
-                        0 => {}
-                        1 => xb = xb.min(e.div_euclid(step[k])),
-                        _ => xa = xa.max(-e.div_euclid(-step[k])),
-                    }
-                }
-                if xa > xb {
-                    continue;
-                }
-                // The depth plane's y term per subsample (the same products as `depth`).
-                for (si, &(_, sy)) in self.pattern.iter().enumerate() {
-                    zy[si] = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
-                }
-                let mut e0 = [0, 1, 2].map(|k| e_row[k] - step[k] * xa);
-                let row = (y as usize - y0 as usize) * w;
-                for x in xa..=xb {
-                    let pix = row + x as usize;
-                    let mut cand = u32::MAX;
-                    // Inside: every edge > 0, or = 0 on an edge the triangle owns; the three
-                    // sums are all >= 0 iff their bitwise or is (sign bits).
-                    let mut inside = 0u64;
-                    for (si, o) in offs.iter().enumerate() {
-                        let e = (e0[0] + o[0]) | (e0[1] + o[1]) | (e0[2] + o[2]);
-                        inside |= ((e >= 0) as u64) << si;
-                    }
-                    while inside != 0 {
-                        let si = inside.trailing_zeros() as usize;
-                        inside &= inside - 1;
-                        let z = t.zplane[0] * ((x * SUBPIXEL + qx[si]) as f64 / s)
-                            + zy[si]
-                            + t.zplane[2];
-                        let k = pix * n + si;
-                        if z < zbuf[k] {
-                            if cand == u32::MAX {
-                                cand = cands.len() as u32;
-                                cands.push((ti, pix as u32));
-                            }
-                            zbuf[k] = z;
-                            owner[k] = cand;
-                        }
-                    }
-                    for k in 0..3 {
-                        e0[k] -= step[k];
-                    }
-                }
-            }
+        let words = pixels.div_ceil(64);
+        // The z-buffer, its owners and the touched bits are left clear by every band (phase 2
+        // resets what phase 1 wrote), so only a new size, or a band that panicked part-way,
+        // needs the whole of them filled.
+        if sc.dirty || sc.zbuf.len() < pixels * n || sc.touched.len() < words {
+            refill(&mut sc.zbuf, pixels * n, f64::INFINITY);
+            refill(&mut sc.owner, pixels * n, u32::MAX);
+            refill(&mut sc.touched, words, 0);
         }
-        // 2. Per pixel: the surviving candidates, their masks, representative points, depths.
-        refill(&mut sc.last_depth, pixels, f64::NEG_INFINITY);
+        sc.dirty = true;
+        self.rasterize(b, y0, y1, sc);
+        let has_shadows = !self.shadow_bins[b as usize].is_empty();
+        // 2. Per touched pixel (in order): the surviving surfaces, their masks, representative
+        // points, depths. A pixel no subsample of which any surface won has an empty list and,
+        // its last depth being -inf, takes no shadow polygon either, so only the touched
+        // pixels are visited; the others' offsets are filled in runs.
+        let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
+        let mut fragments: Vec<Fragment> = Vec::new();
+        if has_shadows {
+            refill(&mut sc.last_depth, pixels, f64::NEG_INFINITY);
+            sc.surfaces.clear();
+            sc.touched_pixels.clear();
+            let mut surfaces = std::mem::take(&mut sc.surfaces);
+            self.resolve(
+                y0,
+                words,
+                sc,
+                &mut surfaces,
+                false,
+                |sc, pix, start, depth| {
+                    sc.touched_pixels.push((pix as u32, start as u32));
+                    sc.last_depth[pix] = depth;
+                },
+            );
+            sc.surfaces = surfaces;
+        } else {
+            // No shadow polygon: each list is its surfaces sorted stably by depth (phase 4
+            // below with no shadow polygon), written straight into the band.
+            let touched: usize = sc.touched[..words]
+                .iter()
+                .map(|t| t.count_ones() as usize)
+                .sum();
+            fragments.reserve(touched);
+            self.resolve(y0, words, sc, &mut fragments, true, |_, pix, start, _| {
+                offsets.resize(pix, start as u32);
+                offsets.push(start as u32);
+            });
+            offsets.resize(pixels + 1, fragments.len() as u32);
+            sc.dirty = false;
+            return Band {
+                y0,
+                y1,
+                width: self.width,
+                offsets,
+                fragments,
+            };
+        }
         let last_depth = &mut sc.last_depth;
-        let (surfaces, surface_start) = (&mut sc.surfaces, &mut sc.surface_start);
-        surfaces.clear();
-        surface_start.clear();
-        let owned = &mut sc.owned;
-        for pix in 0..pixels {
-            surface_start.push(surfaces.len() as u32);
-            owned.clear();
-            for si in 0..n {
-                let c = owner[pix * n + si];
-                if c == u32::MAX {
-                    continue;
-                }
-                let (sx, sy) = self.pattern[si];
-                let z = zbuf[pix * n + si];
-                let pos = [sx as f64 / s, sy as f64 / s];
-                match owned.iter_mut().find(|o| o.0 == c) {
-                    Some(o) => {
-                        o.1 |= 1 << si;
-                        o.2 = [o.2[0] + pos[0], o.2[1] + pos[1]];
-                        o.3 = o.3.min(z);
-                        o.4 = o.4.max(z);
-                    }
-                    None => owned.push((c, 1 << si, pos, z, z)),
-                }
-            }
-            let (px, py) = ((pix % w) as f64, (pix / w) as f64 + y0 as f64);
-            for &(c, mask, sum, zmin, zmax) in owned.iter() {
-                let t = &self.surfaces[cands[c as usize].0 as usize];
-                let k = mask.count_ones() as f64;
-                let centroid = [px + sum[0] / k, py + sum[1] / k];
-                let centre = [px + 0.5, py + 0.5];
-                let depth = t.depth(centre).clamp(zmin, zmax);
-                let weights = t.weights(centroid, self.interpolation);
-                last_depth[pix] = last_depth[pix].max(depth);
-                surfaces.push(Fragment::Surface(SurfaceFragment {
-                    tri: t.src,
-                    weights,
-                    mask,
-                    depth,
-                }));
-            }
-        }
-        surface_start.push(surfaces.len() as u32);
+        let s = SUBPIXEL as f64;
         // 3. Shadow polygons on the pixel centre's ray, in front of the pixel's last surface.
         // A polygon's computed depth `fl(fl(fl(a·X) + fl(b·Y)) + c)` is monotone in X and in Y
         // (each rounding is), so over a rectangle of pixel centres its least value is at a
@@ -548,7 +592,7 @@ impl ObjectStage {
         shadows.clear();
         let centre = |v: i64| (v * SUBPIXEL + SUBPIXEL / 2) as f64 / s;
         for &ti in &self.shadow_bins[b as usize] {
-            let t = &self.shadows[ti as usize];
+            let t = self.shadows.get(ti);
             let Some((light, opens)) = t.shadow else {
                 continue;
             };
@@ -649,17 +693,20 @@ impl ObjectStage {
             *k += 1;
         }
         // `start[i]` is now the end of pixel i's shadow polygons (the start of pixel i + 1's).
+        // Every shadow polygon kept is on a touched pixel (the others' last depth is -inf).
         let shadow = |f: &Fragment| matches!(f, Fragment::Shadow(_));
-        let mut offsets = Vec::with_capacity(pixels + 1);
-        let mut fragments = Vec::with_capacity(surfaces.len());
+        let surfaces = &sc.surfaces;
+        fragments.reserve(surfaces.len());
         let (list, run) = (&mut sc.list, &mut sc.run);
-        let mut shadow_begin = 0usize;
-        for pix in 0..pixels {
+        let touched = &sc.touched_pixels;
+        for (i, &(pix, first)) in touched.iter().enumerate() {
+            let pix = pix as usize;
+            offsets.resize(pix, fragments.len() as u32);
             offsets.push(fragments.len() as u32);
-            let surf = &surfaces[surface_start[pix] as usize..surface_start[pix + 1] as usize];
-            let shadow_end = start[pix] as usize;
-            let shad = &sorted[shadow_begin..shadow_end];
-            shadow_begin = shadow_end;
+            let end = touched.get(i + 1).map_or(surfaces.len(), |t| t.1 as usize);
+            let surf = &surfaces[first as usize..end];
+            let shadow_begin = if pix == 0 { 0 } else { start[pix - 1] as usize };
+            let shad = &sorted[shadow_begin..start[pix] as usize];
             if surf.is_empty() {
                 continue; // shadow polygons behind the last surface change nothing
             }
@@ -695,7 +742,8 @@ impl ObjectStage {
             }
             run.clear(); // shadow polygons behind the last surface change nothing
         }
-        offsets.push(fragments.len() as u32);
+        offsets.resize(pixels + 1, fragments.len() as u32);
+        sc.dirty = false;
         Band {
             y0,
             y1,
@@ -703,6 +751,209 @@ impl ObjectStage {
             offsets,
             fragments,
         }
+    }
+
+    /// Phase 1 of `band`: the surfaces' depth test per subsample (a smaller `z_ndc` is
+    /// nearer; at equal depth the earlier triangle keeps the subsample). Writes the nearest
+    /// depth and its screen triangle per subsample, and marks the pixels touched.
+    fn rasterize(&self, b: u32, y0: u32, y1: u32, sc: &mut Scratch) {
+        let (w, n) = (self.width as usize, self.samples as usize);
+        let (zbuf, owner, touched) = (&mut sc.zbuf, &mut sc.owner, &mut sc.touched);
+        let s = SUBPIXEL as f64;
+        let offs = &mut sc.offs;
+        refill(offs, n, [0i64; 3]);
+        let zy = &mut sc.zy;
+        refill(zy, n, 0.0);
+        let pattern = &self.pattern[..];
+        let bin = &self.surface_bins[b as usize];
+        for &ti in bin {
+            let t = self.surfaces.get(ti);
+            let (ya, yb) = (t.rows.0.max(y0 as i64), t.rows.1.min(y1 as i64 - 1));
+            if ya > yb {
+                continue;
+            }
+            // Every subsample the triangle covers lies in its closed vertex box, and pattern
+            // offsets are within (0, SUBPIXEL): pixels outside the box's columns cover none.
+            let xs = t.v.map(|p| p[0].div_euclid(SUBPIXEL));
+            let bx0 = xs[0].min(xs[1]).min(xs[2]).max(0);
+            let bx1 = xs[0].max(xs[1]).max(xs[2]).min(w as i64 - 1);
+            if bx0 > bx1 {
+                continue;
+            }
+            // Edge functions at the pixel's origin, plus each subsample's offset (the bias
+            // makes `>= 0` the top-left rule's test).
+            let [a, bb, c] = t.v;
+            let edges = [(a, bb), (bb, c), (c, a)];
+            let bias = edges.map(|(u, v)| !owns_edge(u, v) as i64);
+            for (si, &(sx, sy)) in pattern.iter().enumerate() {
+                for (k, &(u, v)) in edges.iter().enumerate() {
+                    offs[si][k] = (v[0] - u[0]) * sy - (v[1] - u[1]) * sx - bias[k];
+                }
+            }
+            // One pixel to the right: each edge function drops by dy · SUBPIXEL.
+            let step = edges.map(|(u, v)| (v[1] - u[1]) * SUBPIXEL);
+            // A narrow triangle (most of a dense mesh's) is scanned over its box's columns;
+            // a wide one per row over the columns that pass each edge's most favourable
+            // subsample. Either range holds every covering pixel, and the exact tests below
+            // decide per subsample, so the result is the same.
+            let narrow = (bx1 - bx0 + 1) as usize * n <= NARROW;
+            // Per edge the largest subsample offset.
+            let reach = [0, 1, 2].map(|k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
+            for y in ya..=yb {
+                // Pixels x whose edge functions `e(x) = e(0) - step·x`, plus `reach`, are >= 0
+                // on every edge (exact integers).
+                let e_row = edges.map(|(u, v)| edge(u, v, [0, y * SUBPIXEL]));
+                let (mut xa, mut xb) = (bx0, bx1);
+                if !narrow {
+                    for k in 0..3 {
+                        let e = e_row[k] + reach[k];
+                        match step[k].signum() {
+                            0 if e < 0 => xa = xb + 1,
+                            0 => {}
+                            1 => xb = xb.min(e.div_euclid(step[k])),
+                            _ => xa = xa.max(-e.div_euclid(-step[k])),
+                        }
+                    }
+                    if xa > xb {
+                        continue;
+                    }
+                }
+                let row = (y as usize - y0 as usize) * w;
+                if n == 1 {
+                    // One subsample: its offset folded into the edge functions (exact), the
+                    // test without branches (a depth computed outside is never kept), the
+                    // touched bits gathered per run of up to 64 pixels.
+                    let (sx, sy) = pattern[0];
+                    let (za, zc) = (t.zplane[0], t.zplane[2]);
+                    let zy = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
+                    let o = offs[0];
+                    let mut e = [0, 1, 2].map(|k| e_row[k] - step[k] * xa + o[k]);
+                    let mut qx = xa * SUBPIXEL + sx;
+                    let (lo, hi) = (row + xa as usize, row + xb as usize + 1);
+                    let mut first = lo;
+                    while first < hi {
+                        let last = hi.min(first + 64);
+                        let mut won = 0u64;
+                        let zs = &mut zbuf[first..last];
+                        let os = &mut owner[first..last];
+                        for (j, (zp, op)) in zs.iter_mut().zip(os.iter_mut()).enumerate() {
+                            let z = za * (qx as f64 / s) + zy + zc;
+                            let win = ((e[0] | e[1] | e[2]) >= 0) & (z < *zp);
+                            *zp = if win { z } else { *zp };
+                            *op = if win { ti } else { *op };
+                            won |= (win as u64) << j;
+                            for k in 0..3 {
+                                e[k] -= step[k];
+                            }
+                            qx += SUBPIXEL;
+                        }
+                        mark(touched, first, won);
+                        first = last;
+                    }
+                    continue;
+                }
+                // The depth plane's y term per subsample (the same products as `depth`).
+                for (si, &(_, sy)) in pattern.iter().enumerate() {
+                    zy[si] = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
+                }
+                let mut e0 = [0, 1, 2].map(|k| e_row[k] - step[k] * xa);
+                for x in xa..xb + 1 {
+                    let pix = row + x as usize;
+                    // Inside: every edge > 0, or = 0 on an edge the triangle owns; the three
+                    // sums are all >= 0 iff their bitwise or is (sign bits).
+                    let mut inside = 0u64;
+                    for (si, o) in offs.iter().enumerate() {
+                        let e = (e0[0] + o[0]) | (e0[1] + o[1]) | (e0[2] + o[2]);
+                        inside |= ((e >= 0) as u64) << si;
+                    }
+                    while inside != 0 {
+                        let si = inside.trailing_zeros() as usize;
+                        inside &= inside - 1;
+                        let z = t.zplane[0] * ((x * SUBPIXEL + pattern[si].0) as f64 / s)
+                            + zy[si]
+                            + t.zplane[2];
+                        let k = pix * n + si;
+                        if z < zbuf[k] {
+                            zbuf[k] = z;
+                            owner[k] = ti;
+                            touched[pix / 64] |= 1 << (pix % 64);
+                        }
+                    }
+                    for k in 0..3 {
+                        e0[k] -= step[k];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Phase 2 of `band`: per touched pixel in order, its surfaces (grouped by triangle in
+    /// the order of their first subsample) appended to `out`, with `sort` sorted stably by
+    /// depth (a surface-only list of phase 4); `pixel(sc, pix, start, last)` is told where
+    /// the pixel's begin and the farthest depth among them (-inf if none is greater). Resets
+    /// the z-buffer entries, owners and touched bits it reads.
+    fn resolve(
+        &self,
+        y0: u32,
+        words: usize,
+        sc: &mut Scratch,
+        out: &mut Vec<Fragment>,
+        sort: bool,
+        mut pixel: impl FnMut(&mut Scratch, usize, usize, f64),
+    ) {
+        let (w, n) = (self.width as usize, self.samples as usize);
+        let s = SUBPIXEL as f64;
+        let mut owned = std::mem::take(&mut sc.owned);
+        for wi in 0..words {
+            let mut bits = std::mem::take(&mut sc.touched[wi]);
+            while bits != 0 {
+                let pix = wi * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                owned.clear();
+                for si in 0..n {
+                    let k = pix * n + si;
+                    let c = std::mem::replace(&mut sc.owner[k], u32::MAX);
+                    if c == u32::MAX {
+                        continue;
+                    }
+                    let z = std::mem::replace(&mut sc.zbuf[k], f64::INFINITY);
+                    let (sx, sy) = self.pattern[si];
+                    let pos = [sx as f64 / s, sy as f64 / s];
+                    match owned.iter_mut().find(|o| o.0 == c) {
+                        Some(o) => {
+                            o.1 |= 1 << si;
+                            o.2 = [o.2[0] + pos[0], o.2[1] + pos[1]];
+                            o.3 = o.3.min(z);
+                            o.4 = o.4.max(z);
+                        }
+                        None => owned.push((c, 1 << si, pos, z, z)),
+                    }
+                }
+                let start = out.len();
+                let mut last = f64::NEG_INFINITY;
+                let (px, py) = ((pix % w) as f64, (pix / w) as f64 + y0 as f64);
+                for &(c, mask, sum, zmin, zmax) in owned.iter() {
+                    let t = self.surfaces.get(c);
+                    let k = mask.count_ones() as f64;
+                    let centroid = [px + sum[0] / k, py + sum[1] / k];
+                    let centre = [px + 0.5, py + 0.5];
+                    let depth = t.depth(centre).clamp(zmin, zmax);
+                    let weights = t.weights(centroid, self.interpolation);
+                    last = last.max(depth);
+                    out.push(Fragment::Surface(SurfaceFragment {
+                        tri: t.src,
+                        weights,
+                        mask,
+                        depth,
+                    }));
+                }
+                if sort && out.len() - start > 1 {
+                    out[start..].sort_by(|a, b| a.depth().total_cmp(&b.depth()));
+                }
+                pixel(sc, pix, start, last);
+            }
+        }
+        sc.owned = owned;
     }
 }
 
@@ -747,6 +998,48 @@ mod tests {
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
         (*state >> 33) as i64
+    }
+
+    #[test]
+    fn round_i64_is_round_as_i64() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            -1.5,
+            2.5,
+            -2.5,
+            0.49999999999999994,
+            -0.49999999999999994,
+            4503599627370495.5,
+            -4503599627370495.5,
+            4503599627370497.0,
+            9.223372036854775e18,
+            -9.223372036854775e18,
+            9.3e18,
+            -9.3e18,
+            1e300,
+            -1e300,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut seed = 0x0dd_u64;
+        for _ in 0..200_000 {
+            let m = (lcg(&mut seed) - (1 << 30)) as f64 / (1u64 << (lcg(&mut seed) % 40)) as f64;
+            values.push(m);
+            values.push(m.floor() + 0.5);
+            let r = f64::from_bits(lcg(&mut seed) as u64 ^ ((lcg(&mut seed) as u64) << 33));
+            values.extend([r, -r]);
+        }
+        for x in values {
+            assert_eq!(round_i64(x), x.round() as i64, "{x:e}");
+        }
     }
 
     #[test]
