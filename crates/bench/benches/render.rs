@@ -18,14 +18,6 @@ const FRAMES: u32 = 5;
 /// peer's resolved framebuffer: its timed frame is the draw and resolve, not the read-back).
 type RenderFn = Box<dyn FnMut() -> Vec<[f32; 3]>>;
 
-/// The image as sRGB 8-bit RGB, as the PNG stores it (`proof_filter::encode_png`).
-fn to_srgb8(pixels: &[[f32; 3]]) -> Vec<u8> {
-    pixels
-        .iter()
-        .flat_map(|p| p.map(|v| (proof_filter::srgb(v.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8))
-        .collect()
-}
-
 // ---------------------------------------------------------------------------------------------
 // HOOK (issue 6): PROOF's renderer. Return, for `samples` per pixel, a closure that renders one
 // full frame of `view` at `width × height` and returns the filtered image in linear RGB, top
@@ -136,6 +128,8 @@ fn image_difference(a: &[u8], b: &[u8]) -> (u8, f64) {
 }
 
 fn main() {
+    // Frame after frame, as a real-time renderer runs (and as the peer reuses its buffers).
+    proof_render::reuse_freed_memory();
     let quick = std::env::var_os("PROOF_BENCH_QUICK").is_some_and(|v| v != "0");
     let (width, height) = if quick { (320, 256) } else { (1280, 1024) };
     // 1. The view: the dragon framed, written as the peer's config.
@@ -208,8 +202,8 @@ fn main() {
             let mut image = Vec::new();
             let t = proof_bench::measure::time_runs(1, FRAMES, || image = render());
             let (to8, image) = (
-                proof_bench::measure::time_runs(0, 3, || to_srgb8(&image)),
-                to_srgb8(&image),
+                proof_bench::measure::time_runs(0, 3, || proof_filter::srgb8(&image)),
+                proof_filter::srgb8(&image),
             );
             let cmp = peer_image
                 .as_deref()

@@ -442,6 +442,19 @@ pub fn srgb(x: f32) -> f32 {
     }
 }
 
+/// Linear RGB as sRGB 8-bit RGB bytes, as the PNG stores them; the transfer function (a
+/// `powf` per channel) on every core.
+pub fn srgb8(pixels: &[[f32; 3]]) -> Vec<u8> {
+    use rayon::prelude::*;
+    let mut bytes = vec![0u8; pixels.len() * 3];
+    bytes.par_chunks_mut(3).zip(pixels).for_each(|(b, p)| {
+        for (b, &v) in b.iter_mut().zip(p) {
+            *b = (srgb(v.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8;
+        }
+    });
+    bytes
+}
+
 /// Encode linear RGB (row-major, top row first) as a PNG.
 pub fn encode_png(
     pixels: &[[f32; 3]],
@@ -453,13 +466,7 @@ pub fn encode_png(
     use image::{ExtendedColorType, ImageEncoder};
     let enc = image::codecs::png::PngEncoder::new(w);
     match encoding {
-        Encoding::Srgb8 => {
-            let bytes: Vec<u8> = pixels
-                .iter()
-                .flat_map(|p| p.map(|v| (srgb(v.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8))
-                .collect();
-            enc.write_image(&bytes, width, height, ExtendedColorType::Rgb8)
-        }
+        Encoding::Srgb8 => enc.write_image(&srgb8(pixels), width, height, ExtendedColorType::Rgb8),
         Encoding::Linear16 => {
             let bytes: Vec<u8> = pixels
                 .iter()
