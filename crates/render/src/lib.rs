@@ -26,6 +26,28 @@ use proof_shading::{Pipeline, Saturations};
 use proof_stream::{Command, EncodeError, ProcessorVersion, WorldLight, WorldSurface};
 use rayon::prelude::*;
 
+/// Keep the memory that frames free for the next frames: glibc's allocator otherwise serves
+/// blocks above 128 KiB (a frame's lists, its resolved surfaces, its image) by fresh `mmap`s
+/// and gives freed memory back, so that every frame pays the kernel for zeroed pages again (a
+/// fifth of a dragon frame's time in `perf`, as `clear_page`). For a program that renders
+/// frame after frame; elsewhere nothing is done.
+pub fn reuse_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn mallopt(param: i32, value: i32) -> i32;
+        }
+        const M_TRIM_THRESHOLD: i32 = -1;
+        const M_MMAP_THRESHOLD: i32 = -3;
+        // SAFETY: mallopt only sets allocator parameters; 32 MiB is glibc's largest threshold
+        // for `mmap` on 64-bit targets.
+        unsafe {
+            mallopt(M_MMAP_THRESHOLD, 32 << 20);
+            mallopt(M_TRIM_THRESHOLD, i32::MAX);
+        }
+    }
+}
+
 /// Why a frame could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum FrameError {
