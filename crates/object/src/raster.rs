@@ -449,19 +449,55 @@ struct Scratch {
     tile_max: Vec<f64>,
 }
 
-/// Set the bits `first + j` of `bits` for the bits `j` set in `m`.
-#[inline]
-fn mark(bits: &mut [u64], first: usize, m: u64) {
-    let (w, o) = (first / 64, first % 64);
-    bits[w] |= m << o;
-    if o != 0 && m >> (64 - o) != 0 {
-        bits[w + 1] |= m >> (64 - o);
+/// How many triangles of a bin ahead of the one rasterized are fetched into the cache: a
+/// bin's triangles lie all over the set-up's output, and each would miss otherwise.
+const PREFETCH: usize = 6;
+
+/// Start fetching the cache lines of `t` (a hint: no effect on any value).
+#[inline(always)]
+fn prefetch(t: &ScreenTri) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = t as *const ScreenTri as *const i8;
+        for line in (0..std::mem::size_of::<ScreenTri>()).step_by(64) {
+            // SAFETY: a prefetch reads nothing architecturally and cannot fault; SSE, which it
+            // needs, is part of x86-64.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(line)) };
+        }
     }
 }
 
-/// Columns × subsamples up to which a triangle is scanned over its whole box's columns in
-/// each row rather than over the columns found per row (by three divisions).
-const NARROW: usize = 16;
+/// Set the bits `lo..hi` of `bits`.
+#[inline]
+fn mark(bits: &mut [u64], lo: usize, hi: usize) {
+    let mut i = lo;
+    while i < hi {
+        let (w, o) = (i / 64, i % 64);
+        let n = (64 - o).min(hi - i);
+        bits[w] |= (u64::MAX >> (64 - n)) << o;
+        i += n;
+    }
+}
+
+/// `e.div_euclid(d)` (the floor of `e / d`) for `d > 0`, through a floating-point division
+/// where `|e|, d < 2^52` (always, in practice: the guard band keeps edge functions below
+/// 2^50): the integers convert exactly, and the correctly rounded quotient has the exact
+/// quotient's floor. (Where `e / d` is an integer it is representable; otherwise it lies at
+/// least `1/d` from both neighbouring integers, farther than the rounding error, at most
+/// `|e / d| · 2^-53 < 1/d`, can carry it; so the rounded value is not the next integer up,
+/// and not below the one down, which is representable.) Truncation, less one where it went
+/// up, is the floor.
+#[inline(always)]
+fn floor_div(e: i64, d: i64) -> i64 {
+    if e.unsigned_abs() < 1 << 52 && d < 1 << 52 {
+        let f = e as f64 / d as f64;
+        let t = f as i64;
+        t - ((t as f64) > f) as i64
+    } else {
+        e.div_euclid(d)
+    }
+}
 
 /// Pixels per tile of the shadow polygons' culling.
 const TILE: usize = 16;
@@ -766,7 +802,10 @@ impl ObjectStage {
         refill(zy, n, 0.0);
         let pattern = &self.pattern[..];
         let bin = &self.surface_bins[b as usize];
-        for &ti in bin {
+        for (i, &ti) in bin.iter().enumerate() {
+            if let Some(&next) = bin.get(i + PREFETCH) {
+                prefetch(self.surfaces.get(next));
+            }
             let t = self.surfaces.get(ti);
             let (ya, yb) = (t.rows.0.max(y0 as i64), t.rows.1.min(y1 as i64 - 1));
             if ya > yb {
@@ -792,70 +831,78 @@ impl ObjectStage {
             }
             // One pixel to the right: each edge function drops by dy · SUBPIXEL.
             let step = edges.map(|(u, v)| (v[1] - u[1]) * SUBPIXEL);
-            // A narrow triangle (most of a dense mesh's) is scanned over its box's columns;
-            // a wide one per row over the columns that pass each edge's most favourable
-            // subsample. Either range holds every covering pixel, and the exact tests below
-            // decide per subsample, so the result is the same.
-            let narrow = (bx1 - bx0 + 1) as usize * n <= NARROW;
-            // Per edge the largest subsample offset.
+            // Per edge the largest subsample offset: the row's x range per edge below is that
+            // of its most favourable subsample, so that no covering pixel is left out.
             let reach = [0, 1, 2].map(|k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
+            // Pixels x whose edge functions `e(x) = e(0) - step·x`, plus `reach`, are >= 0 on
+            // every edge (exact integers), within the box (which holds them all): per edge
+            // `x <= E / step` (step > 0) or `x >= E / step` (step < 0), `E = e(0) + reach`.
+            // `E` grows by `rise` a row, so its quotient and remainder by `|step|` are
+            // carried from row to row (exactly), not divided anew.
+            let rise = edges.map(|(u, v)| (v[0] - u[0]) * SUBPIXEL);
+            let d = step.map(i64::abs);
+            let mut q = [0i64; 3];
+            let mut r = [0i64; 3];
+            let (mut dq, mut dr) = ([0i64; 3], [0i64; 3]);
+            for k in 0..3 {
+                let (u, v) = edges[k];
+                let e = edge(u, v, [0, ya * SUBPIXEL]) + reach[k];
+                if d[k] == 0 {
+                    (r[k], dr[k]) = (e, rise[k]); // a horizontal edge: E itself
+                    continue;
+                }
+                q[k] = floor_div(e, d[k]);
+                r[k] = e - q[k] * d[k];
+                if yb > ya {
+                    dq[k] = floor_div(rise[k], d[k]);
+                    dr[k] = rise[k] - dq[k] * d[k];
+                }
+            }
             for y in ya..=yb {
-                // Pixels x whose edge functions `e(x) = e(0) - step·x`, plus `reach`, are >= 0
-                // on every edge (exact integers).
-                let e_row = edges.map(|(u, v)| edge(u, v, [0, y * SUBPIXEL]));
                 let (mut xa, mut xb) = (bx0, bx1);
-                if !narrow {
-                    for k in 0..3 {
-                        let e = e_row[k] + reach[k];
-                        match step[k].signum() {
-                            0 if e < 0 => xa = xb + 1,
-                            0 => {}
-                            1 => xb = xb.min(e.div_euclid(step[k])),
-                            _ => xa = xa.max(-e.div_euclid(-step[k])),
-                        }
+                for k in 0..3 {
+                    match step[k].signum() {
+                        0 if r[k] < 0 => xa = xb + 1,
+                        0 => {}
+                        1 => xb = xb.min(q[k]),
+                        _ => xa = xa.max(-q[k]),
                     }
-                    if xa > xb {
-                        continue;
-                    }
+                    // The next row's: r stays in 0..d with one carry at most.
+                    q[k] += dq[k];
+                    r[k] += dr[k];
+                    let carry = (d[k] != 0 && r[k] >= d[k]) as i64;
+                    q[k] += carry;
+                    r[k] -= carry * d[k];
+                }
+                if xa > xb {
+                    continue;
                 }
                 let row = (y as usize - y0 as usize) * w;
                 if n == 1 {
-                    // One subsample: its offset folded into the edge functions (exact), the
-                    // test without branches (a depth computed outside is never kept), the
-                    // touched bits gathered per run of up to 64 pixels.
+                    // One subsample: the range is exactly the pixels it covers, so only the
+                    // depth test is left, made without branches. The range is marked touched
+                    // whole (a touched pixel that no surface won makes no fragment).
                     let (sx, sy) = pattern[0];
                     let (za, zc) = (t.zplane[0], t.zplane[2]);
                     let zy = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
-                    let o = offs[0];
-                    let mut e = [0, 1, 2].map(|k| e_row[k] - step[k] * xa + o[k]);
                     let mut qx = xa * SUBPIXEL + sx;
                     let (lo, hi) = (row + xa as usize, row + xb as usize + 1);
-                    let mut first = lo;
-                    while first < hi {
-                        let last = hi.min(first + 64);
-                        let mut won = 0u64;
-                        let zs = &mut zbuf[first..last];
-                        let os = &mut owner[first..last];
-                        for (j, (zp, op)) in zs.iter_mut().zip(os.iter_mut()).enumerate() {
-                            let z = za * (qx as f64 / s) + zy + zc;
-                            let win = ((e[0] | e[1] | e[2]) >= 0) & (z < *zp);
-                            *zp = if win { z } else { *zp };
-                            *op = if win { ti } else { *op };
-                            won |= (win as u64) << j;
-                            for k in 0..3 {
-                                e[k] -= step[k];
-                            }
-                            qx += SUBPIXEL;
-                        }
-                        mark(touched, first, won);
-                        first = last;
+                    for (zp, op) in zbuf[lo..hi].iter_mut().zip(&mut owner[lo..hi]) {
+                        let z = za * (qx as f64 / s) + zy + zc;
+                        let old = *zp;
+                        let win = z < old;
+                        *zp = if win { z } else { old };
+                        *op = if win { ti } else { *op };
+                        qx += SUBPIXEL;
                     }
+                    mark(touched, lo, hi);
                     continue;
                 }
                 // The depth plane's y term per subsample (the same products as `depth`).
                 for (si, &(_, sy)) in pattern.iter().enumerate() {
                     zy[si] = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
                 }
+                let e_row = edges.map(|(u, v)| edge(u, v, [0, y * SUBPIXEL]));
                 let mut e0 = [0, 1, 2].map(|k| e_row[k] - step[k] * xa);
                 for x in xa..xb + 1 {
                     let pix = row + x as usize;
@@ -904,11 +951,41 @@ impl ObjectStage {
         let (w, n) = (self.width as usize, self.samples as usize);
         let s = SUBPIXEL as f64;
         let mut owned = std::mem::take(&mut sc.owned);
+        // The pixel's row, counted up (the pixels come in order) rather than divided out.
+        let (mut row, mut row_start) = (0usize, 0usize);
         for wi in 0..words {
             let mut bits = std::mem::take(&mut sc.touched[wi]);
             while bits != 0 {
                 let pix = wi * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
+                while pix >= row_start + w {
+                    (row, row_start) = (row + 1, row_start + w);
+                }
+                let (px, py) = ((pix - row_start) as f64, row as f64 + y0 as f64);
+                if n == 1 {
+                    // One subsample: what the loop below finds, without the list (its
+                    // centroid is its position, `sum / 1`; its depth range one depth).
+                    let c = std::mem::replace(&mut sc.owner[pix], u32::MAX);
+                    if c == u32::MAX {
+                        continue; // touched (a whole span is marked) but won by none
+                    }
+                    let z = std::mem::replace(&mut sc.zbuf[pix], f64::INFINITY);
+                    let (sx, sy) = self.pattern[0];
+                    let t = self.surfaces.get(c);
+                    let centroid = [px + sx as f64 / s, py + sy as f64 / s];
+                    let centre = [px + 0.5, py + 0.5];
+                    let depth = t.depth(centre).clamp(z, z);
+                    let weights = t.weights(centroid, self.interpolation);
+                    let start = out.len();
+                    out.push(Fragment::Surface(SurfaceFragment {
+                        tri: t.src,
+                        weights,
+                        mask: 1,
+                        depth,
+                    }));
+                    pixel(sc, pix, start, f64::NEG_INFINITY.max(depth));
+                    continue;
+                }
                 owned.clear();
                 for si in 0..n {
                     let k = pix * n + si;
@@ -929,9 +1006,11 @@ impl ObjectStage {
                         None => owned.push((c, 1 << si, pos, z, z)),
                     }
                 }
+                if owned.is_empty() {
+                    continue; // an empty list, as an untouched pixel's
+                }
                 let start = out.len();
                 let mut last = f64::NEG_INFINITY;
-                let (px, py) = ((pix % w) as f64, (pix / w) as f64 + y0 as f64);
                 for &(c, mask, sum, zmin, zmax) in owned.iter() {
                     let t = self.surfaces.get(c);
                     let k = mask.count_ones() as f64;
