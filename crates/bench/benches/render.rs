@@ -108,10 +108,10 @@ fn proof_scene_text(view: &MeshView, width: u32, height: u32, samples: u32) -> S
 fn proof_frame(scene: &proof_scene::Scene, profile: &proof_fixed::Profile) -> Vec<[f32; 3]> {
     let frame =
         proof_render::Frame::new(scene, profile, false).expect("the benchmark scene encodes");
-    let shaded = frame
-        .shade(proof_render::Options::default(), &|| {})
-        .expect("the benchmark frame shades");
-    frame.filter(&shaded.resolved)
+    let rendered = frame
+        .render(proof_render::Options::default(), &|| {})
+        .expect("the benchmark frame renders");
+    rendered.image
 }
 // ---------------------------------------------------------------------------------------------
 

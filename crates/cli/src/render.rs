@@ -187,19 +187,17 @@ pub fn run(a: Args) -> Result<()> {
         golden: a.stats,
         record: a.stream.is_some(),
     };
-    let shaded = frame.shade(options, &|| bar.inc(1))?;
+    // 4. Filter stage (with the box filter, band by band as the bands are shaded), and the PNG.
+    let shaded = frame.render(options, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    phase("object and shading stages");
-
-    // 4. Filter stage, in parallel bands of rows, and the PNG.
-    let pixels = frame.filter(&shaded.resolved);
-    phase("filter stage");
+    phase("object, shading and filter stages");
+    let pixels = &shaded.image;
     let encoding = match scene.image.encoding {
         Encoding::Srgb8 => proof_filter::Encoding::Srgb8,
         Encoding::Linear16 => proof_filter::Encoding::Linear16,
     };
     write_atomic(&a.output, |w| {
-        encode_png(&pixels, scene.image.width, scene.image.height, encoding, w)
+        encode_png(pixels, scene.image.width, scene.image.height, encoding, w)
             .with_context(|| format!("{}: PNG encoding failed", a.output.display()))
     })?;
     if let Some(path) = &a.stream {

@@ -162,10 +162,10 @@ impl FilterStage {
         image
     }
 
-    /// The colour of each subsample of pixel `i`.
-    fn subsamples(&self, r: &Resolved, i: usize, out: &mut [[f32; 3]]) {
+    /// The colour of each subsample of a pixel whose shaded objects are `entries`.
+    fn subsamples(&self, entries: &[Entry], out: &mut [[f32; 3]]) {
         out.iter_mut().for_each(|c| *c = self.background);
-        for &(rgb, mask) in &r.entries[r.offsets[i] as usize..r.offsets[i + 1] as usize] {
+        for &(rgb, mask) in entries {
             let mut m = mask;
             while m != 0 {
                 let s = m.trailing_zeros() as usize;
@@ -175,6 +175,11 @@ impl FilterStage {
                 }
             }
         }
+    }
+
+    /// Pixel `i`'s entries.
+    fn entries(r: &Resolved, i: usize) -> &[Entry] {
+        &r.entries[r.offsets[i] as usize..r.offsets[i + 1] as usize]
     }
 
     /// Filter rows `y0..y1` into linear RGB (row-major, `width` per row), clamped to [0, 1].
@@ -192,29 +197,10 @@ impl FilterStage {
         let mut put = |c: [f32; 3]| *at.next().expect("out holds the rows") = c;
         let rad = self.filter.radius();
         if rad == 0 {
-            // Box: the mean of the pixel's own subsamples, summed in subsample order.
-            let mut sub = vec![[0.0f32; 3]; n];
-            let mean = |sub: &[[f32; 3]]| {
-                let mut c = [0.0f32; 3];
-                for s in sub {
-                    for k in 0..3 {
-                        c[k] += s[k];
-                    }
-                }
-                c.map(|v| (v / n as f32).clamp(0.0, 1.0))
-            };
-            // A pixel without objects (most, in a mesh's frame) is the background's mean.
-            sub.iter_mut().for_each(|c| *c = self.background);
-            let empty = mean(&sub);
+            let mut boxed = BoxFilter::new(self);
             for y in y0..y1 {
                 for x in 0..w {
-                    let i = (y as i64 * w + x) as usize;
-                    if r.offsets[i] == r.offsets[i + 1] {
-                        put(empty);
-                        continue;
-                    }
-                    self.subsamples(r, i, &mut sub);
-                    put(mean(&sub));
+                    put(boxed.pixel(FilterStage::entries(r, (y as i64 * w + x) as usize)));
                 }
             }
             return;
@@ -244,7 +230,7 @@ impl FilterStage {
         let mut px = vec![[0.0f32; 3]; n];
         for y in ra..rb {
             for x in 0..w {
-                self.subsamples(r, (y * w + x) as usize, &mut px);
+                self.subsamples(FilterStage::entries(r, (y * w + x) as usize), &mut px);
                 let xp = (x as usize + pad) * 4;
                 for (s, c) in px.iter().enumerate() {
                     let p = plane(y, s) + xp;
@@ -288,6 +274,49 @@ impl FilterStage {
                 x += LANES;
             }
         }
+    }
+}
+
+/// The box filter, pixel by pixel: the mean of the pixel's own subsamples, summed in
+/// subsample order, clamped to [0, 1] (what [`FilterStage::rows`] computes for
+/// [`ReconstructionFilter::Box`], which needs no neighbour: the renderer filters each band of
+/// rows as soon as it is shaded).
+pub struct BoxFilter<'a> {
+    stage: &'a FilterStage,
+    sub: Vec<[f32; 3]>,
+    /// A pixel without objects (most, in a mesh's frame): the background's mean.
+    empty: [f32; 3],
+}
+
+impl<'a> BoxFilter<'a> {
+    pub fn new(stage: &'a FilterStage) -> BoxFilter<'a> {
+        let mut b = BoxFilter {
+            stage,
+            sub: vec![stage.background; stage.pattern.len()],
+            empty: [0.0; 3],
+        };
+        b.empty = b.mean();
+        b
+    }
+
+    fn mean(&self) -> [f32; 3] {
+        let mut c = [0.0f32; 3];
+        for s in &self.sub {
+            for k in 0..3 {
+                c[k] += s[k];
+            }
+        }
+        c.map(|v| (v / self.sub.len() as f32).clamp(0.0, 1.0))
+    }
+
+    /// The filtered pixel whose shaded objects are `entries`.
+    #[inline]
+    pub fn pixel(&mut self, entries: &[Entry]) -> [f32; 3] {
+        if entries.is_empty() {
+            return self.empty;
+        }
+        self.stage.subsamples(entries, &mut self.sub);
+        self.mean()
     }
 }
 

@@ -16,10 +16,10 @@ use proof_fast::exact::Surfaces;
 use proof_fast::float::{FloatLights, FloatSurfaces};
 use proof_fast::pipeline::{lit_mask, Loaded};
 use proof_fast::FastPipeline;
-use proof_filter::{FilterStage, ReconstructionFilter, Resolved};
+use proof_filter::{BoxFilter, FilterStage, ReconstructionFilter, Resolved};
 use proof_fixed::{Intensity, Profile};
 use proof_object::stream::StreamEncoder;
-use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment};
+use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment, BAND_ROWS};
 use proof_reference::Model;
 use proof_scene::{Filter, Scene, ShadingChoice};
 use proof_shading::{Pipeline, Saturations};
@@ -113,6 +113,14 @@ pub struct Shaded {
     pub stats: Stats,
 }
 
+/// A frame's image (linear RGB, row-major, top row first) and its stream.
+pub struct Rendered {
+    pub image: Vec<[f32; 3]>,
+    /// With `Options::record`: the frame's command stream from its loading mode on.
+    pub commands: Vec<Command>,
+    pub stats: Stats,
+}
+
 /// A frame prepared: the object stage set up, the stream encoding and loading mode fixed.
 pub struct Frame {
     pub stage: ObjectStage,
@@ -126,8 +134,7 @@ pub struct Frame {
     pub model: Model,
     width: u32,
     height: u32,
-    filter: ReconstructionFilter,
-    background: [f64; 3],
+    filter_stage: FilterStage,
     fast: FastPipeline,
     float_lights: FloatLights,
     /// Gouraud: each light's term at every vertex (triangle-major), evaluated once.
@@ -183,12 +190,17 @@ impl Frame {
         Ok(Frame {
             width: scene.image.width,
             height: scene.image.height,
-            filter: match scene.image.filter {
-                Filter::Box => ReconstructionFilter::Box,
-                Filter::Tent => ReconstructionFilter::Tent,
-                Filter::Mitchell => ReconstructionFilter::Mitchell,
-            },
-            background: scene.image.background,
+            filter_stage: FilterStage::new(
+                scene.image.width,
+                scene.image.height,
+                &stage.pattern,
+                match scene.image.filter {
+                    Filter::Box => ReconstructionFilter::Box,
+                    Filter::Tent => ReconstructionFilter::Tent,
+                    Filter::Mitchell => ReconstructionFilter::Mitchell,
+                },
+                scene.image.background,
+            ),
             // Bands run in parallel: each shades on its own thread.
             fast: FastPipeline::new(profile).with_threads(1),
             stage,
@@ -214,38 +226,18 @@ impl Frame {
 
     /// The shading stage over every band, in parallel; `progress` is called once per band.
     pub fn shade(&self, opts: Options, progress: &(dyn Fn() + Sync)) -> Result<Shaded, FrameError> {
-        let lanes = match self.choice {
-            ShadingChoice::Exact | ShadingChoice::Simple if !opts.golden => {
-                self.fast.loaded(&self.enc.header, self.defines.iter())
-            }
-            _ => None,
-        };
+        let lanes = self.lanes(opts);
         let base = self.golden_pipeline();
         let outs: Vec<Result<BandOut, FrameError>> = (0..self.stage.bands())
             .into_par_iter()
             .map(|b| {
-                let mode = match (&lanes, self.choice) {
-                    (Some(l), _) => Mode::Lanes(l),
-                    (None, ShadingChoice::Exact | ShadingChoice::Simple) => Mode::Golden,
-                    (None, ShadingChoice::Float) => Mode::Float,
-                    (None, ShadingChoice::Gouraud) => Mode::Gouraud,
-                };
-                let out = self.band(&self.stage.band(b), mode, &base, opts.record);
+                let out = self.shade_band(b, &lanes, &base, opts);
                 progress();
                 out
             })
             .collect();
         let outs = outs.into_iter().collect::<Result<Vec<_>, _>>()?;
-        let mut stats = Stats::default();
-        let mut commands = Vec::new();
-        if opts.record {
-            commands.extend(self.defines.iter().copied());
-            commands.push(Command::NewFrame);
-        }
-        for o in &outs {
-            stats.add(&o.stats);
-            commands.extend_from_slice(&o.commands);
-        }
+        let (stats, commands) = self.gather(&outs, opts);
         let bands: Vec<_> = outs
             .iter()
             .map(|o| (&o.counts[..], &o.entries[..]))
@@ -260,14 +252,95 @@ impl Frame {
 
     /// The filter stage: the image in linear RGB, row-major, top row first.
     pub fn filter(&self, resolved: &Resolved) -> Vec<[f32; 3]> {
-        FilterStage::new(
-            self.width,
-            self.height,
-            &self.stage.pattern,
-            self.filter,
-            self.background,
-        )
-        .image(resolved)
+        self.filter_stage.image(resolved)
+    }
+
+    /// The shading and filter stages: [`Frame::shade`] then [`Frame::filter`], except that with
+    /// the box filter, which reads no neighbour, each band is filtered into its rows of the
+    /// image as soon as it is shaded (the same pixels, without assembling the frame's
+    /// surfaces first).
+    pub fn render(
+        &self,
+        opts: Options,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Rendered, FrameError> {
+        if self.filter_stage.filter != ReconstructionFilter::Box {
+            let shaded = self.shade(opts, progress)?;
+            return Ok(Rendered {
+                image: self.filter(&shaded.resolved),
+                commands: shaded.commands,
+                stats: shaded.stats,
+            });
+        }
+        let lanes = self.lanes(opts);
+        let base = self.golden_pipeline();
+        let w = self.width as usize;
+        let mut image = vec![[0.0f32; 3]; w * self.height as usize];
+        let outs: Vec<Result<BandOut, FrameError>> = image
+            .par_chunks_mut(w * BAND_ROWS as usize)
+            .enumerate()
+            .map(|(b, rows)| {
+                let mut out = self.shade_band(b as u32, &lanes, &base, opts)?;
+                let mut boxed = BoxFilter::new(&self.filter_stage);
+                let mut at = 0;
+                for (px, &n) in rows.iter_mut().zip(&out.counts) {
+                    *px = boxed.pixel(&out.entries[at..at + n as usize]);
+                    at += n as usize;
+                }
+                out.entries = Vec::new();
+                progress();
+                Ok(out)
+            })
+            .collect();
+        let outs = outs.into_iter().collect::<Result<Vec<_>, _>>()?;
+        let (stats, commands) = self.gather(&outs, opts);
+        Ok(Rendered {
+            image,
+            commands,
+            stats,
+        })
+    }
+
+    /// The fast lanes with the frame's lights, where they serve the choice and the profile.
+    fn lanes(&self, opts: Options) -> Option<Loaded<'_>> {
+        match self.choice {
+            ShadingChoice::Exact | ShadingChoice::Simple if !opts.golden => {
+                self.fast.loaded(&self.enc.header, self.defines.iter())
+            }
+            _ => None,
+        }
+    }
+
+    /// Band `b` through the object stage and the shading stage.
+    fn shade_band(
+        &self,
+        b: u32,
+        lanes: &Option<Loaded>,
+        base: &Pipeline,
+        opts: Options,
+    ) -> Result<BandOut, FrameError> {
+        let mode = match (lanes, self.choice) {
+            (Some(l), _) => Mode::Lanes(l),
+            (None, ShadingChoice::Exact | ShadingChoice::Simple) => Mode::Golden,
+            (None, ShadingChoice::Float) => Mode::Float,
+            (None, ShadingChoice::Gouraud) => Mode::Gouraud,
+        };
+        self.band(&self.stage.band(b), mode, base, opts.record)
+    }
+
+    /// The frame's figures and (recorded) command stream from its bands.
+    fn gather(&self, outs: &[BandOut], opts: Options) -> (Stats, Vec<Command>) {
+        let mut stats = Stats::default();
+        let mut commands = Vec::new();
+        if opts.record {
+            commands.extend(self.defines.iter().copied());
+            commands.push(Command::NewFrame);
+        }
+        for o in outs {
+            stats.add(&o.stats);
+            commands.extend_from_slice(&o.commands);
+        }
+        (stats, commands)
     }
 
     /// One band through the shading stage.

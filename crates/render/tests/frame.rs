@@ -4,7 +4,7 @@
 
 use proof_fixed::Profile;
 use proof_render::{Frame, Options, Shaded};
-use proof_scene::{Scene, ShadingChoice};
+use proof_scene::{Filter, Scene, ShadingChoice};
 use proof_shading::Pipeline;
 use std::path::Path;
 
@@ -76,5 +76,22 @@ fn the_recorded_stream_shades_to_the_frames_entries() {
             })
             .collect();
         assert_eq!(out, bits(&shaded), "{name}");
+    }
+}
+
+#[test]
+fn render_is_shade_then_filter() {
+    for (name, mut scene) in scenes() {
+        for filter in [Filter::Box, Filter::Mitchell] {
+            scene.image.filter = filter;
+            let p = Profile::load("paper").unwrap();
+            let frame = Frame::new(&scene, &p, true).unwrap();
+            let two = frame.filter(&shade(&frame, false, false).resolved);
+            let one = frame.render(Options::default(), &|| {}).unwrap().image;
+            let bits = |v: &[[f32; 3]]| v.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
+            assert_eq!(one.len(), (scene.image.width * scene.image.height) as usize);
+            assert!(one.iter().any(|c| c[0] > 0.0), "{name}: a black image");
+            assert_eq!(bits(&one), bits(&two), "{name} {filter:?}");
+        }
     }
 }
