@@ -227,7 +227,7 @@ impl Frame {
     /// The shading stage over every band, in parallel; `progress` is called once per band.
     pub fn shade(&self, opts: Options, progress: &(dyn Fn() + Sync)) -> Result<Shaded, FrameError> {
         let lanes = self.lanes(opts);
-        let base = self.golden_pipeline();
+        let base = self.golden_base(&lanes);
         let outs: Vec<Result<BandOut, FrameError>> = (0..self.stage.bands())
             .into_par_iter()
             .map(|b| {
@@ -273,7 +273,7 @@ impl Frame {
             });
         }
         let lanes = self.lanes(opts);
-        let base = self.golden_pipeline();
+        let base = self.golden_base(&lanes);
         let w = self.width as usize;
         let mut image = vec![[0.0f32; 3]; w * self.height as usize];
         let outs: Vec<Result<BandOut, FrameError>> = image
@@ -301,6 +301,12 @@ impl Frame {
         })
     }
 
+    /// The golden pipeline the bands start from, where they shade on it.
+    fn golden_base(&self, lanes: &Option<Loaded>) -> Option<Pipeline> {
+        let golden = matches!(self.choice, ShadingChoice::Exact | ShadingChoice::Simple);
+        (golden && lanes.is_none()).then(|| self.golden_pipeline())
+    }
+
     /// The fast lanes with the frame's lights, where they serve the choice and the profile.
     fn lanes(&self, opts: Options) -> Option<Loaded<'_>> {
         match self.choice {
@@ -316,7 +322,7 @@ impl Frame {
         &self,
         b: u32,
         lanes: &Option<Loaded>,
-        base: &Pipeline,
+        base: &Option<Pipeline>,
         opts: Options,
     ) -> Result<BandOut, FrameError> {
         let mode = match (lanes, self.choice) {
@@ -348,14 +354,17 @@ impl Frame {
         &self,
         band: &Band,
         mode: Mode,
-        base: &Pipeline,
+        base: &Option<Pipeline>,
         record: bool,
     ) -> Result<BandOut, FrameError> {
         let mut out = BandOut::default();
         let pixels = ((band.y1 - band.y0) * band.width) as usize;
         out.counts.reserve(pixels);
         let formats = &self.profile.formats;
-        let mut pipe = matches!(mode, Mode::Golden).then(|| base.clone());
+        let mut pipe = match mode {
+            Mode::Golden => base.clone(),
+            _ => None,
+        };
         let commands = record || pipe.is_some();
         let mut cmds = Vec::new();
         let mut world = WorldSurfaces::default();
