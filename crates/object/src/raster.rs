@@ -275,6 +275,12 @@ fn fan_triangle(
     });
 }
 
+/// `a.map(f)`, written out: the library's array `map` is sometimes left a call here.
+#[inline(always)]
+fn map3<T: Copy, U>(a: [T; 3], mut f: impl FnMut(T) -> U) -> [U; 3] {
+    [f(a[0]), f(a[1]), f(a[2])]
+}
+
 /// Twice the signed area of `(a, b, c)`: the edge function of `a → b` at `c`.
 #[inline]
 fn edge(a: [i64; 2], b: [i64; 2], c: [i64; 2]) -> i64 {
@@ -285,7 +291,7 @@ fn edge(a: [i64; 2], b: [i64; 2], c: [i64; 2]) -> i64 {
 #[inline]
 fn owns_edge(a: [i64; 2], b: [i64; 2]) -> bool {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    dy > 0 || (dy == 0 && dx < 0)
+    (dy > 0) | ((dy == 0) & (dx < 0)) // (no short cut: no branch)
 }
 
 impl ScreenTri {
@@ -304,7 +310,7 @@ impl ScreenTri {
     #[inline]
     fn lambda(&self, q: [f64; 2]) -> [f64; 3] {
         let s = SUBPIXEL as f64;
-        let v = self.v.map(|p| [p[0] as f64 / s, p[1] as f64 / s]);
+        let v = map3(self.v, |p| [p[0] as f64 / s, p[1] as f64 / s]);
         let e = |a: [f64; 2], b: [f64; 2]| {
             (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])
         };
@@ -324,16 +330,20 @@ impl ScreenTri {
 
     /// The source triangle's barycentric weights at `q`, linear in screen space or
     /// perspective-correct.
+    #[inline]
     pub fn weights(&self, q: [f64; 2], mode: Interpolation) -> [f64; 3] {
         let mut l = self.lambda(q);
         if mode == Interpolation::Perspective {
-            let m = [0, 1, 2].map(|i| l[i] * self.inv_w[i]);
+            let m = map3([0, 1, 2], |i| l[i] * self.inv_w[i]);
             let sum = m[0] + m[1] + m[2];
             if sum != 0.0 && sum.is_finite() {
-                l = m.map(|x| x / sum);
+                l = map3(m, |x| x / sum);
             }
         }
-        [0, 1, 2].map(|k| l[0] * self.bary[0][k] + l[1] * self.bary[1][k] + l[2] * self.bary[2][k])
+        let b = &self.bary;
+        map3([0, 1, 2], |k| {
+            l[0] * b[0][k] + l[1] * b[1][k] + l[2] * b[2][k]
+        })
     }
 
     /// A conservative pixel x range of the triangle within pixel row `y` (floating point; the
@@ -813,7 +823,7 @@ impl ObjectStage {
             }
             // Every subsample the triangle covers lies in its closed vertex box, and pattern
             // offsets are within (0, SUBPIXEL): pixels outside the box's columns cover none.
-            let xs = t.v.map(|p| p[0].div_euclid(SUBPIXEL));
+            let xs = map3(t.v, |p| p[0].div_euclid(SUBPIXEL));
             let bx0 = xs[0].min(xs[1]).min(xs[2]).max(0);
             let bx1 = xs[0].max(xs[1]).max(xs[2]).min(w as i64 - 1);
             if bx0 > bx1 {
@@ -823,24 +833,24 @@ impl ObjectStage {
             // makes `>= 0` the top-left rule's test).
             let [a, bb, c] = t.v;
             let edges = [(a, bb), (bb, c), (c, a)];
-            let bias = edges.map(|(u, v)| !owns_edge(u, v) as i64);
+            let bias = map3(edges, |(u, v)| !owns_edge(u, v) as i64);
             for (si, &(sx, sy)) in pattern.iter().enumerate() {
                 for (k, &(u, v)) in edges.iter().enumerate() {
                     offs[si][k] = (v[0] - u[0]) * sy - (v[1] - u[1]) * sx - bias[k];
                 }
             }
             // One pixel to the right: each edge function drops by dy · SUBPIXEL.
-            let step = edges.map(|(u, v)| (v[1] - u[1]) * SUBPIXEL);
+            let step = map3(edges, |(u, v)| (v[1] - u[1]) * SUBPIXEL);
             // Per edge the largest subsample offset: the row's x range per edge below is that
             // of its most favourable subsample, so that no covering pixel is left out.
-            let reach = [0, 1, 2].map(|k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
+            let reach = map3([0, 1, 2], |k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
             // Pixels x whose edge functions `e(x) = e(0) - step·x`, plus `reach`, are >= 0 on
             // every edge (exact integers), within the box (which holds them all): per edge
             // `x <= E / step` (step > 0) or `x >= E / step` (step < 0), `E = e(0) + reach`.
             // `E` grows by `rise` a row, so its quotient and remainder by `|step|` are
             // carried from row to row (exactly), not divided anew.
-            let rise = edges.map(|(u, v)| (v[0] - u[0]) * SUBPIXEL);
-            let d = step.map(i64::abs);
+            let rise = map3(edges, |(u, v)| (v[0] - u[0]) * SUBPIXEL);
+            let d = map3(step, i64::abs);
             let mut q = [0i64; 3];
             let mut r = [0i64; 3];
             let (mut dq, mut dr) = ([0i64; 3], [0i64; 3]);
@@ -853,35 +863,36 @@ impl ObjectStage {
                 }
                 q[k] = floor_div(e, d[k]);
                 r[k] = e - q[k] * d[k];
-                if yb > ya {
-                    dq[k] = floor_div(rise[k], d[k]);
-                    dr[k] = rise[k] - dq[k] * d[k];
-                }
+                dq[k] = floor_div(rise[k], d[k]);
+                dr[k] = rise[k] - dq[k] * d[k];
             }
+            // Which edges bound x above (step > 0) and below (step < 0), as masks: the rows
+            // below take their bounds without a branch on the edges' directions.
+            let above = map3(step, |s| -((s > 0) as i64));
+            let below = map3(step, |s| -((s < 0) as i64));
+            let flat = map3(step, |s| s == 0);
             for y in ya..=yb {
                 let (mut xa, mut xb) = (bx0, bx1);
+                let mut none = false;
                 for k in 0..3 {
-                    match step[k].signum() {
-                        0 if r[k] < 0 => xa = xb + 1,
-                        0 => {}
-                        1 => xb = xb.min(q[k]),
-                        _ => xa = xa.max(-q[k]),
-                    }
+                    xb = xb.min((q[k] & above[k]) | (i64::MAX & !above[k]));
+                    xa = xa.max((q[k].wrapping_neg() & below[k]) | (i64::MIN & !below[k]));
+                    none |= flat[k] & (r[k] < 0);
                     // The next row's: r stays in 0..d with one carry at most.
                     q[k] += dq[k];
                     r[k] += dr[k];
-                    let carry = (d[k] != 0 && r[k] >= d[k]) as i64;
+                    let carry = ((d[k] != 0) & (r[k] >= d[k])) as i64;
                     q[k] += carry;
                     r[k] -= carry * d[k];
                 }
-                if xa > xb {
+                if none | (xa > xb) {
                     continue;
                 }
                 let row = (y as usize - y0 as usize) * w;
                 if n == 1 {
                     // One subsample: the range is exactly the pixels it covers, so only the
-                    // depth test is left, made without branches. The range is marked touched
-                    // whole (a touched pixel that no surface won makes no fragment).
+                    // depth test is left. The range is marked touched whole (a touched pixel
+                    // that no surface won makes no fragment).
                     let (sx, sy) = pattern[0];
                     let (za, zc) = (t.zplane[0], t.zplane[2]);
                     let zy = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
@@ -889,10 +900,9 @@ impl ObjectStage {
                     let (lo, hi) = (row + xa as usize, row + xb as usize + 1);
                     for (zp, op) in zbuf[lo..hi].iter_mut().zip(&mut owner[lo..hi]) {
                         let z = za * (qx as f64 / s) + zy + zc;
-                        let old = *zp;
-                        let win = z < old;
-                        *zp = if win { z } else { old };
-                        *op = if win { ti } else { *op };
+                        let keep = z < *zp;
+                        *zp = if keep { z } else { *zp };
+                        *op = if keep { ti } else { *op };
                         qx += SUBPIXEL;
                     }
                     mark(touched, lo, hi);
@@ -902,8 +912,8 @@ impl ObjectStage {
                 for (si, &(_, sy)) in pattern.iter().enumerate() {
                     zy[si] = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
                 }
-                let e_row = edges.map(|(u, v)| edge(u, v, [0, y * SUBPIXEL]));
-                let mut e0 = [0, 1, 2].map(|k| e_row[k] - step[k] * xa);
+                let e_row = map3(edges, |(u, v)| edge(u, v, [0, y * SUBPIXEL]));
+                let mut e0 = map3([0, 1, 2], |k| e_row[k] - step[k] * xa);
                 for x in xa..xb + 1 {
                     let pix = row + x as usize;
                     // Inside: every edge > 0, or = 0 on an edge the triangle owns; the three
