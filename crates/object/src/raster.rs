@@ -490,6 +490,85 @@ fn mark(bits: &mut [u64], lo: usize, hi: usize) {
     }
 }
 
+/// The x ranges, row after row, of the pixels where a point at a fixed offset in the pixel
+/// passes every edge test: for edge `k`, `e_k(x) = e_k(0) - step_k·x` at the pixel's origin,
+/// plus `reach_k` (the offset's share, less the top-left bias), is `>= 0`, i.e. `x <= E/step`
+/// (step > 0) or `x >= E/step` (step < 0), `E = e_k(0) + reach_k` (exact integers), within
+/// `cols` (which must hold every such pixel, or be where they are wanted). `E` grows by
+/// `rise` a row, so its quotient and remainder by `|step|` are carried from row to row
+/// (exactly: two divisions per edge, not one a row), and the bounds are taken by masks, not
+/// by branches on the edges' directions.
+struct Spans {
+    q: [i64; 3],
+    r: [i64; 3],
+    dq: [i64; 3],
+    dr: [i64; 3],
+    d: [i64; 3],
+    above: [i64; 3],
+    below: [i64; 3],
+    flat: [bool; 3],
+    cols: (i64, i64),
+}
+
+impl Spans {
+    /// The spans from row `y` on of the triangle with `edges`.
+    #[inline(always)]
+    fn new(edges: [([i64; 2], [i64; 2]); 3], reach: [i64; 3], y: i64, cols: (i64, i64)) -> Spans {
+        // One pixel to the right: each edge function drops by dy · SUBPIXEL.
+        let step = map3(edges, |(u, v)| (v[1] - u[1]) * SUBPIXEL);
+        let rise = map3(edges, |(u, v)| (v[0] - u[0]) * SUBPIXEL);
+        let d = map3(step, i64::abs);
+        let mut s = Spans {
+            q: [0; 3],
+            r: [0; 3],
+            dq: [0; 3],
+            dr: [0; 3],
+            d,
+            // Which edges bound x above (step > 0) and below (step < 0), as masks.
+            above: map3(step, |s| -((s > 0) as i64)),
+            below: map3(step, |s| -((s < 0) as i64)),
+            flat: map3(step, |s| s == 0),
+            cols,
+        };
+        for k in 0..3 {
+            let (u, v) = edges[k];
+            let e = edge(u, v, [0, y * SUBPIXEL]) + reach[k];
+            if d[k] == 0 {
+                (s.r[k], s.dr[k]) = (e, rise[k]); // a horizontal edge: E itself
+                continue;
+            }
+            s.q[k] = floor_div(e, d[k]);
+            s.r[k] = e - s.q[k] * d[k];
+            s.dq[k] = floor_div(rise[k], d[k]);
+            s.dr[k] = rise[k] - s.dq[k] * d[k];
+        }
+        s
+    }
+
+    /// This row's range (empty where `lo > hi`), and on to the next row.
+    #[inline(always)]
+    fn next(&mut self) -> (i64, i64) {
+        let (mut lo, mut hi) = self.cols;
+        let mut none = false;
+        for k in 0..3 {
+            hi = hi.min((self.q[k] & self.above[k]) | (i64::MAX & !self.above[k]));
+            lo = lo.max((self.q[k].wrapping_neg() & self.below[k]) | (i64::MIN & !self.below[k]));
+            none |= self.flat[k] & (self.r[k] < 0);
+            // The next row's: r stays in 0..d with one carry at most.
+            self.q[k] += self.dq[k];
+            self.r[k] += self.dr[k];
+            let carry = ((self.d[k] != 0) & (self.r[k] >= self.d[k])) as i64;
+            self.q[k] += carry;
+            self.r[k] -= carry * self.d[k];
+        }
+        if none {
+            (1, 0)
+        } else {
+            (lo, hi)
+        }
+    }
+}
+
 /// `e.div_euclid(d)` (the floor of `e / d`) for `d > 0`, through a floating-point division
 /// where `|e|, d < 2^52` (always, in practice: the guard band keeps edge functions below
 /// 2^50): the integers convert exactly, and the correctly rounded quotient has the exact
@@ -637,7 +716,11 @@ impl ObjectStage {
         let shadows = &mut sc.shadows;
         shadows.clear();
         let centre = |v: i64| (v * SUBPIXEL + SUBPIXEL / 2) as f64 / s;
-        for &ti in &self.shadow_bins[b as usize] {
+        let bin = &self.shadow_bins[b as usize];
+        for (i, &ti) in bin.iter().enumerate() {
+            if let Some(&next) = bin.get(i + PREFETCH) {
+                prefetch(self.shadows.get(next));
+            }
             let t = self.shadows.get(ti);
             let Some((light, opens)) = t.shadow else {
                 continue;
@@ -672,8 +755,17 @@ impl ObjectStage {
                 continue;
             }
             let finite = corners.iter().all(|d| d.is_finite());
+            // The rows' pixels whose centre the polygon covers: `centre_span`'s, carried from
+            // row to row (the same edge tests at the centre's offset).
+            let [p0, p1, p2] = t.v;
+            let edges = [(p0, p1), (p1, p2), (p2, p0)];
+            let half = SUBPIXEL / 2;
+            let reach = map3(edges, |(u, v)| {
+                (v[0] - u[0]) * half - (v[1] - u[1]) * half - !owns_edge(u, v) as i64
+            });
+            let mut spans = Spans::new(edges, reach, ya, (0, w as i64 - 1));
             for y in ya..=yb {
-                let (xa, xb) = t.centre_span(y, self.width);
+                let (xa, xb) = spans.next();
                 if xa > xb {
                     continue;
                 }
@@ -763,7 +855,9 @@ impl ObjectStage {
                 // sort here (the ties kept in the order found, as before).
                 run.clear();
                 run.extend_from_slice(shad);
-                run.sort_by(|a, b| a.light.cmp(&b.light).then(a.depth.total_cmp(&b.depth)));
+                sort_stable(run, |a, b| {
+                    a.light.cmp(&b.light).then(a.depth.total_cmp(&b.depth))
+                });
                 net_shadows(run, &mut fragments);
                 fragments.push(surf[0]);
                 continue;
@@ -771,7 +865,7 @@ impl ObjectStage {
             list.clear();
             list.extend_from_slice(surf);
             list.extend(shad.iter().map(|&s| Fragment::Shadow(s)));
-            list.sort_by(|a, b| {
+            sort_stable(list, |a, b| {
                 a.depth()
                     .total_cmp(&b.depth())
                     .then_with(|| shadow(a).cmp(&shadow(b)))
@@ -844,48 +938,10 @@ impl ObjectStage {
             // Per edge the largest subsample offset: the row's x range per edge below is that
             // of its most favourable subsample, so that no covering pixel is left out.
             let reach = map3([0, 1, 2], |k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
-            // Pixels x whose edge functions `e(x) = e(0) - step·x`, plus `reach`, are >= 0 on
-            // every edge (exact integers), within the box (which holds them all): per edge
-            // `x <= E / step` (step > 0) or `x >= E / step` (step < 0), `E = e(0) + reach`.
-            // `E` grows by `rise` a row, so its quotient and remainder by `|step|` are
-            // carried from row to row (exactly), not divided anew.
-            let rise = map3(edges, |(u, v)| (v[0] - u[0]) * SUBPIXEL);
-            let d = map3(step, i64::abs);
-            let mut q = [0i64; 3];
-            let mut r = [0i64; 3];
-            let (mut dq, mut dr) = ([0i64; 3], [0i64; 3]);
-            for k in 0..3 {
-                let (u, v) = edges[k];
-                let e = edge(u, v, [0, ya * SUBPIXEL]) + reach[k];
-                if d[k] == 0 {
-                    (r[k], dr[k]) = (e, rise[k]); // a horizontal edge: E itself
-                    continue;
-                }
-                q[k] = floor_div(e, d[k]);
-                r[k] = e - q[k] * d[k];
-                dq[k] = floor_div(rise[k], d[k]);
-                dr[k] = rise[k] - dq[k] * d[k];
-            }
-            // Which edges bound x above (step > 0) and below (step < 0), as masks: the rows
-            // below take their bounds without a branch on the edges' directions.
-            let above = map3(step, |s| -((s > 0) as i64));
-            let below = map3(step, |s| -((s < 0) as i64));
-            let flat = map3(step, |s| s == 0);
+            let mut spans = Spans::new(edges, reach, ya, (bx0, bx1));
             for y in ya..=yb {
-                let (mut xa, mut xb) = (bx0, bx1);
-                let mut none = false;
-                for k in 0..3 {
-                    xb = xb.min((q[k] & above[k]) | (i64::MAX & !above[k]));
-                    xa = xa.max((q[k].wrapping_neg() & below[k]) | (i64::MIN & !below[k]));
-                    none |= flat[k] & (r[k] < 0);
-                    // The next row's: r stays in 0..d with one carry at most.
-                    q[k] += dq[k];
-                    r[k] += dr[k];
-                    let carry = ((d[k] != 0) & (r[k] >= d[k])) as i64;
-                    q[k] += carry;
-                    r[k] -= carry * d[k];
-                }
-                if none | (xa > xb) {
+                let (xa, xb) = spans.next();
+                if xa > xb {
                     continue;
                 }
                 let row = (y as usize - y0 as usize) * w;
@@ -1037,7 +1093,7 @@ impl ObjectStage {
                     }));
                 }
                 if sort && out.len() - start > 1 {
-                    out[start..].sort_by(|a, b| a.depth().total_cmp(&b.depth()));
+                    sort_stable(&mut out[start..], |a, b| a.depth().total_cmp(&b.depth()));
                 }
                 pixel(sc, pix, start, last);
             }
@@ -1054,7 +1110,7 @@ fn net_shadows(run: &mut Vec<ShadowFragment>, out: &mut Vec<Fragment>) {
     if run.is_empty() {
         return;
     }
-    run.sort_by_key(|s| s.light);
+    sort_stable(run, |a, b| a.light.cmp(&b.light));
     let first = out.len();
     let mut i = 0;
     while i < run.len() {
@@ -1073,8 +1129,28 @@ fn net_shadows(run: &mut Vec<ShadowFragment>, out: &mut Vec<Fragment>) {
             }));
         }
     }
-    out[first..].sort_by(|a, b| a.depth().total_cmp(&b.depth()));
+    sort_stable(&mut out[first..], |a, b| a.depth().total_cmp(&b.depth()));
     run.clear();
+}
+
+/// `v.sort_by(cmp)`: a stable sort, so the same order (a stable sort's result is fixed by the
+/// comparison); short slices, the lists of a pixel, by insertion, without the library's
+/// set-up.
+#[inline]
+fn sort_stable<T: Copy>(v: &mut [T], cmp: impl Fn(&T, &T) -> std::cmp::Ordering) {
+    if v.len() > 24 {
+        v.sort_by(cmp);
+        return;
+    }
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && cmp(&x, &v[j - 1]) == std::cmp::Ordering::Less {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+    }
 }
 
 #[cfg(test)]
@@ -1087,6 +1163,83 @@ mod tests {
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
         (*state >> 33) as i64
+    }
+
+    #[test]
+    fn floor_div_is_div_euclid() {
+        let mut seed = 0xf100_u64;
+        let mut cases = vec![(0, 1), (-1, 1), (1, 1), (-7, 2), (7, 2), (-6, 3), (6, 3)];
+        for big in [(1i64 << 52) - 1, 1 << 52, (1 << 53) + 1, i64::MAX / 2] {
+            cases.extend([
+                (big, 3),
+                (-big, 3),
+                (big, big),
+                (-big, big - 1),
+                (big - 1, big),
+            ]);
+        }
+        for _ in 0..200_000 {
+            let e = (lcg(&mut seed) << 20 | lcg(&mut seed)) - (1 << 50);
+            let d = (lcg(&mut seed) >> (lcg(&mut seed) % 31)).max(1);
+            cases.extend([(e, d), (e - e.rem_euclid(d), d), (e / 1000, d)]);
+        }
+        for (e, d) in cases {
+            assert_eq!(floor_div(e, d), e.div_euclid(d), "{e} / {d}");
+        }
+    }
+
+    #[test]
+    fn carried_spans_are_centre_spans() {
+        let (width, mut seed) = (64u32, 0x5ba5_u64);
+        for _ in 0..4000 {
+            let mut v = [[0i64; 2]; 3];
+            for p in &mut v {
+                let range = if lcg(&mut seed) % 8 == 0 {
+                    4 * 256 * 64
+                } else {
+                    80 * 256
+                };
+                for c in p.iter_mut() {
+                    *c = lcg(&mut seed) % range - 8 * 256;
+                    if lcg(&mut seed) % 4 == 0 {
+                        *c = (*c).div_euclid(256) * 256 + 128 * (lcg(&mut seed) % 2);
+                    }
+                }
+            }
+            let area2 = edge(v[0], v[1], v[2]);
+            if area2 == 0 {
+                continue;
+            }
+            if area2 < 0 {
+                v.swap(1, 2);
+            }
+            let t = ScreenTri {
+                v,
+                area2: area2.abs(),
+                z: [0.0; 3],
+                inv_w: [1.0; 3],
+                bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                src: 0,
+                shadow: None,
+                rows: (0, 0),
+                zplane: [0.0; 3],
+            };
+            let edges = [(v[0], v[1]), (v[1], v[2]), (v[2], v[0])];
+            let half = SUBPIXEL / 2;
+            let reach = map3(edges, |(u, w)| {
+                (w[0] - u[0]) * half - (w[1] - u[1]) * half - !owns_edge(u, w) as i64
+            });
+            let y0 = lcg(&mut seed) % 80 - 10;
+            let mut spans = Spans::new(edges, reach, y0, (0, width as i64 - 1));
+            for y in y0..y0 + 40 {
+                let (lo, hi) = spans.next();
+                let (a, b) = t.centre_span(y, width);
+                assert_eq!(lo > hi, a > b, "{v:?} row {y}");
+                if a <= b {
+                    assert_eq!((lo, hi), (a, b), "{v:?} row {y}");
+                }
+            }
+        }
     }
 
     #[test]
