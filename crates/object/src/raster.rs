@@ -844,7 +844,7 @@ impl ObjectStage {
             let end = touched.get(i + 1).map_or(surfaces.len(), |t| t.1 as usize);
             let surf = &surfaces[first as usize..end];
             let shadow_begin = if pix == 0 { 0 } else { start[pix - 1] as usize };
-            let shad = &sorted[shadow_begin..start[pix] as usize];
+            let shad = &mut sorted[shadow_begin..start[pix] as usize];
             if surf.is_empty() {
                 continue; // shadow polygons behind the last surface change nothing
             }
@@ -852,13 +852,11 @@ impl ObjectStage {
                 // One surface (most pixels): every shadow polygon kept lies in front of it, so
                 // the list is one run. `net_shadows` sorts the run by light, stably: the order
                 // of the depth-sorted list within a light, i.e. (light, depth), found in one
-                // sort here (the ties kept in the order found, as before).
-                run.clear();
-                run.extend_from_slice(shad);
-                sort_stable(run, |a, b| {
+                // sort here (the ties kept in the order found, as before), in place.
+                sort_stable(shad, |a, b| {
                     a.light.cmp(&b.light).then(a.depth.total_cmp(&b.depth))
                 });
-                net_shadows(run, &mut fragments);
+                net_shadows(shad, true, &mut fragments);
                 fragments.push(surf[0]);
                 continue;
             }
@@ -875,7 +873,8 @@ impl ObjectStage {
                 match f {
                     Fragment::Shadow(s) => run.push(s),
                     Fragment::Surface(_) => {
-                        net_shadows(run, &mut fragments);
+                        net_shadows(run, false, &mut fragments);
+                        run.clear();
                         fragments.push(f);
                     }
                 }
@@ -1106,11 +1105,14 @@ impl ObjectStage {
 /// counters of section 3.3 only matter where a surface passes, and there they see the same
 /// value. (A wall entered and left again in front of every surface adds +1 -1 = 0 and leaves
 /// the stream.) The kept polygons carry the depth of the run's last one of their light.
-fn net_shadows(run: &mut Vec<ShadowFragment>, out: &mut Vec<Fragment>) {
+/// `by_light`: the run is sorted by light already (a stable sort by light changes nothing).
+fn net_shadows(run: &mut [ShadowFragment], by_light: bool, out: &mut Vec<Fragment>) {
     if run.is_empty() {
         return;
     }
-    sort_stable(run, |a, b| a.light.cmp(&b.light));
+    if !by_light {
+        sort_stable(run, |a, b| a.light.cmp(&b.light));
+    }
     let first = out.len();
     let mut i = 0;
     while i < run.len() {
@@ -1130,7 +1132,6 @@ fn net_shadows(run: &mut Vec<ShadowFragment>, out: &mut Vec<Fragment>) {
         }
     }
     sort_stable(&mut out[first..], |a, b| a.depth().total_cmp(&b.depth()));
-    run.clear();
 }
 
 /// `v.sort_by(cmp)`: a stable sort, so the same order (a stable sort's result is fixed by the
