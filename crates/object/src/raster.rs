@@ -444,6 +444,7 @@ struct Scratch {
     /// Phase 1's per-subsample edge offsets and depth-plane y terms.
     offs: Vec<[i64; 3]>,
     zy: Vec<f64>,
+    sxf: Vec<f64>,
     last_depth: Vec<f64>,
     /// Phase 2's surfaces, pixel after pixel, and each touched pixel with where its begin.
     surfaces: Vec<Fragment>,
@@ -474,6 +475,61 @@ fn prefetch(t: &ScreenTri) {
             // SAFETY: a prefetch reads nothing architecturally and cannot fault; SSE, which it
             // needs, is part of x86-64.
             unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(line)) };
+        }
+    }
+}
+
+/// One row's pixels `xs` of a triangle (several subsamples): the edge functions `e0` at the
+/// first pixel's origin and their drop a pixel to the right, the row's first z-buffer entry
+/// `row` (in pixels), the depth plane, the screen triangle.
+struct Run {
+    e0: [i64; 3],
+    step: [i64; 3],
+    xs: (i64, i64),
+    row: usize,
+    zplane: [f64; 3],
+    tri: u32,
+}
+
+impl Run {
+    /// The depth test of the subsamples the triangle covers (`offs`, `sxf`, `zy`: per
+    /// subsample its edge offsets, x offset in pixels and depth-plane y term; `N` their
+    /// number, or 0 for any).
+    #[inline(always)]
+    fn test<const N: usize>(
+        &self,
+        offs: &[[i64; 3]],
+        sxf: &[f64],
+        zy: &[f64],
+        zbuf: &mut [f64],
+        owner: &mut [u32],
+    ) {
+        let n = if N == 0 { offs.len() } else { N };
+        let (offs, sxf, zy) = (&offs[..n], &sxf[..n], &zy[..n]);
+        let mut e0 = self.e0;
+        for x in self.xs.0..self.xs.1 + 1 {
+            let pix = self.row + x as usize;
+            // Inside: every edge > 0, or = 0 on an edge the triangle owns; the three sums are
+            // all >= 0 iff their bitwise or is (sign bits).
+            let mut inside = 0u64;
+            for (si, o) in offs.iter().enumerate() {
+                let e = (e0[0] + o[0]) | (e0[1] + o[1]) | (e0[2] + o[2]);
+                inside |= ((e >= 0) as u64) << si;
+            }
+            let xf = x as f64;
+            let (zs, os) = (&mut zbuf[pix * n..][..n], &mut owner[pix * n..][..n]);
+            while inside != 0 {
+                let si = inside.trailing_zeros() as usize;
+                inside &= inside - 1;
+                // (`x + sx / S` is `(x·S + sx) / S`, exactly.)
+                let z = self.zplane[0] * (xf + sxf[si]) + zy[si] + self.zplane[2];
+                let keep = z < zs[si];
+                zs[si] = if keep { z } else { zs[si] };
+                os[si] = if keep { self.tri } else { os[si] };
+            }
+            for (e, step) in e0.iter_mut().zip(self.step) {
+                *e -= step;
+            }
         }
     }
 }
@@ -904,6 +960,10 @@ impl ObjectStage {
         let zy = &mut sc.zy;
         refill(zy, n, 0.0);
         let pattern = &self.pattern[..];
+        // The subsamples' x offsets in pixels (exact: 8 fraction bits).
+        let sxf = &mut sc.sxf;
+        sxf.clear();
+        sxf.extend(pattern.iter().map(|&(sx, _)| sx as f64 / s));
         let bin = &self.surface_bins[b as usize];
         for (i, &ti) in bin.iter().enumerate() {
             if let Some(&next) = bin.get(i + PREFETCH) {
@@ -948,17 +1008,19 @@ impl ObjectStage {
                     // One subsample: the range is exactly the pixels it covers, so only the
                     // depth test is left. The range is marked touched whole (a touched pixel
                     // that no surface won makes no fragment).
-                    let (sx, sy) = pattern[0];
+                    let sy = pattern[0].1;
                     let (za, zc) = (t.zplane[0], t.zplane[2]);
                     let zy = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
-                    let mut qx = xa * SUBPIXEL + sx;
+                    // The subsample's x, `(x·S + sx) / S`, kept as a float stepped by 1 (exact:
+                    // an integer and a fraction of 8 bits, as the division gives it).
+                    let mut qx = xa as f64 + sxf[0];
                     let (lo, hi) = (row + xa as usize, row + xb as usize + 1);
                     for (zp, op) in zbuf[lo..hi].iter_mut().zip(&mut owner[lo..hi]) {
-                        let z = za * (qx as f64 / s) + zy + zc;
+                        let z = za * qx + zy + zc;
                         let keep = z < *zp;
                         *zp = if keep { z } else { *zp };
                         *op = if keep { ti } else { *op };
-                        qx += SUBPIXEL;
+                        qx += 1.0;
                     }
                     mark(touched, lo, hi);
                     continue;
@@ -968,33 +1030,23 @@ impl ObjectStage {
                     zy[si] = t.zplane[1] * ((y * SUBPIXEL + sy) as f64 / s);
                 }
                 let e_row = map3(edges, |(u, v)| edge(u, v, [0, y * SUBPIXEL]));
-                let mut e0 = map3([0, 1, 2], |k| e_row[k] - step[k] * xa);
-                for x in xa..xb + 1 {
-                    let pix = row + x as usize;
-                    // Inside: every edge > 0, or = 0 on an edge the triangle owns; the three
-                    // sums are all >= 0 iff their bitwise or is (sign bits).
-                    let mut inside = 0u64;
-                    for (si, o) in offs.iter().enumerate() {
-                        let e = (e0[0] + o[0]) | (e0[1] + o[1]) | (e0[2] + o[2]);
-                        inside |= ((e >= 0) as u64) << si;
-                    }
-                    while inside != 0 {
-                        let si = inside.trailing_zeros() as usize;
-                        inside &= inside - 1;
-                        let z = t.zplane[0] * ((x * SUBPIXEL + pattern[si].0) as f64 / s)
-                            + zy[si]
-                            + t.zplane[2];
-                        let k = pix * n + si;
-                        if z < zbuf[k] {
-                            zbuf[k] = z;
-                            owner[k] = ti;
-                            touched[pix / 64] |= 1 << (pix % 64);
-                        }
-                    }
-                    for k in 0..3 {
-                        e0[k] -= step[k];
-                    }
+                let e0 = map3([0, 1, 2], |k| e_row[k] - step[k] * xa);
+                let run = Run {
+                    e0,
+                    step,
+                    xs: (xa, xb),
+                    row,
+                    zplane: t.zplane,
+                    tri: ti,
+                };
+                // Common counts with their loops unrolled, the others as they come.
+                match n {
+                    4 => run.test::<4>(offs, sxf, zy, zbuf, owner),
+                    16 => run.test::<16>(offs, sxf, zy, zbuf, owner),
+                    _ => run.test::<0>(offs, sxf, zy, zbuf, owner),
                 }
+                // The range marked touched whole, as above.
+                mark(touched, row + xa as usize, row + xb as usize + 1);
             }
         }
     }
