@@ -117,7 +117,11 @@ impl FastPipeline {
     /// *redefine* and *delete* commands) before its first pixel, for a caller that lays out
     /// the surfaces itself (the renderer: straight from the object stage's lists, with no
     /// commands); `None` where [`FastPipeline::run_commands`] would use the golden model.
-    pub fn loaded<'a>(&self, header: &Header, loading: impl Iterator<Item = &'a Command>) -> Option<Loaded<'_>> {
+    pub fn loaded<'a>(
+        &self,
+        header: &Header,
+        loading: impl Iterator<Item = &'a Command>,
+    ) -> Option<Loaded<'_>> {
         let layout = self.layout.as_ref()?;
         let mut slots: Vec<Option<LightData>> = vec![None; header.light_pairs as usize + 1];
         for c in loading {

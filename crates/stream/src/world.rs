@@ -72,7 +72,11 @@ fn finite(field: &str, v: &[f64]) -> Result<(), EncodeError> {
 
 #[cold]
 fn not_finite(field: &str, v: &[f64]) -> EncodeError {
-    let x = v.iter().find(|x| !x.is_finite()).copied().unwrap_or(f64::NAN);
+    let x = v
+        .iter()
+        .find(|x| !x.is_finite())
+        .copied()
+        .unwrap_or(f64::NAN);
     err(field, format!("{x} is not a finite number"))
 }
 
