@@ -240,14 +240,10 @@ fn sources(scene: &Scene) -> Vec<SourceTri> {
     for (oi, o) in scene.objects.iter().enumerate() {
         let m = &o.mesh;
         let (p, n) = (&m.positions[..], &m.normals[..]);
-        let default = Material::default();
         out.extend(m.triangles.iter().map(|t| {
             // (Arrays written element by element: an array `map` here goes through a copy
             // on the stack that stalls on store forwarding.)
-            let material = match m.materials.get(t.material as usize) {
-                Some(x) => *x,
-                None => default,
-            };
+            let material = m.material(m.material_index(t));
             SourceTri {
                 p: [p[t.p[0] as usize], p[t.p[1] as usize], p[t.p[2] as usize]],
                 n: [n[t.n[0] as usize], n[t.n[1] as usize], n[t.n[2] as usize]],

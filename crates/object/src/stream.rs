@@ -54,23 +54,33 @@ impl StreamEncoder {
             processor,
             light_pairs: stage.lights.len() as u16,
         };
-        // Neighbouring triangles mostly share their material: each run is encoded once.
+        // Each object's materials encoded once, on first use (a material no triangle uses is
+        // never refused), per source triangle in the order of `stage.sources`.
         let mut materials = Vec::with_capacity(stage.sources.len());
-        let mut last: Option<(proof_scene::Material, proof_stream::Material)> = None;
-        for t in &stage.sources {
-            let m = &t.material;
-            let encoded = match last {
-                Some((world, encoded)) if world == *m => encoded,
-                _ => encoder
-                    .material(m.ka, m.kd, m.ks, m.m)
-                    .map_err(|e| EncodeError {
-                        field: format!("object {}: {}", t.object, e.field),
-                        message: e.message,
-                    })?,
-            };
-            last = Some((*m, encoded));
-            materials.push(encoded);
+        for (oi, o) in scene.objects.iter().enumerate() {
+            let mesh = &o.mesh;
+            let mut encoded: Vec<Option<proof_stream::Material>> =
+                vec![None; mesh.materials.len() + 1];
+            for t in &mesh.triangles {
+                let k = mesh.material_index(t);
+                let e = match encoded[k] {
+                    Some(e) => e,
+                    None => {
+                        let m = mesh.material(k);
+                        let e =
+                            encoder
+                                .material(m.ka, m.kd, m.ks, m.m)
+                                .map_err(|e| EncodeError {
+                                    field: format!("object {oi}: {}", e.field),
+                                    message: e.message,
+                                })?;
+                        *encoded[k].insert(e)
+                    }
+                };
+                materials.push(e);
+            }
         }
+        debug_assert_eq!(materials.len(), stage.sources.len());
         Ok(StreamEncoder {
             encoder,
             centre,

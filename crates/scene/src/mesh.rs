@@ -747,6 +747,19 @@ pub fn builtin(name: &str) -> Option<Mesh> {
 }
 
 impl Mesh {
+    /// The index into `materials` of triangle `t`'s material, or `materials.len()` for the
+    /// default material (a triangle whose file named none).
+    #[inline]
+    pub fn material_index(&self, t: &Triangle) -> usize {
+        (t.material as usize).min(self.materials.len())
+    }
+
+    /// Material `k` of [`Mesh::material_index`].
+    #[inline]
+    pub fn material(&self, k: usize) -> Material {
+        self.materials.get(k).copied().unwrap_or_default()
+    }
+
     /// Axis-aligned bounds of the positions.
     pub fn bounds(&self) -> (V3, V3) {
         let mut lo = [f64::INFINITY; 3];
