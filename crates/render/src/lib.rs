@@ -359,7 +359,7 @@ impl Frame {
     ) -> Result<BandOut, FrameError> {
         let mut out = BandOut::default();
         let pixels = ((band.y1 - band.y0) * band.width) as usize;
-        out.counts.reserve(pixels);
+        out.counts.resize(pixels, 0);
         let formats = &self.profile.formats;
         let mut pipe = match mode {
             Mode::Golden => base.clone(),
@@ -388,13 +388,17 @@ impl Frame {
                 p.command(&Command::NewScanline);
             }
             let row = ((y - band.y0) * band.width) as usize;
+            let offsets = &band.offsets[row..=row + band.width as usize];
+            if !commands && offsets[0] == offsets[band.width as usize] {
+                continue; // a row without objects: nothing to shade, count or record
+            }
             for x in 0..band.width {
                 let i = row + x as usize;
-                let list = &band.fragments[band.offsets[i] as usize..band.offsets[i + 1] as usize];
-                if list.is_empty() && !commands {
-                    out.counts.push(0); // most pixels: nothing to shade, count or record
-                    continue;
+                let (a, b) = (offsets[x as usize], offsets[x as usize + 1]);
+                if a == b && !commands {
+                    continue; // most pixels: nothing to shade, count or record
                 }
+                let list = &band.fragments[a as usize..b as usize];
                 let surfaces = list
                     .iter()
                     .filter(|f| matches!(f, Fragment::Surface(_)))
@@ -448,7 +452,7 @@ impl Frame {
                     Mode::Lanes(_) | Mode::Float => surfaces,
                     Mode::Golden | Mode::Gouraud => (out.entries.len() - before) as u32,
                 };
-                out.counts.push(shaded);
+                out.counts[i] = shaded;
                 if record {
                     out.commands.extend_from_slice(&cmds);
                 }
