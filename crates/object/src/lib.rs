@@ -301,37 +301,13 @@ impl Tris {
     }
 }
 
-/// `items.iter().map(f).collect()`, the items shared among the machine's threads in contiguous
-/// runs (scoped threads, in order: the result is the sequential one).
+/// `items.iter().map(f).collect()`, the items shared among the threads of rayon's pool one at
+/// a time (their sizes vary: a light's walls, a chunk of triangles), the results in order. The
+/// pool is the one the bands run on, so the set-up does not compete with idle workers of
+/// another set of threads.
 fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if threads <= 1 || items.len() <= 1 {
-        return items.iter().map(f).collect();
-    }
-    // Jobs are taken one at a time from a shared counter (their sizes vary: a light's walls,
-    // a chunk of triangles), each result put back in its place.
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut done: Vec<(usize, R)> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads.min(items.len()))
-            .map(|_| {
-                s.spawn(|| {
-                    let mut mine = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(item) = items.get(i) else { break };
-                        mine.push((i, f(item)));
-                    }
-                    mine
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .flat_map(|h| h.join().expect("a set-up thread panicked"))
-            .collect()
-    });
-    done.sort_unstable_by_key(|d| d.0);
-    done.into_iter().map(|d| d.1).collect()
+    use rayon::prelude::*;
+    items.par_iter().with_max_len(1).map(&f).collect()
 }
 
 /// The diagonal of the bounds of every object.
