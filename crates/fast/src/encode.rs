@@ -28,6 +28,13 @@ impl WorldSurfaces {
     pub fn is_empty(&self) -> bool {
         self.lit.is_empty()
     }
+    pub fn clear(&mut self) {
+        for v in self.normal.iter_mut().chain(&mut self.point) {
+            v.clear();
+        }
+        self.material.clear();
+        self.lit.clear();
+    }
     pub fn reserve(&mut self, n: usize) {
         for v in self.normal.iter_mut().chain(&mut self.point) {
             v.reserve(n);

@@ -121,6 +121,31 @@ pub struct Rendered {
     pub stats: Stats,
 }
 
+/// Per-thread working vectors of [`Frame::band`] (the lanes' inputs and outputs).
+#[derive(Default)]
+struct Scratch {
+    world: WorldSurfaces,
+    lanes: Surfaces,
+    /// Each surface's index in the band's fragments (to name a refused one's pixel).
+    places: Vec<u32>,
+    masks: Vec<u64>,
+    rgb: Vec<[i32; 3]>,
+}
+
+impl Scratch {
+    fn clear(&mut self) {
+        self.world.clear();
+        self.lanes.clear();
+        self.places.clear();
+        self.masks.clear();
+        self.rgb.clear();
+    }
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
 /// A frame prepared: the object stage set up, the stream encoding and loading mode fixed.
 pub struct Frame {
     pub stage: ObjectStage,
@@ -367,10 +392,18 @@ impl Frame {
         };
         let commands = record || pipe.is_some();
         let mut cmds = Vec::new();
-        let mut world = WorldSurfaces::default();
-        let mut places = Vec::new();
+        // The band's working vectors, kept per thread from band to band (no allocation per
+        // band); a band that fails leaves fresh ones to the next.
+        let mut scratch = SCRATCH.with(|s| std::mem::take(&mut *s.borrow_mut()));
+        scratch.clear();
+        let Scratch {
+            world,
+            lanes,
+            places,
+            masks,
+            rgb,
+        } = &mut scratch;
         let mut floats = FloatSurfaces::default();
-        let mut masks = Vec::new();
         if let Mode::Lanes(_) = mode {
             world.reserve(band.fragments.len());
             masks.reserve(band.fragments.len());
@@ -460,9 +493,8 @@ impl Frame {
         }
         match &mode {
             Mode::Lanes(l) => {
-                let mut lanes = Surfaces::default();
                 lanes.reserve(world.len());
-                if let Err(i) = world.encode_into(&self.enc.encoder, &mut lanes) {
+                if let Err(i) = world.encode_into(&self.enc.encoder, lanes) {
                     // The encoder refuses surface i: it says why, of its pixel.
                     let at = places[i];
                     let pixel = band.offsets.partition_point(|&o| o <= at) as u32 - 1;
@@ -474,11 +506,11 @@ impl Frame {
                     .expect("the bulk encoding refuses a surface the encoder refuses");
                     return Err(FrameError::Pixel { x, y, source });
                 }
-                let mut rgb = vec![[0i32; 3]; lanes.len()];
-                l.shade(&lanes, &mut rgb);
+                rgb.resize(lanes.len(), [0; 3]);
+                l.shade(lanes, rgb);
                 out.entries = rgb
                     .iter()
-                    .zip(&masks)
+                    .zip(masks.iter())
                     .map(|(c, &m)| (c.map(|v| Intensity(v as u32).to_f64(formats) as f32), m))
                     .collect();
             }
@@ -487,7 +519,7 @@ impl Frame {
                 proof_fast::float::shade(&self.float_lights, &floats, 0, &mut rgb);
                 out.entries = rgb
                     .iter()
-                    .zip(&masks)
+                    .zip(masks.iter())
                     .map(|(c, &m)| (c.map(|v| v.clamp(0.0, 1.0)), m))
                     .collect();
             }
@@ -496,6 +528,7 @@ impl Frame {
             }
             Mode::Gouraud => {}
         }
+        SCRATCH.with(|s| *s.borrow_mut() = scratch);
         Ok(out)
     }
 
