@@ -84,6 +84,9 @@ impl Layout {
             && ft + 15 - f.vector_frac_bits < 31
             && ft <= 30
             && f.coefficient_bits + f.light_intensity_bits + f.dot_bits <= 31
+            // k and I (at most 1.0 = 2^bits) below 2^15: their product is one `vpmaddwd`.
+            && f.coefficient_bits <= 14
+            && f.light_intensity_bits <= 14
             && f.intensity_bits <= 29
             && (((1u64 << f.exponent_bits) - 1) * ((f.dot_bits as u64) << ft)) < (1 << 31);
         if !fits {
@@ -137,23 +140,43 @@ impl Layout {
         let half = V::splat(1).sll(shift).srl(V::splat(1));
         // No closures or `array::map` in the kernel: LLVM does not inline them into the
         // AVX-512 function, and the intrinsics inside them then become calls.
+        let u = [
+            self.clamp_vec(v[0].mul(t).add(half).sra(shift)),
+            self.clamp_vec(v[1].mul(t).add(half).sra(shift)),
+            self.clamp_vec(v[2].mul(t).add(half).sra(shift)),
+        ];
+        if !V::any(zero) {
+            return u; // no zero vector among the lanes (nearly always)
+        }
         let z = V::splat(0);
         [
-            V::select(zero, z, self.clamp_vec(v[0].mul(t).add(half).sra(shift))),
-            V::select(zero, z, self.clamp_vec(v[1].mul(t).add(half).sra(shift))),
-            V::select(zero, z, self.clamp_vec(v[2].mul(t).add(half).sra(shift))),
+            V::select(zero, z, u[0]),
+            V::select(zero, z, u[1]),
+            V::select(zero, z, u[2]),
         ]
     }
 
     /// `Vector::dot` then `Dot::clamp_round`.
     #[inline(always)]
     pub fn dot<V: Lanes>(&self, n: &[V; 3], a: &[V; 3]) -> V {
-        let x = n[0].mul(a[0]).add(n[1].mul(a[1])).add(n[2].mul(a[2]));
-        let d = x
-            .add(V::splat(1 << (self.dot_shift - 1)))
+        self.round_dot(n[0].mul(a[0]).add(n[1].mul(a[1])).add(n[2].mul(a[2])))
+    }
+
+    /// [`Layout::dot`] of vectors packed by [`pack_lanes`]: two `vpmaddwd`, the same wrapping
+    /// sum `(n0·a0 + n1·a1) + n2·a2` of exact 32-bit products.
+    #[inline(always)]
+    pub fn dot_packed<V: Lanes>(&self, n: &[V; 2], a: &[V; 2]) -> V {
+        self.round_dot(n[0].madd16(a[0]).add(n[1].madd16(a[1])))
+    }
+
+    /// `Dot::clamp_round` of an exact dot product.
+    #[inline(always)]
+    fn round_dot<V: Lanes>(&self, x: V) -> V {
+        // `x <= 0` gives 0: then `x + half < 2^shift`, so the shifted sum is 0 or negative.
+        x.add(V::splat(1 << (self.dot_shift - 1)))
             .sra(V::splat(self.dot_shift))
-            .min(V::splat(self.one_d));
-        V::select(x.gt(V::splat(0)), d, V::splat(0))
+            .min(V::splat(self.one_d))
+            .max(V::splat(0))
     }
 
     /// `ExponentUnit::pow`.
@@ -190,12 +213,26 @@ impl Layout {
     }
 }
 
+/// A vector's components (each within 16 signed bits: `Layout::new` checks the format) as two
+/// lanes of 16-bit pairs: `(c0, c1)` and `(c2, 0)`.
+#[inline(always)]
+fn pack_lanes<V: Lanes>(v: &[V; 3]) -> [V; 2] {
+    let lo = V::splat(0xffff);
+    [v[0].and(lo).add(v[1].sll(V::splat(16))), v[2].and(lo)]
+}
+
+/// [`pack_lanes`] of one vector.
+fn pack(v: [i32; 3]) -> [i32; 2] {
+    pack_lanes(&v)
+}
+
 /// One loaded light pair in lane form.
 #[derive(Debug, Clone, Copy)]
 enum PairLight {
     Directional {
-        l: [i32; 3],
-        h: [i32; 3],
+        /// `L` and `H` packed for `Layout::dot_packed`.
+        l: [i32; 2],
+        h: [i32; 2],
     },
     Positional {
         p: [i32; 3],
@@ -242,9 +279,14 @@ impl Lights {
                     if !short(l) || !short(h) {
                         return None;
                     }
-                    lights
-                        .pairs
-                        .push((slot as u32 - 1, i, PairLight::Directional { l, h }));
+                    lights.pairs.push((
+                        slot as u32 - 1,
+                        i,
+                        PairLight::Directional {
+                            l: pack(l),
+                            h: pack(h),
+                        },
+                    ));
                 }
                 LightData::Positional {
                     position,
@@ -343,7 +385,7 @@ fn shade_lanes<V: Lanes>(
     if let Some(ia) = lights.ambient {
         let ka = V::load3(&s.ka, i);
         for c in 0..3 {
-            acc[c] = lay.accumulate(acc[c], ka[c].mul(V::splat(ia[c])), V::splat(lay.one_d));
+            acc[c] = lay.accumulate(acc[c], ka[c].madd16(V::splat(ia[c])), V::splat(lay.one_d));
         }
     }
     if lights.pairs.is_empty() {
@@ -356,6 +398,7 @@ fn shade_lanes<V: Lanes>(
         V::load(&s.m, i),
     );
     let lit_words = [V::load(&s.lit[0], i), V::load(&s.lit[1], i)];
+    let n_packed = pack_lanes(&n);
     for &(bit, intensity, light) in &lights.pairs {
         // The pair's shadow counter: lanes inside a shadow polyhedron keep I_in.
         let word = lit_words[(bit / 32) as usize];
@@ -363,9 +406,18 @@ fn shade_lanes<V: Lanes>(
             .srl(V::splat((bit % 32) as i32))
             .and(V::splat(1))
             .eq(V::splat(1));
+        if !V::any(lit) {
+            continue; // every lane in this pair's shadow: I_in passes unchanged
+        }
         // A of Table 2 for the diffuse (2l-1) and the specular (2l) processor.
-        let (a_d, a_s) = match light {
-            PairLight::Directional { l, h } => (V::splat3(l), V::splat3(h)),
+        let (d, d_s) = match light {
+            PairLight::Directional { l, h } => {
+                let (l, h) = (
+                    [V::splat(l[0]), V::splat(l[1])],
+                    [V::splat(h[0]), V::splat(h[1])],
+                );
+                (lay.dot_packed(&n_packed, &l), lay.dot_packed(&n_packed, &h))
+            }
             PairLight::Positional { p: pp, e, half } => {
                 let pp = V::splat3(pp);
                 let v = [
@@ -381,19 +433,23 @@ fn shade_lanes<V: Lanes>(
                     lay.clamp_vec(e[1].add(w_in[1])),
                     lay.clamp_vec(e[2].add(w_in[2])),
                 ];
-                (l, lay.normalize(w))
+                (lay.dot(&n, &l), lay.dot(&n, &lay.normalize(w)))
             }
         };
-        let d = lay.dot(&n, &a_d);
-        let dm = lay.pow(lay.dot(&n, &a_s), m);
+        let dm = lay.pow(d_s, m);
+        let all = V::all(lit);
         for c in 0..3 {
             let i_c = V::splat(intensity[c]);
             let after = lay.accumulate(
-                lay.accumulate(acc[c], kd[c].mul(i_c), d),
-                ks[c].mul(i_c),
+                lay.accumulate(acc[c], kd[c].madd16(i_c), d),
+                ks[c].madd16(i_c),
                 dm,
             );
-            acc[c] = V::select(lit, after, acc[c]);
+            acc[c] = if all {
+                after
+            } else {
+                V::select(lit, after, acc[c])
+            };
         }
     }
     store(acc, out, i - base)

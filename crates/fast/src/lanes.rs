@@ -19,6 +19,10 @@ pub trait Lanes: Copy {
     fn sub(self, o: Self) -> Self;
     /// Low 32 bits of the product (exact where the callers use it).
     fn mul(self, o: Self) -> Self;
+    /// Per lane, the sum of the products of the two lanes' signed 16-bit halves, wrapping
+    /// (`vpmaddwd`): with both high halves 0 and values below 2^15, the product of the lanes;
+    /// of two packed 16-bit pairs, their dot product.
+    fn madd16(self, o: Self) -> Self;
     /// Arithmetic shift right by per-lane counts (32 or more, as unsigned: the sign).
     fn sra(self, s: Self) -> Self;
     /// Logical shift right by per-lane counts (32 or more, as unsigned: 0).
@@ -36,6 +40,10 @@ pub trait Lanes: Copy {
     /// Unsigned `self >= o`.
     fn ge_u(self, o: Self) -> Self::M;
     fn select(m: Self::M, a: Self, b: Self) -> Self;
+    /// Whether every lane of `m` is set.
+    fn all(m: Self::M) -> bool;
+    /// Whether any lane of `m` is set.
+    fn any(m: Self::M) -> bool;
     /// Lanes of `t` at the indices `self` (each in `0..64`); `t` has 64 entries.
     fn lookup64(self, t: &Table64) -> Self;
 
@@ -85,6 +93,13 @@ impl Lanes for i32 {
     #[inline(always)]
     fn mul(self, o: i32) -> i32 {
         self.wrapping_mul(o)
+    }
+    #[inline(always)]
+    fn madd16(self, o: i32) -> i32 {
+        let (a, b) = (self as u32, o as u32);
+        let lo = (a as u16 as i16 as i32) * (b as u16 as i16 as i32);
+        let hi = ((a >> 16) as u16 as i16 as i32) * ((b >> 16) as u16 as i16 as i32);
+        lo.wrapping_add(hi) // (only -2^15 · -2^15 twice leaves i32, and wraps as vpmaddwd)
     }
     // Counts outside 0..32 (as unsigned) behave as AVX-512's variable shifts do: 0, or the
     // sign for the arithmetic shift. The kernel relies on it only in lanes it discards (a zero
@@ -140,6 +155,14 @@ impl Lanes for i32 {
         } else {
             b
         }
+    }
+    #[inline(always)]
+    fn all(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
     }
     #[inline(always)]
     fn lookup64(self, t: &Table64) -> i32 {
@@ -298,6 +321,10 @@ mod avx512 {
             unsafe { Avx512(_mm512_mullo_epi32(self.0, o.0)) }
         }
         #[inline(always)]
+        fn madd16(self, o: Self) -> Self {
+            unsafe { Avx512(_mm512_madd_epi16(self.0, o.0)) }
+        }
+        #[inline(always)]
         fn sra(self, s: Self) -> Self {
             unsafe { Avx512(_mm512_srav_epi32(self.0, s.0)) }
         }
@@ -344,6 +371,14 @@ mod avx512 {
         #[inline(always)]
         fn select(m: __mmask16, a: Self, b: Self) -> Self {
             unsafe { Avx512(_mm512_mask_blend_epi32(m, b.0, a.0)) }
+        }
+        #[inline(always)]
+        fn all(m: __mmask16) -> bool {
+            m == 0xffff
+        }
+        #[inline(always)]
+        fn any(m: __mmask16) -> bool {
+            m != 0
         }
         #[inline(always)]
         fn lookup64(self, t: &Table64) -> Self {
