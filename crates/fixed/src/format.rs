@@ -113,7 +113,7 @@ impl VecComp {
         let scale = (1u64 << f.vector_frac_bits) as f64;
         let (lo, hi) = VecComp::bounds(f);
         let r = round_half_away(x * scale);
-        if !x.is_finite() || r < lo as f64 || r > hi as f64 {
+        if !x.is_finite() || r < lo || r > hi {
             return Err(VecComp::outside(x, f));
         }
         Ok(VecComp(r as i32))

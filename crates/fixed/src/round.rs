@@ -64,19 +64,16 @@ pub fn mantissa(x: u64, f: u32) -> u64 {
     }
 }
 
-/// `f64::round` (to nearest, halves away from zero) by integer truncation and an exact
-/// fractional part, without the libm call the x86-64 baseline makes of `round` (it is paid for
-/// every encoded component). Equal to `f64::round` except that a zero result is always `+0`.
+/// `f64::round(x) as i64` (to nearest, halves away from zero; saturating; NaN gives 0) by
+/// integer truncation and an exact fractional part, without the libm call the x86-64 baseline
+/// makes of `round` (it is paid for every encoded component and every snapped vertex).
 #[inline]
-pub fn round_half_away(x: f64) -> f64 {
-    const EXACT: f64 = (1u64 << 52) as f64;
-    if x.is_nan() || x.abs() >= EXACT {
-        return x; // already an integer (or not a number)
-    }
+pub fn round_half_away(x: f64) -> i64 {
     let t = x as i64;
-    // `x - t` is exact: the fraction bits of `x` within its own exponent.
+    // `x - t` is exact where it matters (|x| < 2^52: the fraction bits of `x` within its own
+    // exponent); beyond, `x` is an integer or `t` saturates, and the correction saturates too.
     let f = x - t as f64;
-    (t + (f >= 0.5) as i64 - (f <= -0.5) as i64) as f64
+    t.saturating_add((f >= 0.5) as i64 - (f <= -0.5) as i64)
 }
 
 #[cfg(test)]
@@ -118,7 +115,7 @@ mod tests {
 
     #[test]
     fn round_half_away_is_std_round() {
-        let mut cases = vec![
+        let mut values = vec![
             0.0,
             -0.0,
             0.5,
@@ -132,32 +129,35 @@ mod tests {
             4503599627370495.5,
             -4503599627370495.5,
             4503599627370496.0,
+            4503599627370497.0,
+            9.223372036854775e18,
+            -9.223372036854775e18,
+            9.3e18,
+            -9.3e18,
             1e300,
             -1e300,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
             f64::INFINITY,
             f64::NEG_INFINITY,
+            f64::NAN,
             8191.5,
             -8192.5,
-            1.0 - f64::EPSILON / 4.0,
         ];
         let mut state = 0x2545_f491_4f6c_dd1du64;
         for _ in 0..200_000 {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
-            let bits = state;
-            let v = f64::from_bits(bits);
-            if v.is_finite() {
-                cases.push(v);
-            }
-            // Values near the halves of the scales that are encoded (2^8 .. 2^16).
-            let k = (bits >> 40) as f64 / 16.0 - 2.0e5;
-            cases.extend([k, k + 0.5, -(k + 0.5)]);
+            let r = f64::from_bits(state);
+            values.extend([r, -r]);
+            // Values near the halves of the scales that are encoded (2^8 .. 2^16) and snapped.
+            let m = (state >> 40) as f64 / (1u64 << (state % 40)) as f64 - 2.0e5;
+            values.extend([m, m.floor() + 0.5, -(m.floor() + 0.5)]);
         }
-        for x in cases {
-            let (a, b) = (round_half_away(x), x.round());
-            assert!(a == b, "{x:e}: {a} against {b}");
+        for x in values {
+            assert_eq!(round_half_away(x), x.round() as i64, "{x:e}");
         }
-        assert!(round_half_away(f64::NAN).is_nan());
     }
 }

@@ -7,6 +7,7 @@
 //! triangles sharing an edge never both cover, nor both miss, a subsample on it.
 
 use crate::{ObjectStage, BAND_ROWS};
+use proof_fixed::round::round_half_away;
 use proof_scene::math::{M4, V3};
 use proof_scene::samples::SUBPIXEL;
 use proof_scene::Interpolation;
@@ -163,18 +164,6 @@ fn plane(k: usize, c: &[f64; 4]) -> f64 {
     }
 }
 
-/// `x.round() as i64` (half away from zero, saturating, NaN → 0) without the library call
-/// `round` is on baseline x86-64, and without a branch on the fraction: `t = trunc(x)` is
-/// exact as an integer and back, `x - t` is exact (the fraction of `x`), and stepping away
-/// from zero where it is at least one half is rounding half away from zero; where `x` is
-/// beyond i64, `t` saturates and so does the step.
-#[inline]
-fn round_i64(x: f64) -> i64 {
-    let t = x as i64;
-    let f = x - t as f64;
-    t.saturating_add((f >= 0.5) as i64 - (f <= -0.5) as i64)
-}
-
 /// `proof_scene::math::mul_h`, the same expression (so the same result), here so that it is
 /// inlined.
 #[inline(always)]
@@ -194,8 +183,8 @@ fn project(c: &[f64; 4], b: [f64; 3], w: f64, h: f64) -> Projected {
     let y = (0.5 - c[1] * iw * 0.5) * h;
     (
         [
-            round_i64(x * SUBPIXEL as f64),
-            round_i64(y * SUBPIXEL as f64),
+            round_half_away(x * SUBPIXEL as f64),
+            round_half_away(y * SUBPIXEL as f64),
         ],
         c[2] * iw,
         iw,
@@ -1218,6 +1207,45 @@ mod tests {
         (*state >> 33) as i64
     }
 
+    /// A random screen triangle for 64-pixel-wide tests: vertices within a few pixels of the
+    /// image, some far, some snapped to pixel centres (with `edges`, to pixel edges too);
+    /// `None` where it is degenerate.
+    fn random_tri(seed: &mut u64, edges: bool) -> Option<ScreenTri> {
+        let mut v = [[0i64; 2]; 3];
+        for p in &mut v {
+            let range = if lcg(seed) % 8 == 0 {
+                4 * 256 * 64
+            } else {
+                80 * 256
+            };
+            for c in p.iter_mut() {
+                *c = lcg(seed) % range - 8 * 256;
+                if lcg(seed) % 4 == 0 {
+                    let half = if edges { 128 * (lcg(seed) % 2) } else { 128 };
+                    *c = (*c).div_euclid(256) * 256 + half;
+                }
+            }
+        }
+        let area2 = edge(v[0], v[1], v[2]);
+        if area2 == 0 {
+            return None;
+        }
+        if area2 < 0 {
+            v.swap(1, 2);
+        }
+        Some(ScreenTri {
+            v,
+            area2: area2.abs(),
+            z: [0.0; 3],
+            inv_w: [1.0; 3],
+            bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            src: 0,
+            shadow: None,
+            rows: (0, 0),
+            zplane: [0.0; 3],
+        })
+    }
+
     #[test]
     fn floor_div_is_div_euclid() {
         let mut seed = 0xf100_u64;
@@ -1245,38 +1273,10 @@ mod tests {
     fn carried_spans_are_centre_spans() {
         let (width, mut seed) = (64u32, 0x5ba5_u64);
         for _ in 0..4000 {
-            let mut v = [[0i64; 2]; 3];
-            for p in &mut v {
-                let range = if lcg(&mut seed) % 8 == 0 {
-                    4 * 256 * 64
-                } else {
-                    80 * 256
-                };
-                for c in p.iter_mut() {
-                    *c = lcg(&mut seed) % range - 8 * 256;
-                    if lcg(&mut seed) % 4 == 0 {
-                        *c = (*c).div_euclid(256) * 256 + 128 * (lcg(&mut seed) % 2);
-                    }
-                }
-            }
-            let area2 = edge(v[0], v[1], v[2]);
-            if area2 == 0 {
+            let Some(t) = random_tri(&mut seed, true) else {
                 continue;
-            }
-            if area2 < 0 {
-                v.swap(1, 2);
-            }
-            let t = ScreenTri {
-                v,
-                area2: area2.abs(),
-                z: [0.0; 3],
-                inv_w: [1.0; 3],
-                bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-                src: 0,
-                shadow: None,
-                rows: (0, 0),
-                zplane: [0.0; 3],
             };
+            let v = t.v;
             let edges = [(v[0], v[1]), (v[1], v[2]), (v[2], v[0])];
             let half = SUBPIXEL / 2;
             let reach = map3(edges, |(u, w)| {
@@ -1296,85 +1296,14 @@ mod tests {
     }
 
     #[test]
-    fn round_i64_is_round_as_i64() {
-        let mut values = vec![
-            0.0,
-            -0.0,
-            0.5,
-            -0.5,
-            1.5,
-            -1.5,
-            2.5,
-            -2.5,
-            0.49999999999999994,
-            -0.49999999999999994,
-            4503599627370495.5,
-            -4503599627370495.5,
-            4503599627370497.0,
-            9.223372036854775e18,
-            -9.223372036854775e18,
-            9.3e18,
-            -9.3e18,
-            1e300,
-            -1e300,
-            f64::MAX,
-            f64::MIN,
-            f64::MIN_POSITIVE,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NAN,
-        ];
-        let mut seed = 0x0dd_u64;
-        for _ in 0..200_000 {
-            let m = (lcg(&mut seed) - (1 << 30)) as f64 / (1u64 << (lcg(&mut seed) % 40)) as f64;
-            values.push(m);
-            values.push(m.floor() + 0.5);
-            let r = f64::from_bits(lcg(&mut seed) as u64 ^ ((lcg(&mut seed) as u64) << 33));
-            values.extend([r, -r]);
-        }
-        for x in values {
-            assert_eq!(round_i64(x), x.round() as i64, "{x:e}");
-        }
-    }
-
-    #[test]
     fn exact_centre_spans_are_the_covered_pixels_of_the_conservative_spans() {
         let (width, mut seed) = (64u32, 0x5eed_u64);
         for _ in 0..4000 {
             // Vertices within a few pixels of the image, some on pixel centres, some far.
-            let mut v = [[0i64; 2]; 3];
-            for p in &mut v {
-                let far = lcg(&mut seed) % 8 == 0;
-                let range = if far {
-                    4 * 256 * width as i64
-                } else {
-                    80 * 256
-                };
-                for c in p.iter_mut() {
-                    *c = lcg(&mut seed) % range - 8 * 256;
-                    if lcg(&mut seed) % 4 == 0 {
-                        *c = (*c).div_euclid(256) * 256 + 128;
-                    }
-                }
-            }
-            let area2 = edge(v[0], v[1], v[2]);
-            if area2 == 0 {
+            let Some(t) = random_tri(&mut seed, false) else {
                 continue;
-            }
-            if area2 < 0 {
-                v.swap(1, 2);
-            }
-            let t = ScreenTri {
-                v,
-                area2: area2.abs(),
-                z: [0.0; 3],
-                inv_w: [1.0; 3],
-                bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-                src: 0,
-                shadow: None,
-                rows: (0, 0),
-                zplane: [0.0; 3],
             };
+            let v = t.v;
             let ys = v.map(|p| p[1].div_euclid(SUBPIXEL));
             let (y_lo, y_hi) = (ys.iter().min().unwrap(), ys.iter().max().unwrap());
             for y in (*y_lo).max(0)..=(*y_hi).min(63) {
