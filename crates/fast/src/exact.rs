@@ -68,6 +68,9 @@ pub struct Layout {
     term_shift: i32,
     rsqrt: LaneTable,
     rsqrt_odd_offset: i32,
+    /// The vector format is exactly 16 signed bits: its saturating adder and subtracter are
+    /// `vpaddsw` / `vpsubsw` on packed pairs.
+    vec16: bool,
     log: LaneTable,
     exp: LaneTable,
 }
@@ -106,6 +109,7 @@ impl Layout {
                 - f.intensity_bits) as i32,
             rsqrt: LaneTable::new(&[&u.rsqrt.even, &u.rsqrt.odd])?,
             rsqrt_odd_offset: u.rsqrt.even.base.len() as i32,
+            vec16: f.vector_int_bits + f.vector_frac_bits == 15,
             log: LaneTable::new(&[&u.exponent.log])?,
             exp: LaneTable::new(&[&u.exponent.exp])?,
         })
@@ -131,6 +135,20 @@ impl Layout {
     #[inline(always)]
     pub fn normalize<V: Lanes>(&self, v: [V; 3]) -> [V; 3] {
         let s = v[0].mul(v[0]).add(v[1].mul(v[1])).add(v[2].mul(v[2]));
+        self.normalize_sq(v, s)
+    }
+
+    /// `RsqrtUnit::normalize` of a vector packed by [`pack_lanes`] (its `v·v` by two
+    /// `vpmaddwd`, the same wrapping sum), returning the components as lanes.
+    #[inline(always)]
+    fn normalize_packed<V: Lanes>(&self, p: [V; 2]) -> [V; 3] {
+        let s = p[0].madd16(p[0]).add(p[1].madd16(p[1]));
+        self.normalize_sq(unpack_lanes(p), s)
+    }
+
+    /// [`Layout::normalize`] of `v` whose `v·v` (as the golden model's wrapping i32 sum) is `s`.
+    #[inline(always)]
+    fn normalize_sq<V: Lanes>(&self, v: [V; 3], s: V) -> [V; 3] {
         let zero = s.eq(V::splat(0));
         let (e, mant) = self.leading(s);
         let parity = e.and(V::splat(1)).mul(V::splat(self.rsqrt_odd_offset));
@@ -221,6 +239,17 @@ fn pack_lanes<V: Lanes>(v: &[V; 3]) -> [V; 2] {
     [v[0].and(lo).add(v[1].sll(V::splat(16))), v[2].and(lo)]
 }
 
+/// The components of a vector packed by [`pack_lanes`], sign-extended.
+#[inline(always)]
+fn unpack_lanes<V: Lanes>(p: [V; 2]) -> [V; 3] {
+    let s16 = V::splat(16);
+    [
+        p[0].sll(s16).sra(s16),
+        p[0].sra(s16),
+        p[1].sll(s16).sra(s16),
+    ]
+}
+
 /// [`pack_lanes`] of one vector.
 fn pack(v: [i32; 3]) -> [i32; 2] {
     pack_lanes(&v)
@@ -237,6 +266,9 @@ enum PairLight {
     Positional {
         p: [i32; 3],
         e: [i32; 3],
+        /// `P_p` and `E` packed for the 16-bit adders.
+        pp: [i32; 2],
+        ep: [i32; 2],
         half: bool,
     },
 }
@@ -301,6 +333,8 @@ impl Lights {
                         PairLight::Positional {
                             p: position.raw(),
                             e: eye.raw(),
+                            pp: pack(position.raw()),
+                            ep: pack(eye.raw()),
                             half,
                         },
                     ));
@@ -399,6 +433,7 @@ fn shade_lanes<V: Lanes>(
     );
     let lit_words = [V::load(&s.lit[0], i), V::load(&s.lit[1], i)];
     let n_packed = pack_lanes(&n);
+    let p_packed = pack_lanes(&p);
     for &(bit, intensity, light) in &lights.pairs {
         // The pair's shadow counter: lanes inside a shadow polyhedron keep I_in.
         let word = lit_words[(bit / 32) as usize];
@@ -418,7 +453,24 @@ fn shade_lanes<V: Lanes>(
                 );
                 (lay.dot_packed(&n_packed, &l), lay.dot_packed(&n_packed, &h))
             }
-            PairLight::Positional { p: pp, e, half } => {
+            PairLight::Positional {
+                pp,
+                ep,
+                half: false,
+                ..
+            } if lay.vec16 => {
+                // `P_p - P` and `E + (P_p - P)` by the saturating 16-bit subtracter and adder
+                // on packed pairs: the vector adder's saturation is the 16-bit one.
+                let (pp, ep) = (
+                    [V::splat(pp[0]), V::splat(pp[1])],
+                    [V::splat(ep[0]), V::splat(ep[1])],
+                );
+                let v = [pp[0].subs16(p_packed[0]), pp[1].subs16(p_packed[1])];
+                let w = [ep[0].adds16(v[0]), ep[1].adds16(v[1])];
+                let (l, h) = (lay.normalize_packed(v), lay.normalize_packed(w));
+                (lay.dot(&n, &l), lay.dot(&n, &h))
+            }
+            PairLight::Positional { p: pp, e, half, .. } => {
                 let pp = V::splat3(pp);
                 let v = [
                     lay.clamp_vec(pp[0].sub(p[0])),

@@ -23,6 +23,10 @@ pub trait Lanes: Copy {
     /// (`vpmaddwd`): with both high halves 0 and values below 2^15, the product of the lanes;
     /// of two packed 16-bit pairs, their dot product.
     fn madd16(self, o: Self) -> Self;
+    /// Per lane, each signed 16-bit half of `self - o`, saturated to 16 bits (`vpsubsw`).
+    fn subs16(self, o: Self) -> Self;
+    /// Per lane, each signed 16-bit half of `self + o`, saturated to 16 bits (`vpaddsw`).
+    fn adds16(self, o: Self) -> Self;
     /// Arithmetic shift right by per-lane counts (32 or more, as unsigned: the sign).
     fn sra(self, s: Self) -> Self;
     /// Logical shift right by per-lane counts (32 or more, as unsigned: 0).
@@ -62,6 +66,14 @@ pub trait Lanes: Copy {
     }
 }
 
+/// `op` on the signed 16-bit halves of two lanes, repacked.
+#[inline(always)]
+fn halves16(a: i32, b: i32, op: fn(i16, i16) -> i16) -> i32 {
+    let lo = op(a as i16, b as i16) as u16 as u32;
+    let hi = op((a >> 16) as i16, (b >> 16) as i16) as u16 as u32;
+    (lo | hi << 16) as i32
+}
+
 /// A 64-entry table of i32, aligned for loading as four 16-lane registers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(C, align(64))]
@@ -93,6 +105,14 @@ impl Lanes for i32 {
     #[inline(always)]
     fn mul(self, o: i32) -> i32 {
         self.wrapping_mul(o)
+    }
+    #[inline(always)]
+    fn subs16(self, o: i32) -> i32 {
+        halves16(self, o, i16::saturating_sub)
+    }
+    #[inline(always)]
+    fn adds16(self, o: i32) -> i32 {
+        halves16(self, o, i16::saturating_add)
     }
     #[inline(always)]
     fn madd16(self, o: i32) -> i32 {
@@ -319,6 +339,14 @@ mod avx512 {
         #[inline(always)]
         fn mul(self, o: Self) -> Self {
             unsafe { Avx512(_mm512_mullo_epi32(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn subs16(self, o: Self) -> Self {
+            unsafe { Avx512(_mm512_subs_epi16(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn adds16(self, o: Self) -> Self {
+            unsafe { Avx512(_mm512_adds_epi16(self.0, o.0)) }
         }
         #[inline(always)]
         fn madd16(self, o: Self) -> Self {

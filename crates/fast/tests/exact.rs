@@ -78,14 +78,17 @@ fn raw_stream(seed: u64, p: &Profile, processor: ProcessorVersion, long_lights: 
     let co =
         |rng: &mut Rng| [0, 1, 2].map(|_| Coefficient(raw(rng, 0, 1 << f.coefficient_bits) as u16));
     let dir_scale = if long_lights { 1.0 } else { 0.3 };
+    // With long lights, points and light positions over the whole vector range too: `P_p - P`
+    // and `E + P_p - P` then saturate in the vector adder.
+    let pos_scale = if long_lights { 1.0 } else { 0.25 };
     let light = |rng: &mut Rng, slot: u16| -> LightData {
         if slot == 0 {
             LightData::Ambient { intensity: li(rng) }
         } else if processor == ProcessorVersion::Normalizing && slot.is_multiple_of(2) {
             LightData::Positional {
                 intensity: li(rng),
-                position: raw_vector(rng, p, 0.25),
-                eye: raw_vector(rng, p, 0.25),
+                position: raw_vector(rng, p, pos_scale),
+                eye: raw_vector(rng, p, pos_scale),
                 highlight: if rng.chance(0.5) {
                     Highlight::Printed
                 } else {
@@ -122,7 +125,7 @@ fn raw_stream(seed: u64, p: &Profile, processor: ProcessorVersion, long_lights: 
                 } else {
                     commands.push(Command::Object(Object::Surface(Surface {
                         normal: raw_vector(&mut rng, p, 1.0),
-                        point: raw_vector(&mut rng, p, 0.25),
+                        point: raw_vector(&mut rng, p, pos_scale),
                         material: Material {
                             ka: co(&mut rng),
                             kd: co(&mut rng),
