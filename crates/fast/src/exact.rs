@@ -183,7 +183,7 @@ impl Layout {
     /// [`Layout::dot`] of vectors packed by [`pack_lanes`]: two `vpmaddwd`, the same wrapping
     /// sum `(n0·a0 + n1·a1) + n2·a2` of exact 32-bit products.
     #[inline(always)]
-    pub fn dot_packed<V: Lanes>(&self, n: &[V; 2], a: &[V; 2]) -> V {
+    fn dot_packed<V: Lanes>(&self, n: &[V; 2], a: &[V; 2]) -> V {
         self.round_dot(n[0].madd16(a[0]).add(n[1].madd16(a[1])))
     }
 

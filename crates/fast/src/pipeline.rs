@@ -98,10 +98,7 @@ impl FastPipeline {
                 }
                 Command::Object(Object::Shadow(s)) => {
                     // The pair's counters, one per light (both processors count alike).
-                    let c = &mut counters[s.light as usize];
-                    if let Some(next) = count_shadow(*c, s.opens, counter_bits) {
-                        *c = next;
-                    }
+                    count(&mut counters, s.light, s.opens, counter_bits);
                 }
                 Command::Object(Object::Surface(s)) => {
                     batch.push(&s, lit_mask(&counters));
@@ -177,6 +174,16 @@ pub fn lit_mask(counters: &[i32]) -> u64 {
         .fold(0u64, |m, (i, &c)| m | ((c == 0) as u64) << i)
 }
 
+/// A shadow polygon of pair `light` passes: `count_shadow` on its counter, which keeps its
+/// value where it would saturate (as in the processors).
+#[inline]
+fn count(counters: &mut [i32], light: u16, opens: bool, bits: u32) {
+    let c = &mut counters[light as usize];
+    if let Some(next) = count_shadow(*c, opens, bits) {
+        *c = next;
+    }
+}
+
 /// The fast path with a frame's lights loaded ([`FastPipeline::loaded`]).
 #[derive(Debug, Clone)]
 pub struct Loaded<'a> {
@@ -197,10 +204,7 @@ impl Loaded<'_> {
     /// its value, as in the processors).
     #[inline]
     pub fn shadow(&self, counters: &mut [i32], light: u16, opens: bool) {
-        let c = &mut counters[light as usize];
-        if let Some(next) = count_shadow(*c, opens, self.counter_bits) {
-            *c = next;
-        }
+        count(counters, light, opens, self.counter_bits);
     }
 
     /// Shade `s` into `out` (one RGB per surface, raw intensities), bit-identical to the

@@ -182,14 +182,16 @@ impl FilterStage {
         &r.entries[r.offsets[i] as usize..r.offsets[i + 1] as usize]
     }
 
-    /// Filter rows `y0..y1` into linear RGB (row-major, `width` per row), clamped to [0, 1].
-    pub fn rows(&self, r: &Resolved, y0: u32, y1: u32) -> Vec<[f32; 3]> {
+    /// [`FilterStage::rows_into`], into a new vector (the tests' form).
+    #[cfg(test)]
+    fn rows(&self, r: &Resolved, y0: u32, y1: u32) -> Vec<[f32; 3]> {
         let mut out = vec![[0.0f32; 3]; ((y1 - y0) * self.width) as usize];
         self.rows_into(r, y0, y1, &mut out);
         out
     }
 
-    /// [`FilterStage::rows`] into `out` (`(y1 - y0) · width` pixels).
+    /// Filter rows `y0..y1` into `out` (`(y1 - y0) · width` pixels of linear RGB, row-major),
+    /// clamped to [0, 1].
     pub fn rows_into(&self, r: &Resolved, y0: u32, y1: u32, out: &mut [[f32; 3]]) {
         let (w, h, n) = (self.width as i64, self.height as i64, self.pattern.len());
         assert_eq!(out.len(), ((y1 - y0) as i64 * w) as usize);
@@ -278,7 +280,7 @@ impl FilterStage {
 }
 
 /// The box filter, pixel by pixel: the mean of the pixel's own subsamples, summed in
-/// subsample order, clamped to [0, 1] (what [`FilterStage::rows`] computes for
+/// subsample order, clamped to [0, 1] (what [`FilterStage::rows_into`] computes for
 /// [`ReconstructionFilter::Box`], which needs no neighbour: the renderer filters each band of
 /// rows as soon as it is shaded).
 pub struct BoxFilter<'a> {

@@ -175,12 +175,19 @@ impl ObjectStage {
 
     /// The world-space `N` (interpolated, not normalized), `P` and material of a fragment.
     pub fn surface(&self, f: &SurfaceFragment) -> (V3, V3, Material) {
+        let (n, p) = self.interpolated(f);
+        (n, p, self.sources[f.tri as usize].material)
+    }
+
+    /// The world-space `N` (interpolated, not normalized) and `P` of a fragment.
+    #[inline]
+    pub fn interpolated(&self, f: &SurfaceFragment) -> (V3, V3) {
         let s = &self.sources[f.tri as usize];
         let w = f.weights;
         let lerp = |v: [V3; 3]| -> V3 {
             [0, 1, 2].map(|k| w[0] * v[0][k] + w[1] * v[1][k] + w[2] * v[2][k])
         };
-        (lerp(s.n), lerp(s.p), s.material)
+        (lerp(s.n), lerp(s.p))
     }
 
     /// Number of surface triangles after clipping.

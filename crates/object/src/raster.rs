@@ -39,27 +39,13 @@ pub struct ScreenTri {
     pub zplane: [f64; 3],
 }
 
-/// Clip the triangle `p` (world space) against the near and far planes and the guard band,
-/// project it and return its screen triangles (a fan of the clipped polygon). `shadow`, for a
-/// shadow polygon, gives its light slot; whether it opens is found here from its winding on
-/// screen (counter-clockwise in OpenGL's window coordinates = front-facing = opens).
-pub fn setup(
-    clip: &M4,
-    p: [V3; 3],
-    width: u32,
-    height: u32,
-    src: u32,
-    shadow: Option<(u16, bool)>,
-) -> Vec<ScreenTri> {
-    let mut out = Vec::new();
-    setup_into(clip, p, width, height, src, shadow, &mut out);
-    out
-}
-
 /// The most vertices of a clipped triangle: 3, and one more per clipping plane.
 const MAX_CLIPPED: usize = 3 + 6;
 
-/// `setup`, appending to `out` (no allocation but `out`'s).
+/// Clip the triangle `p` (world space) against the near and far planes and the guard band,
+/// project it and append its screen triangles to `out` (a fan of the clipped polygon). `shadow`, for a
+/// shadow polygon, gives its light slot; whether it opens is found here from its winding on
+/// screen (counter-clockwise in OpenGL's window coordinates = front-facing = opens).
 pub fn setup_into(
     clip: &M4,
     p: [V3; 3],
@@ -284,8 +270,9 @@ fn owns_edge(a: [i64; 2], b: [i64; 2]) -> bool {
 }
 
 impl ScreenTri {
-    /// Whether the triangle covers the subsample at `q` (1/256 pixel).
-    #[inline]
+    /// Whether the triangle covers the subsample at `q` (1/256 pixel): the tests' reference
+    /// for the bands' coverage.
+    #[cfg(test)]
     pub fn covers(&self, q: [i64; 2]) -> bool {
         let [a, b, c] = self.v;
         let e = [(a, b), (b, c), (c, a)];
@@ -648,7 +635,9 @@ fn refill<T: Copy>(v: &mut Vec<T>, n: usize, x: T) {
 
 impl ScreenTri {
     /// The pixels `x` of row `y` whose centre the triangle covers, exactly (the same test as
-    /// `covers`, solved for `x` per edge), within `0..width`; empty when `lo > hi`.
+    /// `covers`, solved for `x` per edge), within `0..width`; empty when `lo > hi`. The tests'
+    /// reference for the rows' carried spans (`Spans`).
+    #[cfg(test)]
     pub fn centre_span(&self, y: i64, width: u32) -> (i64, i64) {
         let (mut lo, mut hi) = (0i64, width as i64 - 1);
         let [a, b, c] = self.v;

@@ -1,4 +1,4 @@
-//! Shadow polygons (section 3.3, after Newman and Sproull [7]): the sides of the shadow
+//! Shadow polygons (section 3.3, after Newman and Sproull, reference 7): the sides of the shadow
 //! polyhedron of a mesh for one light, its silhouette edges extruded away from the light.
 //!
 //! The polyhedron is the union of the light-facing triangles swept away from the light. Its

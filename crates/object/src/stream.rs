@@ -135,7 +135,7 @@ impl StreamEncoder {
         stage: &ObjectStage,
         s: &SurfaceFragment,
     ) -> Result<Surface, EncodeError> {
-        let (n, p, _) = stage.surface(s);
+        let (n, p) = stage.interpolated(s);
         let material = self.materials[s.tri as usize];
         self.encoder
             .surface_with(n, sub(p, self.centre), material, s.mask)

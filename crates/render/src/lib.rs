@@ -21,7 +21,8 @@ use proof_fixed::{Intensity, Profile};
 use proof_object::stream::StreamEncoder;
 use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment, BAND_ROWS};
 use proof_reference::Model;
-use proof_scene::{Filter, Scene, ShadingChoice};
+use proof_scene::math::V3;
+use proof_scene::{Filter, Material, Scene, ShadingChoice};
 use proof_shading::{Pipeline, Saturations};
 use proof_stream::{Command, EncodeError, ProcessorVersion, WorldLight, WorldSurface};
 use rayon::prelude::*;
@@ -96,11 +97,7 @@ impl Stats {
         self.shadows += o.shadows;
         self.max_surfaces = self.max_surfaces.max(o.max_surfaces);
         self.max_shadows = self.max_shadows.max(o.max_shadows);
-        let (s, t) = (&mut self.saturations, &o.saturations);
-        s.intensity += t.intensity;
-        s.dot += t.dot;
-        s.vector += t.vector;
-        s.counter += t.counter;
+        self.saturations.add(&o.saturations);
     }
 }
 
@@ -160,8 +157,10 @@ pub struct Frame {
     width: u32,
     height: u32,
     filter_stage: FilterStage,
-    fast: FastPipeline,
-    float_lights: FloatLights,
+    /// `exact` and `simple`: the fast lanes (their tables are made once per frame).
+    fast: Option<FastPipeline>,
+    /// `float`: the lights in f32.
+    float_lights: Option<FloatLights>,
     /// Gouraud: each light's term at every vertex (triangle-major), evaluated once.
     gouraud: Vec<[f32; 3]>,
 }
@@ -211,7 +210,9 @@ impl Frame {
         } else {
             Vec::new()
         };
-        let float_lights = FloatLights::new(&lights, model.eye, model.highlight, true);
+        let float_lights = (choice == ShadingChoice::Float)
+            .then(|| FloatLights::new(&lights, model.eye, model.highlight, true));
+        let exact = matches!(choice, ShadingChoice::Exact | ShadingChoice::Simple);
         Ok(Frame {
             width: scene.image.width,
             height: scene.image.height,
@@ -227,7 +228,7 @@ impl Frame {
                 scene.image.background,
             ),
             // Bands run in parallel: each shades on its own thread.
-            fast: FastPipeline::new(profile).with_threads(1),
+            fast: exact.then(|| FastPipeline::new(profile).with_threads(1)),
             stage,
             enc,
             defines,
@@ -334,10 +335,8 @@ impl Frame {
 
     /// The fast lanes with the frame's lights, where they serve the choice and the profile.
     fn lanes(&self, opts: Options) -> Option<Loaded<'_>> {
-        match self.choice {
-            ShadingChoice::Exact | ShadingChoice::Simple if !opts.golden => {
-                self.fast.loaded(&self.enc.header, self.defines.iter())
-            }
+        match &self.fast {
+            Some(fast) if !opts.golden => fast.loaded(&self.enc.header, self.defines.iter()),
             _ => None,
         }
     }
@@ -453,7 +452,7 @@ impl Frame {
                                 Fragment::Shadow(s) => l.shadow(&mut counters, s.light, s.opens),
                                 Fragment::Surface(s) => {
                                     // What `enc.surface` encodes, encoded in bulk below.
-                                    let (n, p, _) = self.stage.surface(s);
+                                    let (n, p) = self.stage.interpolated(s);
                                     let p = [0, 1, 2].map(|k| p[k] - self.enc.centre[k]);
                                     let m = self.enc.material(s.tri);
                                     world.push(n, p, m, lit_mask(&counters));
@@ -516,7 +515,11 @@ impl Frame {
             }
             Mode::Float => {
                 let mut rgb = vec![[0.0f32; 3]; floats.len()];
-                proof_fast::float::shade(&self.float_lights, &floats, 0, &mut rgb);
+                let lights = self
+                    .float_lights
+                    .as_ref()
+                    .expect("the float choice's lights");
+                proof_fast::float::shade(lights, &floats, 0, &mut rgb);
                 out.entries = rgb
                     .iter()
                     .zip(masks.iter())
@@ -535,14 +538,7 @@ impl Frame {
     /// A surface fragment in world units.
     fn world_surface(&self, s: &SurfaceFragment) -> WorldSurface {
         let (n, p, m) = self.stage.surface(s);
-        WorldSurface {
-            normal: n,
-            point: p,
-            ka: m.ka,
-            kd: m.kd,
-            ks: m.ks,
-            m: m.m,
-        }
+        world_surface(n, p, &m)
     }
 
     /// Gouraud: per surface the vertices' terms of the lights that reach it, interpolated.
@@ -566,6 +562,18 @@ impl Frame {
     }
 }
 
+/// A surface sample with normal `n`, point `p` and material `m`, as the reference takes it.
+fn world_surface(n: V3, p: V3, m: &Material) -> WorldSurface {
+    WorldSurface {
+        normal: n,
+        point: p,
+        ka: m.ka,
+        kd: m.kd,
+        ks: m.ks,
+        m: m.m,
+    }
+}
+
 /// Each light's term at every vertex of every source triangle, on the f64 reference.
 fn vertex_terms(stage: &ObjectStage, lights: &[WorldLight], model: &Model) -> Vec<[f32; 3]> {
     stage
@@ -573,14 +581,7 @@ fn vertex_terms(stage: &ObjectStage, lights: &[WorldLight], model: &Model) -> Ve
         .par_iter()
         .flat_map_iter(|t| {
             (0..3).flat_map(move |k| {
-                let ws = WorldSurface {
-                    normal: t.n[k],
-                    point: t.p[k],
-                    ka: t.material.ka,
-                    kd: t.material.kd,
-                    ks: t.material.ks,
-                    m: t.material.m,
-                };
+                let ws = world_surface(t.n[k], t.p[k], &t.material);
                 lights.iter().map(move |l| {
                     model
                         .shade(&ws, std::slice::from_ref(l), &[true])

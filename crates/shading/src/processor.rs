@@ -41,6 +41,13 @@ pub struct Saturations {
 }
 
 impl Saturations {
+    /// Count `o`'s events too (a frame's bands, shaded apart).
+    pub fn add(&mut self, o: &Saturations) {
+        self.intensity += o.intensity;
+        self.dot += o.dot;
+        self.vector += o.vector;
+        self.counter += o.counter;
+    }
     pub fn total(&self) -> u64 {
         self.intensity + self.dot + self.vector + self.counter
     }
