@@ -78,6 +78,13 @@ fn main() {
     }
     let lights: Vec<u32> = vec![2, 4, 6, 8, 10];
     let (mut exact, mut float, mut glsl) = (Vec::new(), Vec::new(), Vec::new());
+    // The widest level the benchmark runs (PROOF_SIMD to choose another).
+    let simd = proof_bench::fast::bench_levels()[0];
+    println!(
+        "CPU: {}; SIMD level: {}",
+        proof_bench::measure::cpu_model(),
+        simd.level()
+    );
     println!(
         "{:>6} {:>16} {:>16} {:>16} {:>8} {:>8}",
         "lights", "exact", "float", "llvmpipe", "exact/x", "float/x"
@@ -85,9 +92,9 @@ fn main() {
     for &n in &lights {
         let w = Workload::new(side, side, 3, n / 2, n / 2, PAPER_SEED);
         let frags = w.fragments() as f64;
-        let mut e = prepare_exact(&w, &profile);
+        let mut e = prepare_exact(&w, &profile, simd);
         let re = time_runs(1, RUNS, || e.run()).rate(frags);
-        let mut f = prepare_float(&w, &profile);
+        let mut f = prepare_float(&w, &profile, simd);
         let rf = time_runs(1, RUNS, || f.run()).rate(frags);
         let rg = peer
             .as_ref()

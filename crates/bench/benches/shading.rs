@@ -6,10 +6,11 @@
 //! `PROOF_BENCH_QUICK=1` shades a 256 × 256 workload instead (a smoke run, not a figure).
 
 use proof_bench::compare::{compare, Difference};
-use proof_bench::fast::{prepare_exact, prepare_float, Prepared};
+use proof_bench::fast::{bench_levels, prepare_exact, prepare_float, Prepared};
 use proof_bench::measure::{load_average, time_runs};
 use proof_bench::peer::{peer_dir, Peer, ShadeRun};
 use proof_bench::{Workload, PAPER_SEED};
+use proof_fast::{Level, Simd};
 use proof_fixed::Profile;
 use proof_shading::Pipeline;
 
@@ -21,28 +22,40 @@ const SLICE: u32 = 16;
 
 /// A fast path under test: a name, the issue's target against llvmpipe, and how to prepare it.
 struct FastPath {
-    name: &'static str,
-    target: f64,
+    name: String,
+    target: Option<f64>,
     /// Whether it must equal the golden model bit for bit (the exact path) or only come close.
     exact: bool,
-    prepare: fn(&Workload, &Profile) -> Box<dyn Prepared>,
+    simd: Simd,
+    prepare: fn(&Workload, &Profile, Simd) -> Box<dyn Prepared>,
 }
 
+/// Both fast paths at every level the benchmark runs (`bench_levels`), with the targets of
+/// issue 10 where it sets them.
 fn fast_paths() -> Vec<FastPath> {
-    vec![
-        FastPath {
-            name: "fast exact (proof-fast)",
-            target: 1.5,
+    let mut paths = Vec::new();
+    for simd in bench_levels() {
+        let (exact, float) = match simd.level() {
+            Level::Avx512 => (Some(2.0), Some(2.5)),
+            Level::Avx2 => (Some(1.5), Some(2.5)),
+            Level::Neon | Level::Portable => (None, None),
+        };
+        paths.push(FastPath {
+            name: format!("fast exact ({})", simd.level()),
+            target: exact,
             exact: true,
+            simd,
             prepare: prepare_exact,
-        },
-        FastPath {
-            name: "fast float (proof-fast)",
-            target: 2.0,
+        });
+        paths.push(FastPath {
+            name: format!("fast float ({})", simd.level()),
+            target: float,
             exact: false,
+            simd,
             prepare: prepare_float,
-        },
-    ]
+        });
+    }
+    paths
 }
 // ---------------------------------------------------------------------------------------------
 
@@ -97,6 +110,16 @@ fn main() {
     if let Some(l) = load_average() {
         println!("machine load average (1 min) before the run: {l:.2}");
     }
+    println!(
+        "CPU: {}; SIMD levels run: {} (detected: {})",
+        proof_bench::measure::cpu_model(),
+        bench_levels()
+            .iter()
+            .map(|s| s.level().name())
+            .collect::<Vec<_>>()
+            .join(", "),
+        Simd::detected().level()
+    );
     let mut rows: Vec<Row> = Vec::new();
 
     // 2. The golden model: timed on a slice, then run on the whole frame for the comparison.
@@ -180,7 +203,7 @@ fn main() {
         ));
     }
     for path in fast_paths() {
-        let mut prepared = (path.prepare)(&w, &profile);
+        let mut prepared = (path.prepare)(&w, &profile, path.simd);
         let t = time_runs(1, RUNS, || prepared.run());
         let out = prepared.rgb();
         let vs_golden = if path.exact {
@@ -199,9 +222,9 @@ fn main() {
             ));
         }
         rows.push(Row {
-            name: path.name.into(),
+            name: path.name.clone(),
             fragments_per_second: t.rate(fragments as f64),
-            target: Some(path.target),
+            target: path.target,
             note: format!("whole frame, median of {RUNS}"),
         });
     }

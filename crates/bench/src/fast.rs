@@ -5,6 +5,22 @@
 use crate::Workload;
 use proof_fixed::Profile;
 
+/// The SIMD levels a benchmark runs: the one `PROOF_SIMD` names, else every level this CPU
+/// has, widest first. A bad `PROOF_SIMD` ends the benchmark with its message.
+pub fn bench_levels() -> Vec<proof_fast::Simd> {
+    if std::env::var_os("PROOF_SIMD").is_some_and(|v| !v.is_empty()) {
+        match proof_fast::Simd::from_env() {
+            Ok(s) => vec![s],
+            Err(e) => {
+                eprintln!("{e}");
+                std::process::exit(2);
+            }
+        }
+    } else {
+        proof_fast::Simd::available()
+    }
+}
+
 /// A fast path prepared for one workload: its inputs laid out once, outside the timed runs
 /// (as the peer uploads its textures before its timed frames).
 pub trait Prepared {
@@ -16,6 +32,7 @@ pub trait Prepared {
 
 /// The exact fast path (`proof_fast::exact`): encoded surfaces in lanes, both cores.
 pub struct Exact {
+    simd: proof_fast::Simd,
     layout: proof_fast::exact::Layout,
     lights: proof_fast::exact::Lights,
     surfaces: proof_fast::exact::Surfaces,
@@ -27,6 +44,7 @@ impl Prepared for Exact {
     fn run(&mut self) {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         proof_fast::pipeline::shade_parallel(
+            self.simd,
             &self.layout,
             &self.lights,
             &self.surfaces,
@@ -42,7 +60,8 @@ impl Prepared for Exact {
     }
 }
 
-pub fn prepare_exact(w: &Workload, profile: &Profile) -> Box<dyn Prepared> {
+/// The exact path prepared for `w`, shading at the level `simd`.
+pub fn prepare_exact(w: &Workload, profile: &Profile, simd: proof_fast::Simd) -> Box<dyn Prepared> {
     let enc = w
         .encoder(profile)
         .unwrap_or_else(|e| panic!("the workload does not encode: {e}"));
@@ -59,10 +78,16 @@ pub fn prepare_exact(w: &Workload, profile: &Profile) -> Box<dyn Prepared> {
             u64::MAX,
         );
     }
+    let layout = proof_fast::exact::Layout::new(profile).expect("the paper profile runs on lanes");
     Box::new(Exact {
-        layout: proof_fast::exact::Layout::new(profile).expect("the paper profile runs on lanes"),
-        lights: proof_fast::exact::Lights::new(proof_stream::ProcessorVersion::Normalizing, &slots)
-            .expect("lights fit lanes"),
+        simd,
+        lights: proof_fast::exact::Lights::new(
+            &layout,
+            proof_stream::ProcessorVersion::Normalizing,
+            &slots,
+        )
+        .expect("lights fit lanes"),
+        layout,
         out: vec![[0; 3]; surfaces.len()],
         surfaces,
         one: (1u64 << profile.formats.intensity_bits) as f64,
@@ -71,6 +96,7 @@ pub fn prepare_exact(w: &Workload, profile: &Profile) -> Box<dyn Prepared> {
 
 /// The float fast path (`proof_fast::float`): f32 lanes, both cores.
 pub struct Float {
+    simd: proof_fast::Simd,
     lights: proof_fast::float::FloatLights,
     surfaces: proof_fast::float::FloatSurfaces,
     out: Vec<[f32; 3]>,
@@ -79,9 +105,9 @@ pub struct Float {
 impl Prepared for Float {
     fn run(&mut self) {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let (l, s) = (&self.lights, &self.surfaces);
+        let (l, s, simd) = (&self.lights, &self.surfaces, self.simd);
         proof_fast::pipeline::split(&mut self.out, threads, |start, part| {
-            proof_fast::float::shade(l, s, start, part)
+            proof_fast::float::shade_at(simd, l, s, start, part)
         });
     }
     fn rgb(&self) -> Vec<[f64; 3]> {
@@ -89,7 +115,8 @@ impl Prepared for Float {
     }
 }
 
-pub fn prepare_float(w: &Workload, _: &Profile) -> Box<dyn Prepared> {
+/// The float path prepared for `w`, shading at the level `simd`.
+pub fn prepare_float(w: &Workload, _: &Profile, simd: proof_fast::Simd) -> Box<dyn Prepared> {
     let lights = proof_fast::float::FloatLights::new(
         &w.world_lights(),
         w.eye,
@@ -101,6 +128,7 @@ pub fn prepare_float(w: &Workload, _: &Profile) -> Box<dyn Prepared> {
         surfaces.push(&w.surface(i), u64::MAX);
     }
     Box::new(Float {
+        simd,
         lights,
         out: vec![[0.0; 3]; surfaces.len()],
         surfaces,

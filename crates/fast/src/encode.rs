@@ -96,8 +96,8 @@ fn components(xs: &[f64], div: f64, limit: f64, f: &Formats, out: &mut Vec<i32>)
     let dst = &mut out[start..];
     let mut done = 0;
     #[cfg(target_arch = "x86_64")]
-    if crate::lanes::avx512_available() {
-        // SAFETY: the CPU has AVX-512 F (checked just above).
+    if crate::Simd::active().level() == crate::Level::Avx512 {
+        // SAFETY: a `Simd` of the AVX-512 level exists only where the CPU has AVX-512 F.
         let (n, bad) = unsafe { components_avx512(xs, div, limit, f, dst) };
         if bad {
             return components_scalar(xs, div, limit, f, dst);

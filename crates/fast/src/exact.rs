@@ -1,12 +1,28 @@
 //! The exact fast path: the golden model's datapath (crates/fixed, crates/shading), re-expressed
-//! in 32-bit lanes over a batch of surface objects that share one set of loaded lights.
+//! in 32-bit lanes over a batch of surface objects that share one set of loaded lights, at
+//! every SIMD level (`crate::simd`).
 //!
 //! Every step below names the golden function it reproduces; `tests/exact.rs` checks the
-//! outputs bit for bit on random and recorded streams. The ranges that keep each step inside
-//! 32 bits are checked once per profile (`Layout::new`) and per loaded light (`Lights::new`);
-//! outside them the caller uses the golden model.
+//! outputs bit for bit on random and recorded streams, at every level the CPU has. The range
+//! rules that keep each step inside 32 bits, so that the lanes' wrapping arithmetic equals the
+//! golden model's i64 arithmetic:
+//!
+//! 1. Vectors have at most 15 bits and a sign (`vector_int_bits + vector_frac_bits <= 15`): a
+//!    component is a signed 16-bit half, so dot products are `vpmaddwd` pairs.
+//! 2. `k` and `I` (at most 1.0 = 2^bits) are below 2^15: their product is one `vpmaddwd`; the
+//!    triple product `k·I·d` fits 31 bits (`coefficient + light_intensity + dot bits <= 31`).
+//! 3. The exponent unit's `m·λ` fits 31 bits (`(2^exponent_bits - 1)·dot_bits·2^frac_bits`).
+//! 4. A loaded `L` or `H` of the simple version meets the unnormalized `N` (each component
+//!    down to `-2^15`): each component at most [`Layout::max_loaded`] in magnitude, so that the
+//!    three products sum inside i32; otherwise the golden model shades (`Lights::new`). In the
+//!    version including normalization `N` is normalized first (length about 2^fv, its three
+//!    components summing to at most √3 of it), so any loaded vector in range fits.
+//!
+//! `Layout::new` checks 1-3 once per profile, `Lights::new` rule 4 per loaded light; outside
+//! them the caller uses the golden model.
 
-use crate::lanes::{Lanes, Table64};
+use crate::lanes::{Lanes, Table64, MAX_LANES};
+use crate::simd::{Isa, Kernel, Simd};
 use proof_fixed::{Profile, Table, Units};
 use proof_stream::{Highlight, LightData, ProcessorVersion};
 
@@ -73,6 +89,8 @@ pub struct Layout {
     vec16: bool,
     log: LaneTable,
     exp: LaneTable,
+    /// Rule 4: the largest loaded component the simple version's dot products take.
+    max_loaded: i32,
 }
 
 impl Layout {
@@ -112,7 +130,17 @@ impl Layout {
             vec16: f.vector_int_bits + f.vector_frac_bits == 15,
             log: LaneTable::new(&[&u.exponent.log])?,
             exp: LaneTable::new(&[&u.exponent.exp])?,
+            // |n_c| <= 2^(vi+vf) (the format's most negative value): three products of
+            // magnitude at most 2^(vi+vf)·a must sum to at most i32::MAX.
+            max_loaded: (i32::MAX as i64 / (3i64 << (f.vector_int_bits + f.vector_frac_bits)))
+                as i32,
         })
+    }
+
+    /// Rule 4: the largest component magnitude of a loaded `L` or `H` that the lanes shade
+    /// with the simple version's unnormalized `N` (21845 for 16-bit vectors).
+    pub fn max_loaded(&self) -> i32 {
+        self.max_loaded
     }
 
     /// `v·v`, its leading one `e` and the `ft`-bit mantissa below it (`round::msb`,
@@ -133,7 +161,7 @@ impl Layout {
 
     /// `RsqrtUnit::normalize`.
     #[inline(always)]
-    pub fn normalize<V: Lanes>(&self, v: [V; 3]) -> [V; 3] {
+    pub(crate) fn normalize<V: Lanes>(&self, v: [V; 3]) -> [V; 3] {
         let s = v[0].mul(v[0]).add(v[1].mul(v[1])).add(v[2].mul(v[2]));
         self.normalize_sq(v, s)
     }
@@ -176,7 +204,7 @@ impl Layout {
 
     /// `Vector::dot` then `Dot::clamp_round`.
     #[inline(always)]
-    pub fn dot<V: Lanes>(&self, n: &[V; 3], a: &[V; 3]) -> V {
+    pub(crate) fn dot<V: Lanes>(&self, n: &[V; 3], a: &[V; 3]) -> V {
         self.round_dot(n[0].mul(a[0]).add(n[1].mul(a[1])).add(n[2].mul(a[2])))
     }
 
@@ -199,7 +227,7 @@ impl Layout {
 
     /// `ExponentUnit::pow`.
     #[inline(always)]
-    pub fn pow<V: Lanes>(&self, d: V, m: V) -> V {
+    pub(crate) fn pow<V: Lanes>(&self, d: V, m: V) -> V {
         let one = V::splat(self.one_d);
         let (e, mant) = self.leading(d);
         let l = self.log.lookup(mant, V::splat(0));
@@ -284,9 +312,13 @@ pub struct Lights {
 
 impl Lights {
     /// `slots[0]` is the ambient slot, `slots[l]` light pair `l`. `None` where a loaded vector
-    /// would push a dot product out of 32 bits (only possible with the unnormalized `N` of the
-    /// simple version and a loaded `L` or `H` longer than 2.6), or with more than 64 pairs.
-    pub fn new(version: ProcessorVersion, slots: &[Option<LightData>]) -> Option<Lights> {
+    /// would push a dot product out of 32 bits (rule 4: only possible with the unnormalized `N`
+    /// of the simple version and a long loaded `L` or `H`), or with more than 64 pairs.
+    pub fn new(
+        lay: &Layout,
+        version: ProcessorVersion,
+        slots: &[Option<LightData>],
+    ) -> Option<Lights> {
         if slots.len() > 65 {
             return None;
         }
@@ -296,7 +328,7 @@ impl Lights {
             pairs: Vec::new(),
             normalizing,
         };
-        let short = |v: [i32; 3]| normalizing || v.iter().all(|c| c.abs() <= 21844);
+        let short = |v: [i32; 3]| normalizing || v.iter().all(|c| c.abs() <= lay.max_loaded);
         for (slot, l) in slots.iter().enumerate() {
             let Some(l) = l else { continue };
             let i = l.intensity().map(|x| x.0 as i32);
@@ -437,10 +469,7 @@ fn shade_lanes<V: Lanes>(
     for &(bit, intensity, light) in &lights.pairs {
         // The pair's shadow counter: lanes inside a shadow polyhedron keep I_in.
         let word = lit_words[(bit / 32) as usize];
-        let lit = word
-            .srl(V::splat((bit % 32) as i32))
-            .and(V::splat(1))
-            .eq(V::splat(1));
+        let lit = word.bit(bit % 32);
         if !V::any(lit) {
             continue; // every lane in this pair's shadow: I_in passes unchanged
         }
@@ -509,7 +538,7 @@ fn shade_lanes<V: Lanes>(
 
 #[inline(always)]
 fn store<V: Lanes>(acc: [V; 3], out: &mut [[i32; 3]], i: usize) {
-    let mut tmp = [[0i32; 16]; 3];
+    let mut tmp = [[0i32; MAX_LANES]; 3];
     for c in 0..3 {
         acc[c].store(&mut tmp[c], 0);
     }
@@ -518,25 +547,16 @@ fn store<V: Lanes>(acc: [V; 3], out: &mut [[i32; 3]], i: usize) {
     }
 }
 
-/// Shade objects `start..start + out.len()` of `s` into `out`, 16 lanes at a time where the
-/// CPU has AVX-512, the rest one at a time; identical results either way.
+/// Shade objects `start..start + out.len()` of `s` into `out` at the active SIMD level
+/// ([`Simd::active`]).
 pub fn shade(lay: &Layout, lights: &Lights, s: &Surfaces, start: usize, out: &mut [[i32; 3]]) {
-    let end = start + out.len();
-    assert!(end <= s.len());
-    let mut i = start;
-    #[cfg(target_arch = "x86_64")]
-    if crate::lanes::avx512_available() {
-        // SAFETY: the CPU has AVX-512 F, CD and BW (checked just above).
-        i = unsafe { shade_avx512(lay, lights, s, start, out) };
-    }
-    while i < end {
-        shade_lanes::<i32>(lay, lights, s, i, out, start);
-        i += 1;
-    }
+    shade_at(Simd::active(), lay, lights, s, start, out)
 }
 
-/// As [`shade`], one object at a time on any CPU (the portable path, and the test of the lanes).
-pub fn shade_portable(
+/// As [`shade`], at the level `simd`: whole vectors of its lanes, the rest one at a time;
+/// identical results at every level.
+pub fn shade_at(
+    simd: Simd,
     lay: &Layout,
     lights: &Lights,
     s: &Surfaces,
@@ -544,26 +564,43 @@ pub fn shade_portable(
     out: &mut [[i32; 3]],
 ) {
     assert!(start + out.len() <= s.len());
-    for i in start..start + out.len() {
-        shade_lanes::<i32>(lay, lights, s, i, out, start);
-    }
+    simd.dispatch(ExactKernel {
+        lay,
+        lights,
+        s,
+        start,
+        out,
+    })
 }
 
-/// The 16-lane loop; returns where it stopped (the rest is less than 16 objects).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512cd,avx512bw,avx512vl")]
-unsafe fn shade_avx512(
-    lay: &Layout,
-    lights: &Lights,
-    s: &Surfaces,
+struct ExactKernel<'a> {
+    lay: &'a Layout,
+    lights: &'a Lights,
+    s: &'a Surfaces,
     start: usize,
-    out: &mut [[i32; 3]],
-) -> usize {
-    use crate::lanes::Avx512;
-    let mut i = start;
-    while i + 16 <= start + out.len() {
-        shade_lanes::<Avx512>(lay, lights, s, i, out, start);
-        i += 16;
+    out: &'a mut [[i32; 3]],
+}
+
+impl Kernel for ExactKernel<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<S: Isa>(self) {
+        let ExactKernel {
+            lay,
+            lights,
+            s,
+            start,
+            out,
+        } = self;
+        let end = start + out.len();
+        let mut i = start;
+        while i + S::I::N <= end {
+            shade_lanes::<S::I>(lay, lights, s, i, out, start);
+            i += S::I::N;
+        }
+        while i < end {
+            shade_lanes::<i32>(lay, lights, s, i, out, start);
+            i += 1;
+        }
     }
-    i
 }

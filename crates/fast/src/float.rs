@@ -1,9 +1,15 @@
-//! The float fast path: equations (1)–(3) in f32, 16 samples per AVX-512 register, for the
-//! renderer's `float` choice and the shading benchmark. It follows
+//! The float fast path: equations (1)–(3) in f32 lanes at every SIMD level (`crate::simd`), for
+//! the renderer's `float` choice and the shading benchmark. It follows
 //! `proof_reference::Model::shade` (f64) step for step; `tests/float.rs` bounds the difference.
-//! The highlight power is `exp2(m log2 x)` by polynomials on the lanes (`FloatLanes::pow`).
+//!
+//! The same bits at every level: each step is one IEEE f32 operation (add, subtract, multiply,
+//! divide, square root, floor: correctly rounded on every CPU), in the same order, with no
+//! fused multiply-add (a level without one could not follow), and the highlight power
+//! `exp2(m log2 x)` is one polynomial written once over the lanes ([`pow`]), its exponent and
+//! mantissa taken apart with integer operations on the bits.
 
-use crate::lanes::FloatLanes;
+use crate::lanes::{FloatLanes, Lanes, MAX_LANES};
+use crate::simd::{Isa, Kernel, Simd};
 use proof_reference::normalize;
 use proof_stream::{Highlight, WorldLight};
 
@@ -87,9 +93,9 @@ pub struct FloatSurfaces {
     pub kd: [Vec<f32>; 3],
     pub ks: [Vec<f32>; 3],
     pub m: Vec<i32>,
-    /// Bit `i` of the 64-bit word (low half, high half) set where the `i`-th non-ambient light
-    /// reaches the sample.
-    pub lit: [Vec<i32>; 2],
+    /// Bit `i % 32` of column `i / 32` set where the `i`-th non-ambient light reaches the
+    /// sample; a light beyond the columns reaches none.
+    pub lit: Vec<Vec<i32>>,
 }
 
 impl FloatSurfaces {
@@ -99,8 +105,24 @@ impl FloatSurfaces {
     pub fn is_empty(&self) -> bool {
         self.m.is_empty()
     }
-    /// `s.m` must be a non-negative integer (the renderer rounds MTL's `Ns`).
+    /// A sample whose lit mask is `lit` (bit `i`: the `i`-th non-ambient light reaches it; at
+    /// most 64 lights, [`FloatSurfaces::push_counters`] for more). `s.m` must be a
+    /// non-negative integer (the renderer rounds MTL's `Ns`).
     pub fn push(&mut self, s: &proof_stream::WorldSurface, lit: u64) {
+        self.push_words(s, &[lit as u32 as i32, (lit >> 32) as u32 as i32]);
+    }
+    /// A sample that arrives with the shadow `counters` (one per light of the list, the
+    /// ambient light's first and unused): the `i`-th non-ambient light reaches it where
+    /// `counters[i + 1]` is 0. Any number of lights.
+    pub fn push_counters(&mut self, s: &proof_stream::WorldSurface, counters: &[i32]) {
+        let pairs = counters.get(1..).unwrap_or(&[]);
+        let mut words = vec![0i32; pairs.len().div_ceil(32)];
+        for (i, &c) in pairs.iter().enumerate() {
+            words[i / 32] |= ((c == 0) as i32) << (i % 32);
+        }
+        self.push_words(s, &words);
+    }
+    fn push_words(&mut self, s: &proof_stream::WorldSurface, words: &[i32]) {
         for c in 0..3 {
             self.normal[c].push(s.normal[c] as f32);
             self.point[c].push(s.point[c] as f32);
@@ -108,9 +130,15 @@ impl FloatSurfaces {
             self.kd[c].push(s.kd[c] as f32);
             self.ks[c].push(s.ks[c] as f32);
         }
+        // Columns this sample is the first to need start unlit for the samples before it.
+        let rows = self.m.len();
+        while self.lit.len() < words.len() {
+            self.lit.push(vec![0; rows]);
+        }
+        for (k, column) in self.lit.iter_mut().enumerate() {
+            column.push(words.get(k).copied().unwrap_or(0));
+        }
         self.m.push(s.m as i32);
-        self.lit[0].push(lit as u32 as i32);
-        self.lit[1].push((lit >> 32) as u32 as i32);
     }
 }
 
@@ -128,6 +156,58 @@ fn normalize3<V: FloatLanes>(v: [V; 3]) -> [V; 3] {
 #[inline(always)]
 fn dot3<V: FloatLanes>(a: &[V; 3], b: &[V; 3]) -> V {
     a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
+}
+
+/// `x^m` for `x` in `(0, 1]` and the integer lanes `m` in `0..2^24`, by `exp2(m log2 x)`:
+/// `log2 x = e + log2 g` with `g` in `[0.75, 1.5)` by `2 atanh((g-1)/(g+1))` to `t^9`, then
+/// `2^y = 2^floor(y) · 2^frac(y)`, the fraction by a degree-7 Taylor polynomial (relative error
+/// below 2e-6). Results below 2^-100 are 0, and `x^0 = 1`. `x` below the smallest normal f32
+/// is taken as it: its power is flushed for every `m >= 1` either way.
+#[inline(always)]
+pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I) -> V {
+    type I<V> = <V as FloatLanes>::I;
+    let bits = x.max(V::splat(f32::MIN_POSITIVE)).to_bits();
+    // g = the mantissa in [1, 2), halved where it is at least 1.5 (bit 22), and e to match.
+    let up = bits.srl(I::<V>::splat(22)).and(I::<V>::splat(1));
+    let g_bits = bits
+        .and(I::<V>::splat(0x007f_ffff))
+        .or(I::<V>::splat(127).sub(up).sll(I::<V>::splat(23)));
+    let g = V::from_bits(g_bits);
+    let e = bits
+        .srl(I::<V>::splat(23))
+        .and(I::<V>::splat(0xff))
+        .sub(I::<V>::splat(127))
+        .add(up);
+    let one = V::splat(1.0);
+    let t = g.sub(one).div(g.add(one));
+    let t2 = t.mul(t);
+    let mut q = V::splat(1.0 / 9.0);
+    for c in [1.0 / 7.0, 1.0 / 5.0, 1.0 / 3.0, 1.0] {
+        q = q.mul(t2).add(V::splat(c));
+    }
+    let log2 = q
+        .mul(t)
+        .mul(V::splat(2.0 * std::f32::consts::LOG2_E))
+        .add(V::from_int(e));
+    let y = log2.mul(V::from_int(m)).max(V::splat(-100.0));
+    let n = y.floor();
+    let f = y.sub(n).mul(V::splat(std::f32::consts::LN_2));
+    let mut p = V::splat(1.0 / 5040.0);
+    for c in [
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ] {
+        p = p.mul(f).add(V::splat(c));
+    }
+    // 2^n for n in [-100, 0]: a normal f32 built from its exponent; p · 2^n is exact.
+    let scale = V::from_bits(n.to_int().add(I::<V>::splat(127)).sll(I::<V>::splat(23)));
+    let r = p.mul(scale);
+    V::select(y.gt(V::splat(-100.0)), r, V::splat(0.0))
 }
 
 /// Samples `i..i + V::N` into `out[i - base..]`.
@@ -149,8 +229,7 @@ fn shade_lanes<V: FloatLanes>(
         V::load3(&s.kd, i),
         V::load3(&s.ks, i),
     );
-    let m = V::load_i(&s.m, i);
-    let lit = [V::load_i(&s.lit[0], i), V::load_i(&s.lit[1], i)];
+    let m = V::I::load(&s.m, i);
     let zero = V::splat(0.0);
     let mut acc = [
         ka[0].mul(V::splat(lights.ambient[0])),
@@ -159,6 +238,14 @@ fn shade_lanes<V: FloatLanes>(
     ];
     let e = V::splat3(lights.eye);
     for (bit, &(intensity, light)) in lights.pairs.iter().enumerate() {
+        // Lit lanes only (a light beyond the mask's columns reaches none).
+        let Some(column) = s.lit.get(bit / 32) else {
+            break;
+        };
+        let on = V::I::load(column, i).bit((bit % 32) as u32);
+        if !V::I::any(on) {
+            continue;
+        }
         let (l, h) = match light {
             FloatLight::Directional { l, h } => (V::splat3(l), V::splat3(h)),
             FloatLight::Positional { p: pp, half } => {
@@ -176,9 +263,8 @@ fn shade_lanes<V: FloatLanes>(
         let base_h = dot3(&n, &h);
         // (N·H)^m, on positive bases only (the others contribute nothing).
         let pos = base_h.gt(zero);
-        let pw = V::select(pos, base_h, V::splat(1.0)).pow(m);
-        // Lit lanes only; negative dot products contribute nothing.
-        let on = V::bit(lit[bit / 32], (bit % 32) as i32);
+        let pw = pow(V::select(pos, base_h, V::splat(1.0)), m);
+        // Negative dot products contribute nothing.
         let dd = V::select(d.gt(zero), d, zero);
         let sp = V::select(pos, pw, zero);
         for c in 0..3 {
@@ -187,38 +273,64 @@ fn shade_lanes<V: FloatLanes>(
             acc[c] = V::select(on, acc[c].add(t), acc[c]);
         }
     }
-    V::store3(acc, out, i - base);
+    let mut tmp = [[0f32; MAX_LANES]; 3];
+    for c in 0..3 {
+        acc[c].store(&mut tmp[c], 0);
+    }
+    for k in 0..V::N {
+        out[i - base + k] = [tmp[0][k], tmp[1][k], tmp[2][k]];
+    }
 }
 
-/// Shade samples `start..start + out.len()` of `s` (unclamped, like the reference).
+/// Shade samples `start..start + out.len()` of `s` (unclamped, like the reference) at the
+/// active SIMD level ([`Simd::active`]).
 pub fn shade(lights: &FloatLights, s: &FloatSurfaces, start: usize, out: &mut [[f32; 3]]) {
-    let end = start + out.len();
-    assert!(end <= s.len());
-    let mut i = start;
-    #[cfg(target_arch = "x86_64")]
-    if crate::lanes::avx512_available() {
-        // SAFETY: the CPU has AVX-512 F (checked just above).
-        i = unsafe { shade_avx512(lights, s, start, out) };
-    }
-    while i < end {
-        shade_lanes::<f32>(lights, s, i, out, start);
-        i += 1;
-    }
+    shade_at(Simd::active(), lights, s, start, out)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512cd,avx512bw,avx512vl")]
-unsafe fn shade_avx512(
+/// As [`shade`], at the level `simd`: the same bits at every level.
+pub fn shade_at(
+    simd: Simd,
     lights: &FloatLights,
     s: &FloatSurfaces,
     start: usize,
     out: &mut [[f32; 3]],
-) -> usize {
-    use crate::lanes::Avx512F;
-    let mut i = start;
-    while i + 16 <= start + out.len() {
-        shade_lanes::<Avx512F>(lights, s, i, out, start);
-        i += 16;
+) {
+    assert!(start + out.len() <= s.len());
+    simd.dispatch(FloatKernel {
+        lights,
+        s,
+        start,
+        out,
+    })
+}
+
+struct FloatKernel<'a> {
+    lights: &'a FloatLights,
+    s: &'a FloatSurfaces,
+    start: usize,
+    out: &'a mut [[f32; 3]],
+}
+
+impl Kernel for FloatKernel<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<S: Isa>(self) {
+        let FloatKernel {
+            lights,
+            s,
+            start,
+            out,
+        } = self;
+        let end = start + out.len();
+        let mut i = start;
+        while i + S::F::N <= end {
+            shade_lanes::<S::F>(lights, s, i, out, start);
+            i += S::F::N;
+        }
+        while i < end {
+            shade_lanes::<f32>(lights, s, i, out, start);
+            i += 1;
+        }
     }
-    i
 }

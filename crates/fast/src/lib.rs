@@ -6,7 +6,9 @@
 pub mod encode;
 pub mod exact;
 pub mod float;
-pub mod lanes;
+mod lanes;
 pub mod pipeline;
+pub mod simd;
 
 pub use pipeline::FastPipeline;
+pub use simd::{Level, Simd, SimdError};

@@ -3,10 +3,11 @@
 //!
 //! The stream is cut into batches at every loading command (a batch shares one set of lights);
 //! each surface carries its lit mask (which pairs' shadow counters are 0 when it arrives), so
-//! shadow polygons need no lanes. Batches are shaded 16 objects per lane vector, split over the
-//! available cores.
+//! shadow polygons need no lanes. Batches are shaded a lane vector at a time (16 objects on
+//! AVX-512, 8 on AVX2, 4 on NEON), split over the available cores.
 
 use crate::exact::{self, Layout, Lights, Surfaces};
+use crate::simd::Simd;
 use proof_fixed::{Intensity, Profile};
 use proof_shading::{count_shadow, Pipeline, PixelPosition, ShadedObject};
 use proof_stream::{Command, Header, LightData, Object, Stream};
@@ -17,6 +18,7 @@ pub struct FastPipeline {
     layout: Option<Layout>,
     profile: Profile,
     threads: usize,
+    simd: Simd,
 }
 
 /// Where each shaded object belongs.
@@ -33,7 +35,19 @@ impl FastPipeline {
             layout: Layout::new(profile),
             profile: profile.clone(),
             threads,
+            simd: Simd::active(),
         }
+    }
+
+    /// Run the lanes at the level `simd` (default [`Simd::active`]).
+    pub fn with_simd(mut self, simd: Simd) -> FastPipeline {
+        self.simd = simd;
+        self
+    }
+
+    /// The SIMD level the lanes run at.
+    pub fn simd(&self) -> Simd {
+        self.simd
     }
 
     /// Use at most `n` threads (1: single core).
@@ -73,7 +87,7 @@ impl FastPipeline {
         let layout = self.layout.as_ref()?;
         let counter_bits = self.profile.formats.shadow_counter_bits;
         let mut slots: Vec<Option<LightData>> = vec![None; h.light_pairs as usize + 1];
-        let mut lights = Lights::new(h.processor, &slots)?;
+        let mut lights = Lights::new(layout, h.processor, &slots)?;
         let mut counters = vec![0i32; slots.len()];
         let mut at = PixelPosition::default();
         let mut batch = Surfaces::default();
@@ -84,12 +98,12 @@ impl FastPipeline {
                 Command::Define { slot, light } | Command::Redefine { slot, light } => {
                     self.flush(layout, &lights, &mut batch, &mut places, &mut out);
                     slots[slot as usize] = Some(light);
-                    lights = Lights::new(h.processor, &slots)?;
+                    lights = Lights::new(layout, h.processor, &slots)?;
                 }
                 Command::Delete { slot } => {
                     self.flush(layout, &lights, &mut batch, &mut places, &mut out);
                     slots[slot as usize] = None;
-                    lights = Lights::new(h.processor, &slots)?;
+                    lights = Lights::new(layout, h.processor, &slots)?;
                 }
                 Command::NewFrame | Command::NewScanline | Command::NewPixel => {
                     if at.advance(c) {
@@ -132,10 +146,11 @@ impl FastPipeline {
         }
         Some(Loaded {
             layout,
-            lights: Lights::new(header.processor, &slots)?,
+            lights: Lights::new(layout, header.processor, &slots)?,
             counter_bits: self.profile.formats.shadow_counter_bits,
             pairs: slots.len() - 1,
             threads: self.threads,
+            simd: self.simd,
         })
     }
 
@@ -151,7 +166,7 @@ impl FastPipeline {
             return;
         }
         let mut rgb = vec![[0i32; 3]; batch.len()];
-        shade_parallel(layout, lights, batch, &mut rgb, self.threads);
+        shade_parallel(self.simd, layout, lights, batch, &mut rgb, self.threads);
         out.extend(places.iter().zip(&rgb).map(|(p, c)| ShadedObject {
             frame: p.at.frame,
             x: p.at.x,
@@ -192,6 +207,7 @@ pub struct Loaded<'a> {
     counter_bits: u32,
     pairs: usize,
     threads: usize,
+    simd: Simd,
 }
 
 impl Loaded<'_> {
@@ -210,12 +226,12 @@ impl Loaded<'_> {
     /// Shade `s` into `out` (one RGB per surface, raw intensities), bit-identical to the
     /// golden model.
     pub fn shade(&self, s: &Surfaces, out: &mut [[i32; 3]]) {
-        shade_parallel(self.layout, &self.lights, s, out, self.threads);
+        shade_parallel(self.simd, self.layout, &self.lights, s, out, self.threads);
     }
 }
 
 /// Run `f(start, out_part)` over `threads` contiguous parts of `out`, each a multiple of 16
-/// objects (whole lane vectors), on scoped threads; small jobs stay on one thread.
+/// objects (whole lane vectors at every level), on scoped threads; small jobs stay on one thread.
 pub fn split<T: Send>(out: &mut [T], threads: usize, f: impl Fn(usize, &mut [T]) + Sync) {
     const MIN_PER_THREAD: usize = 4096;
     let n = out.len();
@@ -232,8 +248,9 @@ pub fn split<T: Send>(out: &mut [T], threads: usize, f: impl Fn(usize, &mut [T])
     });
 }
 
-/// Shade a batch of the exact path over `threads` cores.
+/// Shade a batch of the exact path over `threads` cores, at the level `simd`.
 pub fn shade_parallel(
+    simd: Simd,
     layout: &Layout,
     lights: &Lights,
     s: &Surfaces,
@@ -241,6 +258,6 @@ pub fn shade_parallel(
     threads: usize,
 ) {
     split(out, threads, |start, part| {
-        exact::shade(layout, lights, s, start, part)
+        exact::shade_at(simd, layout, lights, s, start, part)
     });
 }

@@ -1,14 +1,16 @@
-//! The exact fast path against the golden model, bit for bit: random streams of the stream
-//! crate's generator (encoded from world values, with shadows and reloads), and streams of raw
-//! values drawn over the formats' whole ranges, for both processor versions and every profile.
+//! The exact fast path against the golden model, bit for bit, at the active SIMD level (each
+//! level this CPU has is run by `tests/levels.rs`): random streams of the stream crate's
+//! generator (encoded from world values, with shadows and reloads), and streams of raw values
+//! drawn over the formats' whole ranges, for both processor versions and every profile.
 
+mod common;
+
+use proof_fast::exact::{Layout, Lights};
 use proof_fast::FastPipeline;
 use proof_fixed::{Coefficient, LightIntensity, Profile, VecComp, Vector};
 use proof_shading::Pipeline;
-use proof_stream::random::{random_stream, RandomConfig, Rng};
 use proof_stream::{
-    Command, Header, Highlight, LightData, Material, Object, ProcessorVersion, ShadowPolygon,
-    Stream, Surface, FORMAT_VERSION,
+    Command, Header, LightData, Material, Object, ProcessorVersion, Stream, Surface, FORMAT_VERSION,
 };
 
 fn check(stream: &Stream, profile: &Profile, what: &str) {
@@ -18,8 +20,10 @@ fn check(stream: &Stream, profile: &Profile, what: &str) {
         assert_eq!(golden.len(), fast.len(), "{what}: number of outputs");
         if let Some(i) = (0..golden.len()).find(|&i| golden[i] != fast[i]) {
             panic!(
-                "{what} ({threads} threads): object {i} differs: golden {:?}, fast {:?}",
-                golden[i], fast[i]
+                "{what} ({threads} threads, {}): object {i} differs: golden {:?}, fast {:?}",
+                proof_fast::Simd::active().level(),
+                golden[i],
+                fast[i]
             );
         }
     }
@@ -27,149 +31,15 @@ fn check(stream: &Stream, profile: &Profile, what: &str) {
 
 #[test]
 fn random_encoded_streams_match_the_golden_model() {
-    for profile in ["paper", "narrow", "wide"] {
-        for (processor, positional) in [
-            (ProcessorVersion::Simple, 0),
-            (ProcessorVersion::Normalizing, 3),
-        ] {
-            for seed in [1u64, 2, 3] {
-                let cfg = RandomConfig {
-                    processor,
-                    directional: 3,
-                    positional,
-                    width: 48,
-                    height: 40,
-                    max_objects: 4,
-                    profile: profile.into(),
-                    ..RandomConfig::default()
-                };
-                let s = random_stream(seed, &cfg);
-                check(
-                    &s,
-                    &Profile::load(profile).unwrap(),
-                    &format!("{profile} {} seed {seed}", processor.name()),
-                );
-            }
-        }
-    }
-}
-
-/// A raw value uniformly in `lo..=hi`.
-fn raw(rng: &mut Rng, lo: i64, hi: i64) -> i64 {
-    lo + rng.below((hi - lo + 1) as u64) as i64
-}
-
-fn raw_vector(rng: &mut Rng, p: &Profile, scale: f64) -> Vector {
-    let (lo, hi) = VecComp::bounds(&p.formats);
-    let (lo, hi) = ((lo as f64 * scale) as i64, (hi as f64 * scale) as i64);
-    Vector::from_raw([0, 1, 2].map(|_| raw(rng, lo, hi) as i32))
-}
-
-/// Streams of raw values over the whole of each format: normals of any length in range, points
-/// anywhere, coefficients and intensities in [0, 1.0], every exponent, loaded vectors of any
-/// length (long ones send the simple version to the golden model: still equal outputs).
-fn raw_stream(seed: u64, p: &Profile, processor: ProcessorVersion, long_lights: bool) -> Stream {
-    let mut rng = Rng::new(seed);
-    let f = &p.formats;
-    let pairs = 4u16;
-    let li = |rng: &mut Rng| {
-        [0, 1, 2].map(|_| LightIntensity(raw(rng, 0, 1 << f.light_intensity_bits) as u16))
-    };
-    let co =
-        |rng: &mut Rng| [0, 1, 2].map(|_| Coefficient(raw(rng, 0, 1 << f.coefficient_bits) as u16));
-    let dir_scale = if long_lights { 1.0 } else { 0.3 };
-    // With long lights, points and light positions over the whole vector range too: `P_p - P`
-    // and `E + P_p - P` then saturate in the vector adder.
-    let pos_scale = if long_lights { 1.0 } else { 0.25 };
-    let light = |rng: &mut Rng, slot: u16| -> LightData {
-        if slot == 0 {
-            LightData::Ambient { intensity: li(rng) }
-        } else if processor == ProcessorVersion::Normalizing && slot.is_multiple_of(2) {
-            LightData::Positional {
-                intensity: li(rng),
-                position: raw_vector(rng, p, pos_scale),
-                eye: raw_vector(rng, p, pos_scale),
-                highlight: if rng.chance(0.5) {
-                    Highlight::Printed
-                } else {
-                    Highlight::Half
-                },
-            }
-        } else {
-            LightData::Directional {
-                intensity: li(rng),
-                direction: raw_vector(rng, p, dir_scale),
-                highlight: raw_vector(rng, p, dir_scale),
-            }
-        }
-    };
-    let mut commands: Vec<Command> = (0..=pairs)
-        .map(|slot| Command::Define {
-            slot,
-            light: light(&mut rng, slot),
-        })
-        .collect();
-    commands.push(Command::NewFrame);
-    for _ in 0..24 {
-        commands.push(Command::NewScanline);
-        for _ in 0..40 {
-            commands.push(Command::NewPixel);
-            for _ in 0..rng.below(4) {
-                if rng.chance(0.2) {
-                    let light = 1 + rng.below(pairs as u64) as u16;
-                    commands.push(Command::Object(Object::Shadow(ShadowPolygon {
-                        light,
-                        opens: rng.chance(0.6),
-                        tag: 0,
-                    })));
-                } else {
-                    commands.push(Command::Object(Object::Surface(Surface {
-                        normal: raw_vector(&mut rng, p, 1.0),
-                        point: raw_vector(&mut rng, p, pos_scale),
-                        material: Material {
-                            ka: co(&mut rng),
-                            kd: co(&mut rng),
-                            ks: co(&mut rng),
-                            m: raw(&mut rng, 0, (1 << f.exponent_bits) - 1) as u16,
-                        },
-                        tag: rng.next_u64(),
-                    })));
-                }
-            }
-            if rng.chance(0.01) {
-                let slot = rng.below(pairs as u64 + 1) as u16;
-                commands.push(Command::Redefine {
-                    slot,
-                    light: light(&mut rng, slot),
-                });
-            }
-        }
-    }
-    Stream {
-        header: Header {
-            version: FORMAT_VERSION,
-            profile: p.name.clone(),
-            processor,
-            light_pairs: pairs,
-        },
-        commands,
+    for (what, s, p) in common::random_encoded_streams() {
+        check(&s, &p, &what);
     }
 }
 
 #[test]
 fn raw_streams_over_the_whole_formats_match_the_golden_model() {
-    for profile in ["paper", "narrow"] {
-        let p = Profile::load(profile).unwrap();
-        for processor in [ProcessorVersion::Simple, ProcessorVersion::Normalizing] {
-            for (seed, long) in [(11u64, false), (12, false), (13, true)] {
-                let s = raw_stream(seed, &p, processor, long);
-                check(
-                    &s,
-                    &p,
-                    &format!("raw {profile} {} seed {seed}", processor.name()),
-                );
-            }
-        }
+    for (what, s, p) in common::raw_streams() {
+        check(&s, &p, &what);
     }
 }
 
@@ -182,27 +52,71 @@ fn the_paper_profile_runs_on_the_lanes() {
 }
 
 #[test]
-fn portable_and_avx512_lanes_agree() {
-    // The same batch through the 16-lane kernel (where the CPU has it) and one lane at a time.
-    use proof_fast::exact::{shade, shade_portable, Layout, Lights, Surfaces};
-    let p = Profile::load("paper").unwrap();
-    for processor in [ProcessorVersion::Simple, ProcessorVersion::Normalizing] {
-        let s = raw_stream(21, &p, processor, false);
-        let mut slots = vec![None; s.header.light_pairs as usize + 1];
-        let mut batch = Surfaces::default();
-        for c in &s.commands {
-            match *c {
-                Command::Define { slot, light } => slots[slot as usize] = Some(light),
-                Command::Object(Object::Surface(x)) => batch.push(&x, 0x5555_5555_5555_5555),
-                _ => {}
-            }
-        }
+fn the_simple_versions_loaded_vector_bound_is_the_widths() {
+    // Rule 4 of exact.rs: with the most negative N (each component -2^(vi+vf)) and a loaded L of
+    // components -A, the dot product is 3·2^(vi+vf)·A. At the bound it fits i32 and the lanes
+    // shade; one more and `Lights::new` must send the light to the golden model.
+    for name in ["paper", "narrow"] {
+        let p = Profile::load(name).unwrap();
+        let f = &p.formats;
         let lay = Layout::new(&p).unwrap();
-        let lights = Lights::new(processor, &slots).unwrap();
-        let (mut a, mut b) = (vec![[0; 3]; batch.len()], vec![[0; 3]; batch.len()]);
-        shade(&lay, &lights, &batch, 0, &mut a);
-        shade_portable(&lay, &lights, &batch, 0, &mut b);
-        assert!(batch.len() > 64);
-        assert_eq!(a, b, "{}", processor.name());
+        let a = lay.max_loaded();
+        let bits = f.vector_int_bits + f.vector_frac_bits;
+        assert!(
+            (3 * a as i64) << bits <= i32::MAX as i64,
+            "{name}: bound {a} too large"
+        );
+        assert!(
+            (3 * (a as i64 + 1)) << bits > i32::MAX as i64,
+            "{name}: bound {a} too small"
+        );
+        let (lo, _) = VecComp::bounds(f);
+        let one_l = LightIntensity(1 << f.light_intensity_bits);
+        let light = |c: i32| LightData::Directional {
+            intensity: [one_l; 3],
+            direction: Vector::from_raw([-c; 3]),
+            highlight: Vector::from_raw([-c; 3]),
+        };
+        let version = ProcessorVersion::Simple;
+        assert!(Lights::new(&lay, version, &[None, Some(light(a))]).is_some());
+        assert!(Lights::new(&lay, version, &[None, Some(light(a + 1))]).is_none());
+        // At the bound the lanes' integers are the golden model's.
+        let one_c = Coefficient(1 << f.coefficient_bits);
+        let surface = Surface {
+            normal: Vector::from_raw([lo as i32; 3]),
+            point: Vector::from_raw([0; 3]),
+            material: Material {
+                ka: [one_c; 3],
+                kd: [one_c; 3],
+                ks: [one_c; 3],
+                m: 1,
+            },
+            tag: 0,
+        };
+        let mut commands = vec![
+            Command::Define {
+                slot: 1,
+                light: light(a),
+            },
+            Command::NewFrame,
+            Command::NewScanline,
+        ];
+        for _ in 0..40 {
+            commands.push(Command::NewPixel);
+            commands.push(Command::Object(Object::Surface(surface)));
+        }
+        let s = Stream {
+            header: Header {
+                version: FORMAT_VERSION,
+                profile: p.name.clone(),
+                processor: version,
+                light_pairs: 1,
+            },
+            commands,
+        };
+        // The lanes shade it (not the golden model), and their integers are the golden ones.
+        let fast = FastPipeline::new(&p);
+        assert!(fast.loaded(&s.header, s.commands[..1].iter()).is_some());
+        check(&s, &p, &format!("{name}: a loaded vector at the bound"));
     }
 }

@@ -15,7 +15,7 @@ use proof_fast::encode::WorldSurfaces;
 use proof_fast::exact::Surfaces;
 use proof_fast::float::{FloatLights, FloatSurfaces};
 use proof_fast::pipeline::{lit_mask, Loaded};
-use proof_fast::FastPipeline;
+use proof_fast::{FastPipeline, Simd};
 use proof_filter::{BoxFilter, FilterStage, ReconstructionFilter, Resolved};
 use proof_fixed::{Intensity, Profile};
 use proof_object::stream::StreamEncoder;
@@ -163,6 +163,8 @@ pub struct Frame {
     float_lights: Option<FloatLights>,
     /// Gouraud: each light's term at every vertex (triangle-major), evaluated once.
     gouraud: Vec<[f32; 3]>,
+    /// The SIMD level of the fast lanes (`exact`, `simple`, `float`).
+    simd: Simd,
 }
 
 /// How a band's surfaces are shaded.
@@ -238,7 +240,21 @@ impl Frame {
             model,
             float_lights,
             gouraud,
+            simd: Simd::active(),
         })
+    }
+
+    /// Shade on the fast lanes at the level `simd` (default [`Simd::active`]): the same image
+    /// at every level.
+    pub fn with_simd(mut self, simd: Simd) -> Frame {
+        self.simd = simd;
+        self.fast = self.fast.map(|f| f.with_simd(simd));
+        self
+    }
+
+    /// The SIMD level the fast lanes run at.
+    pub fn simd(&self) -> Simd {
+        self.simd
     }
 
     /// The golden pipeline after the loading mode and *new frame*.
@@ -464,10 +480,10 @@ impl Frame {
                     }
                     Mode::Lanes(_) => {}
                     Mode::Float => {
-                        for (s, lit) in lit_surfaces(self.lights.len(), list) {
-                            floats.push(&self.world_surface(s), lit);
+                        lit_surfaces(self.lights.len(), list, |s, counters| {
+                            floats.push_counters(&self.world_surface(s), counters);
                             masks.push(s.mask);
-                        }
+                        });
                     }
                     Mode::Golden => {
                         let p = pipe.as_mut().expect("the golden mode has a pipeline");
@@ -519,7 +535,7 @@ impl Frame {
                     .float_lights
                     .as_ref()
                     .expect("the float choice's lights");
-                proof_fast::float::shade(lights, &floats, 0, &mut rgb);
+                proof_fast::float::shade_at(self.simd, lights, &floats, 0, &mut rgb);
                 out.entries = rgb
                     .iter()
                     .zip(masks.iter())
@@ -544,9 +560,9 @@ impl Frame {
     /// Gouraud: per surface the vertices' terms of the lights that reach it, interpolated.
     fn gouraud_pixel(&self, list: &[Fragment], entries: &mut Vec<([f32; 3], u64)>) {
         let n = self.lights.len();
-        for (s, lit) in lit_surfaces(n, list) {
+        lit_surfaces(n, list, |s, counters| {
             // Light 0 (ambient) always reaches; light l > 0 where its counter is 0.
-            let reaches = |li: usize| li == 0 || (lit >> (li - 1)) & 1 == 1;
+            let reaches = |li: usize| li == 0 || counters[li] == 0;
             let base = s.tri as usize * 3 * n;
             let mut c = [0.0f32; 3];
             for li in (0..n).filter(|&li| reaches(li)) {
@@ -558,7 +574,7 @@ impl Frame {
                 }
             }
             entries.push((c.map(|c| c.clamp(0.0, 1.0)), s.mask));
-        }
+        });
     }
 }
 
@@ -592,18 +608,23 @@ fn vertex_terms(stage: &ObjectStage, lights: &[WorldLight], model: &Model) -> Ve
         .collect()
 }
 
-/// A pixel's surfaces front to back, each with its lit mask (bit `l - 1`: light `l` reaches
-/// it), the shadow counters kept unbounded (the float and Gouraud paths; the exact paths count
-/// as the processors do).
-fn lit_surfaces(lights: usize, list: &[Fragment]) -> impl Iterator<Item = (&SurfaceFragment, u64)> {
-    let mut counter = vec![0i32; lights];
-    list.iter().filter_map(move |f| match f {
-        Fragment::Shadow(s) => {
-            if let Some(k) = counter.get_mut(s.light as usize) {
-                *k += if s.opens { 1 } else { -1 };
+/// `f` of a pixel's surfaces front to back, each with the shadow counters it arrives with
+/// (one per light of the list: light `l` reaches it where `counters[l]` is 0), kept unbounded
+/// (the float and Gouraud paths; the exact paths count as the processors do).
+fn lit_surfaces<'a>(
+    lights: usize,
+    list: &'a [Fragment],
+    mut f: impl FnMut(&'a SurfaceFragment, &[i32]),
+) {
+    let mut counters = vec![0i32; lights];
+    for frag in list {
+        match frag {
+            Fragment::Shadow(s) => {
+                if let Some(k) = counters.get_mut(s.light as usize) {
+                    *k += if s.opens { 1 } else { -1 };
+                }
             }
-            None
+            Fragment::Surface(s) => f(s, &counters),
         }
-        Fragment::Surface(s) => Some((s, lit_mask(&counter))),
-    })
+    }
 }

@@ -1,0 +1,166 @@
+//! Streams shared by the exact tests: the stream crate's random generator (encoded from world
+//! values, with shadows and reloads) and raw values drawn over the formats' whole ranges.
+
+#![allow(dead_code)] // each test binary uses its own part
+
+use proof_fixed::{Coefficient, LightIntensity, Profile, VecComp, Vector};
+use proof_stream::random::{random_stream, RandomConfig, Rng};
+use proof_stream::{
+    Command, Header, Highlight, LightData, Material, Object, ProcessorVersion, ShadowPolygon,
+    Stream, Surface, FORMAT_VERSION,
+};
+
+/// The random encoded streams: every profile on the lanes or not, both versions, three seeds.
+pub fn random_encoded_streams() -> Vec<(String, Stream, Profile)> {
+    let mut out = Vec::new();
+    for profile in ["paper", "narrow", "wide"] {
+        for (processor, positional) in [
+            (ProcessorVersion::Simple, 0),
+            (ProcessorVersion::Normalizing, 3),
+        ] {
+            for seed in [1u64, 2, 3] {
+                let cfg = RandomConfig {
+                    processor,
+                    directional: 3,
+                    positional,
+                    width: 48,
+                    height: 40,
+                    max_objects: 4,
+                    profile: profile.into(),
+                    ..RandomConfig::default()
+                };
+                out.push((
+                    format!("{profile} {} seed {seed}", processor.name()),
+                    random_stream(seed, &cfg),
+                    Profile::load(profile).unwrap(),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The raw streams: the lane profiles, both versions, short and long loaded vectors.
+pub fn raw_streams() -> Vec<(String, Stream, Profile)> {
+    let mut out = Vec::new();
+    for profile in ["paper", "narrow"] {
+        let p = Profile::load(profile).unwrap();
+        for processor in [ProcessorVersion::Simple, ProcessorVersion::Normalizing] {
+            for (seed, long) in [(11u64, false), (12, false), (13, true)] {
+                out.push((
+                    format!("raw {profile} {} seed {seed}", processor.name()),
+                    raw_stream(seed, &p, processor, long),
+                    p.clone(),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// A raw value uniformly in `lo..=hi`.
+pub fn raw(rng: &mut Rng, lo: i64, hi: i64) -> i64 {
+    lo + rng.below((hi - lo + 1) as u64) as i64
+}
+
+pub fn raw_vector(rng: &mut Rng, p: &Profile, scale: f64) -> Vector {
+    let (lo, hi) = VecComp::bounds(&p.formats);
+    let (lo, hi) = ((lo as f64 * scale) as i64, (hi as f64 * scale) as i64);
+    Vector::from_raw([0, 1, 2].map(|_| raw(rng, lo, hi) as i32))
+}
+
+/// Streams of raw values over the whole of each format: normals of any length in range, points
+/// anywhere, coefficients and intensities in [0, 1.0], every exponent, loaded vectors of any
+/// length (long ones send the simple version to the golden model: still equal outputs).
+pub fn raw_stream(
+    seed: u64,
+    p: &Profile,
+    processor: ProcessorVersion,
+    long_lights: bool,
+) -> Stream {
+    let mut rng = Rng::new(seed);
+    let f = &p.formats;
+    let pairs = 4u16;
+    let li = |rng: &mut Rng| {
+        [0, 1, 2].map(|_| LightIntensity(raw(rng, 0, 1 << f.light_intensity_bits) as u16))
+    };
+    let co =
+        |rng: &mut Rng| [0, 1, 2].map(|_| Coefficient(raw(rng, 0, 1 << f.coefficient_bits) as u16));
+    let dir_scale = if long_lights { 1.0 } else { 0.3 };
+    // With long lights, points and light positions over the whole vector range too: `P_p - P`
+    // and `E + P_p - P` then saturate in the vector adder.
+    let pos_scale = if long_lights { 1.0 } else { 0.25 };
+    let light = |rng: &mut Rng, slot: u16| -> LightData {
+        if slot == 0 {
+            LightData::Ambient { intensity: li(rng) }
+        } else if processor == ProcessorVersion::Normalizing && slot.is_multiple_of(2) {
+            LightData::Positional {
+                intensity: li(rng),
+                position: raw_vector(rng, p, pos_scale),
+                eye: raw_vector(rng, p, pos_scale),
+                highlight: if rng.chance(0.5) {
+                    Highlight::Printed
+                } else {
+                    Highlight::Half
+                },
+            }
+        } else {
+            LightData::Directional {
+                intensity: li(rng),
+                direction: raw_vector(rng, p, dir_scale),
+                highlight: raw_vector(rng, p, dir_scale),
+            }
+        }
+    };
+    let mut commands: Vec<Command> = (0..=pairs)
+        .map(|slot| Command::Define {
+            slot,
+            light: light(&mut rng, slot),
+        })
+        .collect();
+    commands.push(Command::NewFrame);
+    for _ in 0..24 {
+        commands.push(Command::NewScanline);
+        for _ in 0..40 {
+            commands.push(Command::NewPixel);
+            for _ in 0..rng.below(4) {
+                if rng.chance(0.2) {
+                    let light = 1 + rng.below(pairs as u64) as u16;
+                    commands.push(Command::Object(Object::Shadow(ShadowPolygon {
+                        light,
+                        opens: rng.chance(0.6),
+                        tag: 0,
+                    })));
+                } else {
+                    commands.push(Command::Object(Object::Surface(Surface {
+                        normal: raw_vector(&mut rng, p, 1.0),
+                        point: raw_vector(&mut rng, p, pos_scale),
+                        material: Material {
+                            ka: co(&mut rng),
+                            kd: co(&mut rng),
+                            ks: co(&mut rng),
+                            m: raw(&mut rng, 0, (1 << f.exponent_bits) - 1) as u16,
+                        },
+                        tag: rng.next_u64(),
+                    })));
+                }
+            }
+            if rng.chance(0.01) {
+                let slot = rng.below(pairs as u64 + 1) as u16;
+                commands.push(Command::Redefine {
+                    slot,
+                    light: light(&mut rng, slot),
+                });
+            }
+        }
+    }
+    Stream {
+        header: Header {
+            version: FORMAT_VERSION,
+            profile: p.name.clone(),
+            processor,
+            light_pairs: pairs,
+        },
+        commands,
+    }
+}
