@@ -142,6 +142,14 @@ fn main() {
     if let Some(l) = load_average() {
         println!("machine load average (1 min) before the run: {l:.2}");
     }
+    // The frame's lanes run at the active level (PROOF_SIMD to force a lower one).
+    let simd = proof_bench::fast::bench_levels()[0];
+    println!(
+        "CPU: {}; SIMD level of the fast lanes: {} (detected: {})",
+        proof_bench::measure::cpu_model(),
+        simd.level(),
+        proof_fast::Simd::detected().level()
+    );
     let peer = match Peer::build() {
         Ok(p) => Some(p),
         Err(e) => {

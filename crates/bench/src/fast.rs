@@ -24,8 +24,12 @@ pub fn bench_levels() -> Vec<proof_fast::Simd> {
 /// A fast path prepared for one workload: its inputs laid out once, outside the timed runs
 /// (as the peer uploads its textures before its timed frames).
 pub trait Prepared {
-    /// Shade the whole workload once (the timed part).
-    fn run(&mut self);
+    /// Shade the whole workload once on every core (the timed part).
+    fn run(&mut self) {
+        self.run_threads(std::thread::available_parallelism().map_or(1, |n| n.get()));
+    }
+    /// Shade the whole workload once on `threads` cores.
+    fn run_threads(&mut self, threads: usize);
     /// Every fragment's RGB in `[0, 1]` (exact) or unclamped (float), pixel-major.
     fn rgb(&self) -> Vec<[f64; 3]>;
 }
@@ -41,8 +45,7 @@ pub struct Exact {
 }
 
 impl Prepared for Exact {
-    fn run(&mut self) {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    fn run_threads(&mut self, threads: usize) {
         proof_fast::pipeline::shade_parallel(
             self.simd,
             &self.layout,
@@ -103,8 +106,7 @@ pub struct Float {
 }
 
 impl Prepared for Float {
-    fn run(&mut self) {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    fn run_threads(&mut self, threads: usize) {
         let (l, s, simd) = (&self.lights, &self.surfaces, self.simd);
         proof_fast::pipeline::split(&mut self.out, threads, |start, part| {
             proof_fast::float::shade_at(simd, l, s, start, part)

@@ -43,6 +43,11 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A bad PROOF_SIMD is refused before any work (the fast paths would otherwise panic).
+    if let Err(e) = proof_fast::Simd::from_env() {
+        eprintln!("proof: error: {e}");
+        return ExitCode::FAILURE;
+    }
     let result = match cli.command {
         Command::Render(a) => render::run(a),
         Command::Tables(a) => tables::run(a),

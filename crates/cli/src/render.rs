@@ -266,6 +266,11 @@ pub fn run(a: Args) -> Result<()> {
             "saturations: intensity {}, dot {}, vector {}, counter {}",
             sat.intensity, sat.dot, sat.vector, sat.counter
         );
+        println!(
+            "SIMD level of the fast lanes: {} (detected: {})",
+            frame.simd().level(),
+            proof_fast::Simd::detected().level()
+        );
         println!("time: {elapsed:.3} s");
     }
     if let Some((x, y)) = pixel {

@@ -1,6 +1,7 @@
 //! The renderer's surfaces encoded for the exact lanes in bulk: what
 //! `proof_stream::Encoder::surface_with` does to each surface's `N` and `P`
-//! (crates/stream/src/world.rs), 8 components per AVX-512 register with the same operations —
+//! (crates/stream/src/world.rs), 8 components per AVX-512 register (4 per AVX2 one) with the
+//! same operations —
 //! a division by the extent, a multiply by the scale, rounding half away from zero, the range
 //! checks — so the same integers. A surface the encoder would refuse is reported by index, for
 //! the caller to ask the encoder why (`tests/encode.rs` compares both on edge cases).
@@ -56,18 +57,39 @@ impl WorldSurfaces {
     /// encode it, with its lit mask. `Err(i)`: surface `i` is one the encoder refuses (`out`
     /// is then left partly filled).
     pub fn encode_into(&self, enc: &Encoder, out: &mut Surfaces) -> Result<(), usize> {
+        self.encode_into_at(crate::Simd::active(), enc, out)
+    }
+
+    /// [`WorldSurfaces::encode_into`] at the SIMD level `simd` (the same integers at every level).
+    pub fn encode_into_at(
+        &self,
+        simd: crate::Simd,
+        enc: &Encoder,
+        out: &mut Surfaces,
+    ) -> Result<(), usize> {
         let f = &enc.profile.formats;
         let mut first_bad = usize::MAX;
         for c in 0..3 {
             // A normal: `Vector::encode(N)` (x / 1 is x, NaN and infinities included).
-            if let Some(i) = components(&self.normal[c], 1.0, f64::INFINITY, f, &mut out.normal[c])
-            {
+            if let Some(i) = components(
+                simd,
+                &self.normal[c],
+                1.0,
+                f64::INFINITY,
+                f,
+                &mut out.normal[c],
+            ) {
                 first_bad = first_bad.min(i);
             }
             // A point: refused outside the cube, else `Vector::encode(P / extent)`.
-            if let Some(i) =
-                components(&self.point[c], enc.extent, enc.extent, f, &mut out.point[c])
-            {
+            if let Some(i) = components(
+                simd,
+                &self.point[c],
+                enc.extent,
+                enc.extent,
+                f,
+                &mut out.point[c],
+            ) {
                 first_bad = first_bad.min(i);
             }
         }
@@ -90,19 +112,31 @@ impl WorldSurfaces {
 
 /// `VecComp::encode(x / div)` of each `x`, appended to `out`, refusing (as the encoder does)
 /// `x` that is not a number or lies beyond `limit` in magnitude; the first refused index.
-fn components(xs: &[f64], div: f64, limit: f64, f: &Formats, out: &mut Vec<i32>) -> Option<usize> {
+fn components(
+    simd: crate::Simd,
+    xs: &[f64],
+    div: f64,
+    limit: f64,
+    f: &Formats,
+    out: &mut Vec<i32>,
+) -> Option<usize> {
     let start = out.len();
     out.resize(start + xs.len(), 0);
     let dst = &mut out[start..];
-    let mut done = 0;
     #[cfg(target_arch = "x86_64")]
-    if crate::Simd::active().level() == crate::Level::Avx512 {
-        // SAFETY: a `Simd` of the AVX-512 level exists only where the CPU has AVX-512 F.
-        let (n, bad) = unsafe { components_avx512(xs, div, limit, f, dst) };
-        if bad {
-            return components_scalar(xs, div, limit, f, dst);
-        }
-        done = n;
+    let (done, bad) = match simd.level() {
+        // SAFETY: a `Simd` of a level exists only where the CPU has its features.
+        crate::Level::Avx512 => unsafe { components_avx512(xs, div, limit, f, dst) },
+        crate::Level::Avx2 => unsafe { components_avx2(xs, div, limit, f, dst) },
+        _ => (0, false),
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let (done, bad) = {
+        let _ = simd; // no vector encoding off x86-64: the scalar one serves every level
+        (0, false)
+    };
+    if bad {
+        return components_scalar(xs, div, limit, f, dst);
     }
     components_scalar(&xs[done..], div, limit, f, &mut dst[done..]).map(|i| i + done)
 }
@@ -167,4 +201,49 @@ unsafe fn components_avx512(
         _mm256_storeu_si256(d8.as_mut_ptr() as *mut __m256i, _mm512_cvttpd_epi32(r));
     }
     (n, ok != 0xff)
+}
+
+/// [`components_avx512`] 4 components per AVX2 register, with the same operations.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn components_avx2(
+    xs: &[f64],
+    div: f64,
+    limit: f64,
+    f: &Formats,
+    dst: &mut [i32],
+) -> (usize, bool) {
+    use std::arch::x86_64::*;
+    let scale = (1u64 << f.vector_frac_bits) as f64;
+    let (lo, hi) = VecComp::bounds(f);
+    let (vdiv, vlimit, vscale) = (
+        _mm256_set1_pd(div),
+        _mm256_set1_pd(limit),
+        _mm256_set1_pd(scale),
+    );
+    let (vlo, vhi) = (_mm256_set1_pd(lo as f64), _mm256_set1_pd(hi as f64));
+    let (half, one) = (_mm256_set1_pd(0.5), _mm256_set1_pd(1.0));
+    let abs = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+    let mut ok = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    let n = xs.len() / 4 * 4;
+    for (x4, d4) in xs[..n].chunks_exact(4).zip(dst[..n].chunks_exact_mut(4)) {
+        let x = _mm256_loadu_pd(x4.as_ptr());
+        // Ordered comparisons: false for NaN.
+        ok = _mm256_and_pd(
+            ok,
+            _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_and_pd(x, abs), vlimit),
+        );
+        let z = _mm256_mul_pd(_mm256_div_pd(x, vdiv), vscale);
+        // `round_half_away`: the truncation plus one where the (exact) fraction is >= 1/2.
+        let t = _mm256_round_pd::<{ _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC }>(z);
+        let frac = _mm256_sub_pd(z, t);
+        let up = _mm256_cmp_pd::<_CMP_GE_OQ>(frac, half);
+        let down = _mm256_cmp_pd::<_CMP_LE_OQ>(frac, _mm256_sub_pd(_mm256_setzero_pd(), half));
+        let r = _mm256_add_pd(t, _mm256_and_pd(up, one));
+        let r = _mm256_sub_pd(r, _mm256_and_pd(down, one));
+        ok = _mm256_and_pd(ok, _mm256_cmp_pd::<_CMP_GE_OQ>(r, vlo));
+        ok = _mm256_and_pd(ok, _mm256_cmp_pd::<_CMP_LE_OQ>(r, vhi));
+        _mm_storeu_si128(d4.as_mut_ptr() as *mut __m128i, _mm256_cvttpd_epi32(r));
+    }
+    (n, _mm256_movemask_pd(ok) != 0xf)
 }

@@ -27,7 +27,8 @@ use proof_fixed::{Profile, Table, Units};
 use proof_stream::{Highlight, LightData, ProcessorVersion};
 
 /// A table in lane form: per segment one 32-bit word, the slope in the high half and the
-/// base in the low half, padded to 64 entries: one register lookup serves both.
+/// base, offset by -2^15 to a signed half, in the low half, padded to 64 entries: one register
+/// lookup and one `vpmaddwd` (`(base - 2^15)·2^rbits + slope·r`) serve both.
 #[derive(Debug, Clone)]
 struct LaneTable {
     packed: Table64,
@@ -35,14 +36,18 @@ struct LaneTable {
 }
 
 impl LaneTable {
-    /// One table, or the two parity tables of 1/sqrt side by side. `None` if the entries do
-    /// not pack into 16-bit halves or `slope * r` could leave 32 bits.
+    /// One table, or the two parity tables of 1/sqrt side by side. `None` (rule 5) if the
+    /// entries do not pack into 16-bit halves, `slope * r` could leave 32 bits, or the
+    /// remainder's scale `2^rbits` is not a positive signed 16-bit value.
     fn new(tables: &[&Table]) -> Option<LaneTable> {
         let per = tables[0].base.len();
         if per * tables.len() > 64 {
             return None;
         }
         let rbits = (tables[0].frac_bits - tables[0].index_bits) as i32;
+        if !(1..=14).contains(&rbits) {
+            return None;
+        }
         let mut packed = Table64([0; 64]);
         for (k, t) in tables.iter().enumerate() {
             for (j, (&b, &sl)) in t.base.iter().zip(&t.slope).enumerate() {
@@ -52,21 +57,47 @@ impl LaneTable {
                 {
                     return None;
                 }
-                packed.0[k * per + j] = (sl << 16) | b;
+                packed.0[k * per + j] = (sl << 16) | (b ^ 0x8000);
             }
         }
         Some(LaneTable { packed, rbits })
     }
+}
 
-    /// `Table::lookup`: `base[i] + round_half_up(slope[i] * r, rbits)` at index `i = hi | f >> rbits`.
+/// A [`LaneTable`] with its constants in lanes.
+struct LaneLookup<'a, V> {
+    table: &'a Table64,
+    rbits: V,
+    mask: V,
+    /// `2^rbits` for the low half of the multiplier.
+    scale: V,
+    /// The rounding half plus the base's offset: `2^(rbits-1) + 2^15·2^rbits`.
+    bias: V,
+}
+
+impl<'a, V: Lanes> LaneLookup<'a, V> {
     #[inline(always)]
-    fn lookup<V: Lanes>(&self, f: V, hi: V) -> V {
-        let i = f.srl(V::splat(self.rbits)).add(hi);
-        let r = f.and(V::splat((1 << self.rbits) - 1));
-        let half = V::splat((1 << self.rbits) >> 1);
-        let e = i.lookup64(&self.packed);
-        let (base, slope) = (e.and(V::splat(0xffff)), e.sra(V::splat(16)));
-        base.add(slope.mul(r).add(half).sra(V::splat(self.rbits)))
+    fn new(t: &'a LaneTable) -> Self {
+        LaneLookup {
+            table: &t.packed,
+            rbits: V::splat(t.rbits),
+            mask: V::splat((1 << t.rbits) - 1),
+            scale: V::splat(1 << t.rbits),
+            bias: V::splat((1 << (t.rbits - 1)) + (1 << (15 + t.rbits))),
+        }
+    }
+
+    /// `Table::lookup`: `base[i] + round_half_up(slope[i] * r, rbits)` at index
+    /// `i = hi + f >> rbits`, as `((base - 2^15)·2^rbits + slope·r + bias) >> rbits` (the
+    /// base's multiple of `2^rbits` passes the shift exactly).
+    #[inline(always)]
+    fn lookup(&self, f: V, hi: V) -> V {
+        let i = f.srl(self.rbits).add(hi);
+        let r = f.and(self.mask);
+        let e = i.lookup64(self.table);
+        e.madd16(r.sll(V::splat(16)).or(self.scale))
+            .add(self.bias)
+            .sra(self.rbits)
     }
 }
 
@@ -114,6 +145,9 @@ impl Layout {
             return None;
         }
         let u = Units::new(profile);
+        if !u.rsqrt.even.base.len().is_power_of_two() {
+            return None;
+        }
         Some(Layout {
             fv: f.vector_frac_bits as i32,
             fd: f.dot_bits as i32,
@@ -142,26 +176,112 @@ impl Layout {
     pub fn max_loaded(&self) -> i32 {
         self.max_loaded
     }
+}
 
-    /// `v·v`, its leading one `e` and the `ft`-bit mantissa below it (`round::msb`,
-    /// `round::mantissa`); `s` is non-negative as an unsigned 32-bit value.
+/// A [`Layout`] in the lanes of one level: every constant splat once per kernel call, so that
+/// the loops load them (or keep them) instead of rebuilding them from the profile's widths.
+struct Lane<'a, V> {
+    fd: V,
+    ft: V,
+    one: V,
+    zero: V,
+    c16: V,
+    c31: V,
+    lo16: V,
+    vec_lo: V,
+    vec_hi: V,
+    one_d: V,
+    one_b: V,
+    dot_half: V,
+    dot_shift: V,
+    term_half: V,
+    term_shift: V,
+    /// `32 - ft`: the shift that leaves the `ft`-bit mantissa below a leading one.
+    mant_shift: V,
+    /// `ft - fv`: the 1/sqrt unit's shift for an even `e = 0`.
+    norm_shift: V,
+    /// `ft - fd`, `fd + 1`, `2^ft - 1`: the exponent unit's.
+    exp_shift: V,
+    exp_limit: V,
+    frac_mask: V,
+    /// log2 of the offset of the odd-exponent 1/sqrt table (a power of two).
+    rsqrt_odd: V,
+    /// Dot products are below 2^24 (`Lanes::lzcnt24` serves them).
+    small_dot: bool,
+    rsqrt: LaneLookup<'a, V>,
+    log: LaneLookup<'a, V>,
+    exp: LaneLookup<'a, V>,
+    vec16: bool,
+}
+
+impl<'a, V: Lanes> Lane<'a, V> {
     #[inline(always)]
-    fn leading<V: Lanes>(&self, s: V) -> (V, V) {
-        let e = V::splat(31).sub(s.lzcnt());
-        let rest = s.sub(V::splat(1).sll(e));
-        let mant = rest.sll(V::splat(31).sub(e)).srl(V::splat(31 - self.ft));
+    fn new(lay: &'a Layout) -> Self {
+        Lane {
+            fd: V::splat(lay.fd),
+            ft: V::splat(lay.ft),
+            one: V::splat(1),
+            zero: V::splat(0),
+            c16: V::splat(16),
+            c31: V::splat(31),
+            lo16: V::splat(0xffff),
+            vec_lo: V::splat(lay.vec_lo),
+            vec_hi: V::splat(lay.vec_hi),
+            one_d: V::splat(lay.one_d),
+            one_b: V::splat(lay.one_b),
+            dot_half: V::splat(1 << (lay.dot_shift - 1)),
+            dot_shift: V::splat(lay.dot_shift),
+            term_half: V::splat(1 << (lay.term_shift - 1)),
+            term_shift: V::splat(lay.term_shift),
+            mant_shift: V::splat(32 - lay.ft),
+            norm_shift: V::splat(lay.ft - lay.fv),
+            exp_shift: V::splat(lay.ft - lay.fd),
+            exp_limit: V::splat(lay.fd + 1),
+            frac_mask: V::splat((1 << lay.ft) - 1),
+            rsqrt_odd: V::splat(lay.rsqrt_odd_offset.trailing_zeros() as i32),
+            small_dot: lay.fd < 24,
+            rsqrt: LaneLookup::new(&lay.rsqrt),
+            log: LaneLookup::new(&lay.log),
+            exp: LaneLookup::new(&lay.exp),
+            vec16: lay.vec16,
+        }
+    }
+
+    /// `v·v`'s leading one `e` and the `ft`-bit mantissa below it (`round::msb`,
+    /// `round::mantissa`); `s` is non-negative as an unsigned 32-bit value. The mantissa is
+    /// `s` shifted past its leading one: by `lz + 1`, 33 for a zero `s` (which gives 0).
+    #[inline(always)]
+    fn leading(&self, s: V) -> (V, V) {
+        self.leading_of(s, s.lzcnt())
+    }
+
+    /// [`Lane::leading`] of a dot product (at most `2^fd`).
+    #[inline(always)]
+    fn leading_dot(&self, d: V) -> (V, V) {
+        let lz = if self.small_dot {
+            d.lzcnt24()
+        } else {
+            d.lzcnt()
+        };
+        self.leading_of(d, lz)
+    }
+
+    #[inline(always)]
+    fn leading_of(&self, s: V, lz: V) -> (V, V) {
+        let e = self.c31.sub(lz);
+        let mant = s.sll(lz.add(self.one)).srl(self.mant_shift);
         (e, mant)
     }
 
     /// `Vector::saturating` of a raw sum.
     #[inline(always)]
-    fn clamp_vec<V: Lanes>(&self, x: V) -> V {
-        x.max(V::splat(self.vec_lo)).min(V::splat(self.vec_hi))
+    fn clamp_vec(&self, x: V) -> V {
+        x.max(self.vec_lo).min(self.vec_hi)
     }
 
     /// `RsqrtUnit::normalize`.
     #[inline(always)]
-    pub(crate) fn normalize<V: Lanes>(&self, v: [V; 3]) -> [V; 3] {
+    fn normalize(&self, v: [V; 3]) -> [V; 3] {
         let s = v[0].mul(v[0]).add(v[1].mul(v[1])).add(v[2].mul(v[2]));
         self.normalize_sq(v, s)
     }
@@ -169,23 +289,24 @@ impl Layout {
     /// `RsqrtUnit::normalize` of a vector packed by [`pack_lanes`] (its `v·v` by two
     /// `vpmaddwd`, the same wrapping sum), returning the components as lanes.
     #[inline(always)]
-    fn normalize_packed<V: Lanes>(&self, p: [V; 2]) -> [V; 3] {
+    fn normalize_packed(&self, p: [V; 2]) -> [V; 3] {
         let s = p[0].madd16(p[0]).add(p[1].madd16(p[1]));
-        self.normalize_sq(unpack_lanes(p), s)
+        self.normalize_sq(self.unpack(p), s)
     }
 
-    /// [`Layout::normalize`] of `v` whose `v·v` (as the golden model's wrapping i32 sum) is `s`.
+    /// [`Lane::normalize`] of `v` whose `v·v` (as the golden model's wrapping i32 sum) is `s`.
     #[inline(always)]
-    fn normalize_sq<V: Lanes>(&self, v: [V; 3], s: V) -> [V; 3] {
-        let zero = s.eq(V::splat(0));
+    fn normalize_sq(&self, v: [V; 3], s: V) -> [V; 3] {
+        let zero = s.eq(self.zero);
         let (e, mant) = self.leading(s);
-        let parity = e.and(V::splat(1)).mul(V::splat(self.rsqrt_odd_offset));
+        // The odd-exponent table sits 2^rsqrt_odd entries after the even one.
+        let parity = e.and(self.one).sll(self.rsqrt_odd);
         let t = self.rsqrt.lookup(mant, parity);
         // shift = frac_bits + floor(e/2) - vector_frac_bits >= 0 (Layout::new: ft >= fv)
-        let shift = V::splat(self.ft - self.fv).add(e.sra(V::splat(1)));
-        let half = V::splat(1).sll(shift).srl(V::splat(1));
+        let shift = self.norm_shift.add(e.sra(self.one));
+        let half = self.one.sll(shift).srl(self.one);
         // No closures or `array::map` in the kernel: LLVM does not inline them into the
-        // AVX-512 function, and the intrinsics inside them then become calls.
+        // target-feature function, and the intrinsics inside them then become calls.
         let u = [
             self.clamp_vec(v[0].mul(t).add(half).sra(shift)),
             self.clamp_vec(v[1].mul(t).add(half).sra(shift)),
@@ -194,93 +315,125 @@ impl Layout {
         if !V::any(zero) {
             return u; // no zero vector among the lanes (nearly always)
         }
-        let z = V::splat(0);
         [
-            V::select(zero, z, u[0]),
-            V::select(zero, z, u[1]),
-            V::select(zero, z, u[2]),
+            V::select(zero, self.zero, u[0]),
+            V::select(zero, self.zero, u[1]),
+            V::select(zero, self.zero, u[2]),
         ]
     }
 
     /// `Vector::dot` then `Dot::clamp_round`.
     #[inline(always)]
-    pub(crate) fn dot<V: Lanes>(&self, n: &[V; 3], a: &[V; 3]) -> V {
+    fn dot(&self, n: &[V; 3], a: &[V; 3]) -> V {
         self.round_dot(n[0].mul(a[0]).add(n[1].mul(a[1])).add(n[2].mul(a[2])))
     }
 
-    /// [`Layout::dot`] of vectors packed by [`pack_lanes`]: two `vpmaddwd`, the same wrapping
+    /// [`Lane::dot`] of vectors packed by [`pack_lanes`]: two `vpmaddwd`, the same wrapping
     /// sum `(n0·a0 + n1·a1) + n2·a2` of exact 32-bit products.
     #[inline(always)]
-    fn dot_packed<V: Lanes>(&self, n: &[V; 2], a: &[V; 2]) -> V {
+    fn dot_packed(&self, n: &[V; 2], a: &[V; 2]) -> V {
         self.round_dot(n[0].madd16(a[0]).add(n[1].madd16(a[1])))
     }
 
     /// `Dot::clamp_round` of an exact dot product.
     #[inline(always)]
-    fn round_dot<V: Lanes>(&self, x: V) -> V {
+    fn round_dot(&self, x: V) -> V {
         // `x <= 0` gives 0: then `x + half < 2^shift`, so the shifted sum is 0 or negative.
-        x.add(V::splat(1 << (self.dot_shift - 1)))
-            .sra(V::splat(self.dot_shift))
-            .min(V::splat(self.one_d))
-            .max(V::splat(0))
+        x.add(self.dot_half)
+            .sra(self.dot_shift)
+            .min(self.one_d)
+            .max(self.zero)
     }
 
-    /// `ExponentUnit::pow`.
+    /// `ExponentUnit::pow` of a dot product `d` in `[0, 2^fd]`.
     #[inline(always)]
-    pub(crate) fn pow<V: Lanes>(&self, d: V, m: V) -> V {
-        let one = V::splat(self.one_d);
-        let (e, mant) = self.leading(d);
-        let l = self.log.lookup(mant, V::splat(0));
-        let lambda = V::splat(self.fd)
-            .sub(e)
-            .sll(V::splat(self.ft))
-            .sub(l)
-            .max(V::splat(0));
+    fn pow(&self, d: V, m: V) -> V {
+        let (e, mant) = self.leading_dot(d);
+        let l = self.log.lookup(mant, self.zero);
+        let lambda = self.fd.sub(e).sll(self.ft).sub(l).max(self.zero);
         let y = m.mul(lambda);
-        let n = y.sra(V::splat(self.ft));
-        let g = y.and(V::splat((1 << self.ft) - 1));
-        let x = self.exp.lookup(g, V::splat(0));
-        let shift = n.add(V::splat(self.ft - self.fd)).min(V::splat(31));
-        let half = V::splat(1).sll(shift).srl(V::splat(1));
-        let r = x.add(half).sra(shift).min(one);
-        let r = V::select(n.gt(V::splat(self.fd + 1)), V::splat(0), r);
-        let r = V::select(m.eq(V::splat(0)), one, V::select(d.ge_u(one), one, r));
-        V::select(d.eq(V::splat(0)), V::splat(0), r)
+        let n = y.sra(self.ft);
+        let g = y.and(self.frac_mask);
+        let x = self.exp.lookup(g, self.zero);
+        let shift = n.add(self.exp_shift).min(self.c31);
+        let half = self.one.sll(shift).srl(self.one);
+        let r = x.add(half).sra(shift).min(self.one_d);
+        let r = V::select(n.gt(self.exp_limit), self.zero, r);
+        // (`d >= 1.0` is `d == 1.0`: a dot product is at most 1.0.)
+        let r = V::select(
+            m.eq(self.zero),
+            self.one_d,
+            V::select(d.eq(self.one_d), self.one_d, r),
+        );
+        V::select(d.eq(self.zero), self.zero, r)
     }
 
-    /// `Intensity::term` then `Intensity::sat_add`, for one channel: `ki` is `k·I`.
+    /// `Intensity::term` for one channel: `ki` is `k·I`, `dx` the dot product or its power.
     #[inline(always)]
-    fn accumulate<V: Lanes>(&self, acc: V, ki: V, dx: V) -> V {
-        let t = ki
-            .mul(dx)
-            .add(V::splat(1 << (self.term_shift - 1)))
-            .srl(V::splat(self.term_shift));
-        acc.add(t).min_u(V::splat(self.one_b))
+    fn term(&self, ki: V, dx: V) -> V {
+        ki.mul(dx).add(self.term_half).srl(self.term_shift)
+    }
+
+    /// A vector's components (each within 16 signed bits: rule 1) as two lanes of 16-bit
+    /// pairs: `(c0, c1)` and `(c2, 0)`.
+    #[inline(always)]
+    fn pack(&self, v: &[V; 3]) -> [V; 2] {
+        [
+            v[0].and(self.lo16).add(v[1].sll(self.c16)),
+            v[2].and(self.lo16),
+        ]
+    }
+
+    /// The components of a vector packed by [`Lane::pack`], sign-extended.
+    #[inline(always)]
+    fn unpack(&self, p: [V; 2]) -> [V; 3] {
+        [
+            p[0].sll(self.c16).sra(self.c16),
+            p[0].sra(self.c16),
+            p[1].sll(self.c16).sra(self.c16),
+        ]
+    }
+
+    /// A light pair's two processors on objects `k..k + V::N` of the block (those of `lit`):
+    /// the diffuse term `k_d·I·d`, then the specular term `k_s·I·d_s^m`, each
+    /// `Intensity::sat_add`ed. Every term is non-negative (interpretation 3), so saturating
+    /// once after the pair equals saturating after each processor; the sum of the pair's two
+    /// terms and `I_in` (each at most 2^intensity_bits <= 2^29) fits the unsigned lanes.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)] // three channels of five arrays
+    fn pair(
+        &self,
+        inp: &Inputs,
+        b: &mut Scratch,
+        k: usize,
+        intensity: &[V; 3],
+        lit: V::M,
+        d: V,
+        d_s: V,
+    ) {
+        let dm = self.pow(d_s, V::load(inp.m, k));
+        let all = V::all(lit);
+        for c in 0..3 {
+            let acc = V::load(&b.acc[c], k);
+            let kd = V::load(inp.kd[c], k);
+            let ks = V::load(inp.ks[c], k);
+            let after = acc
+                .add(self.term(kd.madd16(intensity[c]), d))
+                .add(self.term(ks.madd16(intensity[c]), dm))
+                .min_u(self.one_b);
+            let acc = if all {
+                after
+            } else {
+                V::select(lit, after, acc)
+            };
+            acc.store(&mut b.acc[c], k);
+        }
     }
 }
 
-/// A vector's components (each within 16 signed bits: `Layout::new` checks the format) as two
-/// lanes of 16-bit pairs: `(c0, c1)` and `(c2, 0)`.
-#[inline(always)]
-fn pack_lanes<V: Lanes>(v: &[V; 3]) -> [V; 2] {
-    let lo = V::splat(0xffff);
-    [v[0].and(lo).add(v[1].sll(V::splat(16))), v[2].and(lo)]
-}
-
-/// The components of a vector packed by [`pack_lanes`], sign-extended.
-#[inline(always)]
-fn unpack_lanes<V: Lanes>(p: [V; 2]) -> [V; 3] {
-    let s16 = V::splat(16);
-    [
-        p[0].sll(s16).sra(s16),
-        p[0].sra(s16),
-        p[1].sll(s16).sra(s16),
-    ]
-}
-
-/// [`pack_lanes`] of one vector.
-fn pack(v: [i32; 3]) -> [i32; 2] {
-    pack_lanes(&v)
+/// A vector's components as two 16-bit pairs (`Lane::pack` of one lane).
+fn pack_lanes(v: &[i32; 3]) -> [i32; 2] {
+    [(v[0] & 0xffff) + (v[1] << 16), v[2] & 0xffff]
 }
 
 /// One loaded light pair in lane form.
@@ -347,8 +500,8 @@ impl Lights {
                         slot as u32 - 1,
                         i,
                         PairLight::Directional {
-                            l: pack(l),
-                            h: pack(h),
+                            l: pack_lanes(&l),
+                            h: pack_lanes(&h),
                         },
                     ));
                 }
@@ -365,8 +518,8 @@ impl Lights {
                         PairLight::Positional {
                             p: position.raw(),
                             e: eye.raw(),
-                            pp: pack(position.raw()),
-                            ep: pack(eye.raw()),
+                            pp: pack_lanes(&position.raw()),
+                            ep: pack_lanes(&eye.raw()),
                             half,
                         },
                     ));
@@ -432,118 +585,190 @@ impl Surfaces {
     }
 }
 
-/// Shade objects `i..i + V::N` of `s` into `out[i - base..]` (the pipeline of equation (5)).
+/// Objects per block: the kernel runs light by light over a block's vectors, so that the
+/// vectors' long dependency chains (normalizations, the exponent unit's two lookups) are
+/// independent work for the out-of-order core and a light's constants stay loaded. 128
+/// objects keep a block's inputs and scratch (about 110 bytes an object) in L1.
+const BLOCK: usize = 128;
+
+/// A block's values that live from processor 0 to the end of the pipeline.
+struct Scratch {
+    /// `N` after processor 0, as lanes and packed for `Layout::dot_packed`.
+    n: [[i32; BLOCK]; 3],
+    n_packed: [[i32; BLOCK]; 2],
+    /// `P` packed for the 16-bit adders.
+    p_packed: [[i32; BLOCK]; 2],
+    /// `I_in` of the next processor, per channel.
+    acc: [[i32; BLOCK]; 3],
+}
+
+impl Scratch {
+    fn new() -> Scratch {
+        Scratch {
+            n: [[0; BLOCK]; 3],
+            n_packed: [[0; BLOCK]; 2],
+            p_packed: [[0; BLOCK]; 2],
+            acc: [[0; BLOCK]; 3],
+        }
+    }
+}
+
+/// A block's columns of the surfaces, each exactly the block's length (so that the loops'
+/// loads need no bounds checks of their own).
+struct Inputs<'a> {
+    kd: [&'a [i32]; 3],
+    ks: [&'a [i32]; 3],
+    m: &'a [i32],
+}
+
 #[inline(always)]
-fn shade_lanes<V: Lanes>(
-    lay: &Layout,
+fn load3<V: Lanes>(a: &[[i32; BLOCK]; 3], k: usize) -> [V; 3] {
+    [V::load(&a[0], k), V::load(&a[1], k), V::load(&a[2], k)]
+}
+
+#[inline(always)]
+fn load2<V: Lanes>(a: &[[i32; BLOCK]; 2], k: usize) -> [V; 2] {
+    [V::load(&a[0], k), V::load(&a[1], k)]
+}
+
+/// Shade objects `i..i + len` of `s` (`len` a multiple of `V::N`, at most [`BLOCK`]) into
+/// `out[i - base..]`: the pipeline of equation (5), processor by processor over the block.
+#[inline(always)]
+#[allow(clippy::too_many_arguments, clippy::needless_range_loop)] // channels of several arrays
+fn shade_block<'a, V: Lanes>(
+    ln: &Lane<V>,
     lights: &Lights,
-    s: &Surfaces,
+    s: &'a Surfaces,
     i: usize,
+    len: usize,
     out: &mut [[i32; 3]],
     base: usize,
+    b: &mut Scratch,
 ) {
-    let mut n = V::load3(&s.normal, i);
+    let block = |col: &'a [i32]| &col[i..i + len];
+    let inp = Inputs {
+        kd: [block(&s.kd[0]), block(&s.kd[1]), block(&s.kd[2])],
+        ks: [block(&s.ks[0]), block(&s.ks[1]), block(&s.ks[2])],
+        m: block(&s.m),
+    };
     // Processor 0: normalize N (version including normalization), then k_a·I_a.
-    if lights.normalizing {
-        n = lay.normalize(n);
-    }
-    let mut acc = [V::splat(0); 3];
-    if let Some(ia) = lights.ambient {
-        let ka = V::load3(&s.ka, i);
+    let mut k = 0;
+    while k + V::N <= len {
+        let mut n = V::load3(&s.normal, i + k);
+        if lights.normalizing {
+            n = ln.normalize(n);
+        }
+        let n_packed = ln.pack(&n);
+        let p_packed = ln.pack(&V::load3(&s.point, i + k));
+        let mut acc = [V::splat(0); 3];
+        if let Some(ia) = lights.ambient {
+            let ka = V::load3(&s.ka, i + k);
+            for c in 0..3 {
+                let t = ln.term(ka[c].madd16(V::splat(ia[c])), ln.one_d);
+                acc[c] = t.min_u(ln.one_b);
+            }
+        }
         for c in 0..3 {
-            acc[c] = lay.accumulate(acc[c], ka[c].madd16(V::splat(ia[c])), V::splat(lay.one_d));
+            n[c].store(&mut b.n[c], k);
+            acc[c].store(&mut b.acc[c], k);
         }
+        for c in 0..2 {
+            n_packed[c].store(&mut b.n_packed[c], k);
+            p_packed[c].store(&mut b.p_packed[c], k);
+        }
+        k += V::N;
     }
-    if lights.pairs.is_empty() {
-        return store(acc, out, i - base);
-    }
-    let (p, kd, ks, m) = (
-        V::load3(&s.point, i),
-        V::load3(&s.kd, i),
-        V::load3(&s.ks, i),
-        V::load(&s.m, i),
-    );
-    let lit_words = [V::load(&s.lit[0], i), V::load(&s.lit[1], i)];
-    let n_packed = pack_lanes(&n);
-    let p_packed = pack_lanes(&p);
+    // Each light pair (2l-1, 2l) over the block. The shadow counter: lanes inside a shadow
+    // polyhedron keep I_in; a vector all in shadow is skipped.
     for &(bit, intensity, light) in &lights.pairs {
-        // The pair's shadow counter: lanes inside a shadow polyhedron keep I_in.
-        let word = lit_words[(bit / 32) as usize];
-        let lit = word.bit(bit % 32);
-        if !V::any(lit) {
-            continue; // every lane in this pair's shadow: I_in passes unchanged
-        }
-        // A of Table 2 for the diffuse (2l-1) and the specular (2l) processor.
-        let (d, d_s) = match light {
+        let word = block(&s.lit[(bit / 32) as usize]);
+        let bit = bit % 32;
+        let intensity = V::splat3(intensity);
+        // A of Table 2 for the diffuse (2l-1) and the specular (2l) processor, by light type;
+        // one loop over the block each.
+        match light {
             PairLight::Directional { l, h } => {
                 let (l, h) = (
                     [V::splat(l[0]), V::splat(l[1])],
                     [V::splat(h[0]), V::splat(h[1])],
                 );
-                (lay.dot_packed(&n_packed, &l), lay.dot_packed(&n_packed, &h))
+                let mut k = 0;
+                while k + V::N <= len {
+                    let lit = V::load(word, k).bit(bit);
+                    if V::any(lit) {
+                        let n = load2::<V>(&b.n_packed, k);
+                        let (d, d_s) = (ln.dot_packed(&n, &l), ln.dot_packed(&n, &h));
+                        ln.pair(&inp, b, k, &intensity, lit, d, d_s);
+                    }
+                    k += V::N;
+                }
             }
             PairLight::Positional {
                 pp,
                 ep,
                 half: false,
                 ..
-            } if lay.vec16 => {
+            } if ln.vec16 => {
                 // `P_p - P` and `E + (P_p - P)` by the saturating 16-bit subtracter and adder
                 // on packed pairs: the vector adder's saturation is the 16-bit one.
                 let (pp, ep) = (
                     [V::splat(pp[0]), V::splat(pp[1])],
                     [V::splat(ep[0]), V::splat(ep[1])],
                 );
-                let v = [pp[0].subs16(p_packed[0]), pp[1].subs16(p_packed[1])];
-                let w = [ep[0].adds16(v[0]), ep[1].adds16(v[1])];
-                let (l, h) = (lay.normalize_packed(v), lay.normalize_packed(w));
-                (lay.dot(&n, &l), lay.dot(&n, &h))
+                let mut k = 0;
+                while k + V::N <= len {
+                    let lit = V::load(word, k).bit(bit);
+                    if V::any(lit) {
+                        let p = load2::<V>(&b.p_packed, k);
+                        let v = [pp[0].subs16(p[0]), pp[1].subs16(p[1])];
+                        let w = [ep[0].adds16(v[0]), ep[1].adds16(v[1])];
+                        let (l, h) = (ln.normalize_packed(v), ln.normalize_packed(w));
+                        let n = load3::<V>(&b.n, k);
+                        let (d, d_s) = (ln.dot(&n, &l), ln.dot(&n, &h));
+                        ln.pair(&inp, b, k, &intensity, lit, d, d_s);
+                    }
+                    k += V::N;
+                }
             }
             PairLight::Positional { p: pp, e, half, .. } => {
-                let pp = V::splat3(pp);
-                let v = [
-                    lay.clamp_vec(pp[0].sub(p[0])),
-                    lay.clamp_vec(pp[1].sub(p[1])),
-                    lay.clamp_vec(pp[2].sub(p[2])),
-                ];
-                let l = lay.normalize(v);
-                let w_in = if half { l } else { v };
-                let e = V::splat3(e);
-                let w = [
-                    lay.clamp_vec(e[0].add(w_in[0])),
-                    lay.clamp_vec(e[1].add(w_in[1])),
-                    lay.clamp_vec(e[2].add(w_in[2])),
-                ];
-                (lay.dot(&n, &l), lay.dot(&n, &lay.normalize(w)))
+                let (pp, e) = (V::splat3(pp), V::splat3(e));
+                let mut k = 0;
+                while k + V::N <= len {
+                    let lit = V::load(word, k).bit(bit);
+                    if V::any(lit) {
+                        let p = V::load3(&s.point, i + k);
+                        let v = [
+                            ln.clamp_vec(pp[0].sub(p[0])),
+                            ln.clamp_vec(pp[1].sub(p[1])),
+                            ln.clamp_vec(pp[2].sub(p[2])),
+                        ];
+                        let l = ln.normalize(v);
+                        let w_in = if half { l } else { v };
+                        let w = [
+                            ln.clamp_vec(e[0].add(w_in[0])),
+                            ln.clamp_vec(e[1].add(w_in[1])),
+                            ln.clamp_vec(e[2].add(w_in[2])),
+                        ];
+                        let n = load3::<V>(&b.n, k);
+                        let (d, d_s) = (ln.dot(&n, &l), ln.dot(&n, &ln.normalize(w)));
+                        ln.pair(&inp, b, k, &intensity, lit, d, d_s);
+                    }
+                    k += V::N;
+                }
             }
-        };
-        let dm = lay.pow(d_s, m);
-        let all = V::all(lit);
-        for c in 0..3 {
-            let i_c = V::splat(intensity[c]);
-            let after = lay.accumulate(
-                lay.accumulate(acc[c], kd[c].madd16(i_c), d),
-                ks[c].madd16(i_c),
-                dm,
-            );
-            acc[c] = if all {
-                after
-            } else {
-                V::select(lit, after, acc[c])
-            };
         }
     }
-    store(acc, out, i - base)
-}
-
-#[inline(always)]
-fn store<V: Lanes>(acc: [V; 3], out: &mut [[i32; 3]], i: usize) {
-    let mut tmp = [[0i32; MAX_LANES]; 3];
-    for c in 0..3 {
-        acc[c].store(&mut tmp[c], 0);
-    }
-    for k in 0..V::N {
-        out[i + k] = [tmp[0][k], tmp[1][k], tmp[2][k]];
+    // The last processor's I_out, per object.
+    let mut k = 0;
+    while k + V::N <= len {
+        let mut tmp = [[0i32; MAX_LANES]; 3];
+        for c in 0..3 {
+            V::load(&b.acc[c], k).store(&mut tmp[c], 0);
+        }
+        for j in 0..V::N {
+            out[i + k + j - base] = [tmp[0][j], tmp[1][j], tmp[2][j]];
+        }
+        k += V::N;
     }
 }
 
@@ -593,14 +818,19 @@ impl Kernel for ExactKernel<'_> {
             out,
         } = self;
         let end = start + out.len();
+        let mut b = Scratch::new();
+        let ln = Lane::<S::I>::new(lay);
         let mut i = start;
-        while i + S::I::N <= end {
-            shade_lanes::<S::I>(lay, lights, s, i, out, start);
-            i += S::I::N;
-        }
+        // Whole blocks, then the whole vectors left, then the rest one object at a time.
         while i < end {
-            shade_lanes::<i32>(lay, lights, s, i, out, start);
-            i += 1;
+            let len = (end - i).min(BLOCK) / S::I::N * S::I::N;
+            if len == 0 {
+                let ln = Lane::<i32>::new(lay);
+                shade_block(&ln, lights, s, i, end - i, out, start, &mut b);
+                break;
+            }
+            shade_block(&ln, lights, s, i, len, out, start, &mut b);
+            i += len;
         }
     }
 }

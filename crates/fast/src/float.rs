@@ -158,6 +158,12 @@ fn dot3<V: FloatLanes>(a: &[V; 3], b: &[V; 3]) -> V {
     a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
 }
 
+/// `c[0] + c[1]·x`.
+#[inline(always)]
+fn estrin2<V: FloatLanes>(x: V, c: [f32; 2]) -> V {
+    V::splat(c[0]).add(x.mul(V::splat(c[1])))
+}
+
 /// `x^m` for `x` in `(0, 1]` and the integer lanes `m` in `0..2^24`, by `exp2(m log2 x)`:
 /// `log2 x = e + log2 g` with `g` in `[0.75, 1.5)` by `2 atanh((g-1)/(g+1))` to `t^9`, then
 /// `2^y = 2^floor(y) · 2^frac(y)`, the fraction by a degree-7 Taylor polynomial (relative error
@@ -192,18 +198,12 @@ pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I) -> V {
     let y = log2.mul(V::from_int(m)).max(V::splat(-100.0));
     let n = y.floor();
     let f = y.sub(n).mul(V::splat(std::f32::consts::LN_2));
-    let mut p = V::splat(1.0 / 5040.0);
-    for c in [
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
-        0.5,
-        1.0,
-        1.0,
-    ] {
-        p = p.mul(f).add(V::splat(c));
-    }
+    let f2 = f.mul(f);
+    let f4 = f2.mul(f2);
+    let low = estrin2(f, [1.0, 1.0]).add(f2.mul(estrin2(f, [0.5, 1.0 / 6.0])));
+    let high =
+        estrin2(f, [1.0 / 24.0, 1.0 / 120.0]).add(f2.mul(estrin2(f, [1.0 / 720.0, 1.0 / 5040.0])));
+    let p = low.add(f4.mul(high));
     // 2^n for n in [-100, 0]: a normal f32 built from its exponent; p · 2^n is exact.
     let scale = V::from_bits(n.to_int().add(I::<V>::splat(127)).sll(I::<V>::splat(23)));
     let r = p.mul(scale);

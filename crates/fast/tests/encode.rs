@@ -55,8 +55,24 @@ fn check(profile: &str, extent: f64, seed: u64, n: usize) {
         let p = [0; 3].map(|_| component(&mut state, scale, extent));
         world.push(n, p, material, i as u64);
     }
+    for simd in proof_fast::Simd::available() {
+        check_at(simd, &enc, &world, profile, extent, n);
+    }
+}
+
+/// `check`'s encoding at one SIMD level.
+fn check_at(
+    simd: proof_fast::Simd,
+    enc: &Encoder,
+    world: &WorldSurfaces,
+    profile: &str,
+    extent: f64,
+    n: usize,
+) {
+    let material = world.material[0];
     let mut lanes = Surfaces::default();
-    let got = world.encode_into(&enc, &mut lanes);
+    let got = world.encode_into_at(simd, enc, &mut lanes);
+    let profile = format!("{profile} ({})", simd.level());
     let first_refused = (0..n).find(|&i| {
         let n = [0, 1, 2].map(|c| world.normal[c][i]);
         let p = [0, 1, 2].map(|c| world.point[c][i]);
@@ -124,11 +140,14 @@ fn bulk_encoding_refuses_where_the_encoder_refuses() {
                 world.push(n, p, material, 0);
             }
             assert!(enc.surface_with(*bn, *bp, material, 0).is_err(), "case {k}");
-            assert_eq!(
-                world.encode_into(&enc, &mut Surfaces::default()),
-                Err(at),
-                "case {k} at {at}"
-            );
+            for simd in proof_fast::Simd::available() {
+                assert_eq!(
+                    world.encode_into_at(simd, &enc, &mut Surfaces::default()),
+                    Err(at),
+                    "case {k} at {at} ({})",
+                    simd.level()
+                );
+            }
         }
     }
 }

@@ -123,16 +123,22 @@ impl Lanes for I32x8 {
         }
     }
     #[inline(always)]
+    fn lzcnt24(self) -> Self {
+        // Below 2^24 the conversion to f32 is exact: the exponent is the leading one's.
+        unsafe {
+            let bits = _mm256_castps_si256(_mm256_cvtepi32_ps(self.0));
+            let e = _mm256_srli_epi32::<23>(bits);
+            let lz = _mm256_sub_epi32(_mm256_set1_epi32(158), e);
+            I32x8(_mm256_min_epu32(lz, _mm256_set1_epi32(32)))
+        }
+    }
+    #[inline(always)]
     fn eq(self, o: Self) -> M8 {
         unsafe { M8(_mm256_cmpeq_epi32(self.0, o.0)) }
     }
     #[inline(always)]
     fn gt(self, o: Self) -> M8 {
         unsafe { M8(_mm256_cmpgt_epi32(self.0, o.0)) }
-    }
-    #[inline(always)]
-    fn ge_u(self, o: Self) -> M8 {
-        unsafe { M8(_mm256_cmpeq_epi32(_mm256_max_epu32(self.0, o.0), self.0)) }
     }
     #[inline(always)]
     fn select(m: M8, a: Self, b: Self) -> Self {

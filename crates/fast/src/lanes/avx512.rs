@@ -108,10 +108,6 @@ impl Lanes for I32x16 {
         unsafe { _mm512_cmpgt_epi32_mask(self.0, o.0) }
     }
     #[inline(always)]
-    fn ge_u(self, o: Self) -> __mmask16 {
-        unsafe { _mm512_cmpge_epu32_mask(self.0, o.0) }
-    }
-    #[inline(always)]
     fn select(m: __mmask16, a: Self, b: Self) -> Self {
         unsafe { I32x16(_mm512_mask_blend_epi32(m, b.0, a.0)) }
     }

@@ -67,10 +67,14 @@ pub(crate) trait Lanes: Copy {
     fn min_u(self, o: Self) -> Self;
     /// Leading zeros of the unsigned lane (32 for 0).
     fn lzcnt(self) -> Self;
+    /// [`Lanes::lzcnt`] of a lane below 2^24, cheaper where the count is emulated; callers
+    /// pass no other lanes (their result differs between levels).
+    #[inline(always)]
+    fn lzcnt24(self) -> Self {
+        self.lzcnt()
+    }
     fn eq(self, o: Self) -> Self::M;
     fn gt(self, o: Self) -> Self::M;
-    /// Unsigned `self >= o`.
-    fn ge_u(self, o: Self) -> Self::M;
     fn select(m: Self::M, a: Self, b: Self) -> Self;
     /// Whether every lane of `m` is set.
     fn all(m: Self::M) -> bool;
@@ -254,10 +258,6 @@ impl Lanes for i32 {
         self > o
     }
     #[inline(always)]
-    fn ge_u(self, o: i32) -> bool {
-        self as u32 >= o as u32
-    }
-    #[inline(always)]
     fn select(m: bool, a: i32, b: i32) -> i32 {
         if m {
             a
@@ -397,7 +397,7 @@ mod tests {
 
     const OPS: [&str; 22] = [
         "add", "sub", "mul", "madd16", "subs16", "adds16", "sra", "srl", "sll", "and", "or", "min",
-        "max", "min_u", "lzcnt", "eq", "gt", "ge_u", "lookup64", "bit0", "bit17", "bit31",
+        "max", "min_u", "lzcnt", "eq", "gt", "lookup64", "bit0", "bit17", "bit31", "lzcnt24",
     ];
 
     #[inline(always)]
@@ -422,11 +422,11 @@ mod tests {
             14 => a.lzcnt(),
             15 => V::select(a.eq(b), one, zero),
             16 => V::select(a.gt(b), one, zero),
-            17 => V::select(a.ge_u(b), one, zero),
-            18 => a.lookup64(t),
-            19 => V::select(a.bit(0), one, zero),
-            20 => V::select(a.bit(17), one, zero),
-            _ => V::select(a.bit(31), one, zero),
+            17 => a.lookup64(t),
+            18 => V::select(a.bit(0), one, zero),
+            19 => V::select(a.bit(17), one, zero),
+            20 => V::select(a.bit(31), one, zero),
+            _ => a.and(V::splat(0xff_ffff)).lzcnt24(),
         }
     }
 

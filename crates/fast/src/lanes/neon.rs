@@ -147,15 +147,6 @@ impl Lanes for I32x4 {
         unsafe { M4(vcgtq_s32(self.0, o.0)) }
     }
     #[inline(always)]
-    fn ge_u(self, o: Self) -> M4 {
-        unsafe {
-            M4(vcgeq_u32(
-                vreinterpretq_u32_s32(self.0),
-                vreinterpretq_u32_s32(o.0),
-            ))
-        }
-    }
-    #[inline(always)]
     fn select(m: M4, a: Self, b: Self) -> Self {
         unsafe { I32x4(vbslq_s32(m.0, a.0, b.0)) }
     }

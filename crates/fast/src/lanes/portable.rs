@@ -130,10 +130,6 @@ impl Lanes for I32s {
         mask(map2(self.0, o.0, |a, b| a > b))
     }
     #[inline(always)]
-    fn ge_u(self, o: Self) -> Ms {
-        mask(map2(self.0, o.0, |a, b| a as u32 >= b as u32))
-    }
-    #[inline(always)]
     fn select(m: Ms, a: Self, b: Self) -> Self {
         let mut out = b.0;
         for ((o, &x), &m) in out.iter_mut().zip(&a.0).zip(&m.0) {
