@@ -67,3 +67,42 @@ fn float_path_matches_the_f64_reference() {
         );
     }
 }
+
+#[test]
+fn any_number_of_lights_reaches_the_float_lanes() {
+    // 70 directional lights: a lit mask of more than 64 bits (issue 11, item 1). Each sample
+    // is reached by one light only (every other counter non-zero), the 66th to the 70th
+    // among them; the lanes must give the reference's term of exactly that light.
+    let mut rng = Rng::new(70);
+    let lights = random_lights(&mut rng, 70, 0);
+    let eye = [0.0, 0.0, 1.0];
+    let model = Model {
+        eye,
+        highlight: Highlight::Printed,
+        normalize: true,
+    };
+    let fl = FloatLights::new(&lights, eye, Highlight::Printed, true);
+    let mut s = FloatSurfaces::default();
+    let mut world = Vec::new();
+    for i in 0..100 {
+        let w = random_surface(&mut rng, ProcessorVersion::Normalizing, (1, 64));
+        let only = 1 + (i % 70); // the light (index in the list) that reaches sample i
+        let counters: Vec<i32> = (0..lights.len()).map(|l| (l != only) as i32).collect();
+        s.push_counters(&w, &counters);
+        world.push((w, only));
+    }
+    let mut out = vec![[0.0f32; 3]; s.len()];
+    shade(&fl, &s, 0, &mut out);
+    for (i, (w, only)) in world.iter().enumerate() {
+        let lit: Vec<bool> = (0..lights.len()).map(|l| l == 0 || l == *only).collect();
+        let want = model.shade(w, &lights, &lit);
+        for c in 0..3 {
+            assert!(
+                (out[i][c] as f64 - want[c]).abs() <= 2f64.powi(-13),
+                "sample {i} (light {only}) channel {c}: {} vs {}",
+                out[i][c],
+                want[c]
+            );
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! The same PNG at every SIMD level: the demo scene (small) rendered with the fast lanes at
+//! each level this CPU has — the exact choice, bit for bit the golden model's, and the float
+//! choice, the same f32 operations in the same order at every level — and its PNG bytes
+//! compared with the portable level's. Each level run is printed; a level the CPU lacks is
+//! not run here (tests/levels.rs of proof-fast reports those as ignored; the aarch64 run of
+//! scripts/test-aarch64 runs NEON).
+
+use proof_fast::{Level, Simd};
+use proof_filter::{encode_png, Encoding};
+use proof_fixed::Profile;
+use proof_render::{Frame, Options};
+use proof_scene::{Scene, ShadingChoice};
+
+fn png(frame: &Frame, scene: &Scene) -> Vec<u8> {
+    let image = frame.render(Options::default(), &|| {}).unwrap().image;
+    let mut bytes = Vec::new();
+    encode_png(
+        &image,
+        scene.image.width,
+        scene.image.height,
+        Encoding::Srgb8,
+        &mut bytes,
+    )
+    .unwrap();
+    bytes
+}
+
+#[test]
+fn every_level_renders_the_same_png() {
+    let mut scene = Scene::demo().unwrap();
+    (scene.image.width, scene.image.height, scene.image.samples) = (120, 96, 4);
+    let profile = Profile::load("paper").unwrap();
+    let portable = Simd::new(Level::Portable).unwrap();
+    for choice in [ShadingChoice::Exact, ShadingChoice::Float] {
+        scene.shading.choice = choice;
+        let frame = |simd| Frame::new(&scene, &profile, true).unwrap().with_simd(simd);
+        let want = png(&frame(portable), &scene);
+        if choice == ShadingChoice::Exact {
+            // The portable lanes are the golden model's integers (the PNG of its entries).
+            let f = frame(portable);
+            let golden = f
+                .shade(
+                    Options {
+                        golden: true,
+                        record: false,
+                    },
+                    &|| {},
+                )
+                .unwrap();
+            let mut bytes = Vec::new();
+            encode_png(
+                &f.filter(&golden.resolved),
+                scene.image.width,
+                scene.image.height,
+                Encoding::Srgb8,
+                &mut bytes,
+            )
+            .unwrap();
+            assert_eq!(bytes, want, "exact, portable: not the golden model's image");
+        }
+        for simd in Simd::available() {
+            let got = png(&frame(simd), &scene);
+            assert!(
+                got == want,
+                "{choice:?} at {}: the PNG differs from the portable level's",
+                simd.level()
+            );
+            println!(
+                "{choice:?}: {} gives the portable level's PNG ({} bytes)",
+                simd.level(),
+                got.len()
+            );
+        }
+    }
+}
+
+#[test]
+fn float_and_gouraud_frames_take_more_than_64_lights() {
+    // 70 dim directional lights (issue 11, item 1: the float lit mask had 64 bits); the last
+    // one, a bright one, must show in the image.
+    use proof_stream::WorldLight;
+    let mut scene = Scene::demo().unwrap();
+    (scene.image.width, scene.image.height, scene.image.samples) = (48, 40, 1);
+    scene
+        .lights
+        .retain(|l| matches!(l, WorldLight::Ambient { .. }));
+    for k in 0..69 {
+        let a = k as f64 * 0.37;
+        scene.lights.push(WorldLight::Directional {
+            direction: [a.cos(), 1.0, a.sin()],
+            intensity: [0.005; 3],
+        });
+    }
+    let last = WorldLight::Directional {
+        direction: [0.0, 0.3, 1.0],
+        intensity: [0.8, 0.2, 0.2],
+    };
+    let profile = Profile::load("paper").unwrap();
+    for choice in [ShadingChoice::Float, ShadingChoice::Gouraud] {
+        scene.shading.choice = choice;
+        let render = |scene: &Scene| {
+            let f = Frame::new(scene, &profile, true).unwrap();
+            f.render(Options::default(), &|| {}).unwrap().image
+        };
+        let without = render(&scene);
+        let mut with = scene.clone();
+        with.lights.push(last);
+        let with = render(&with);
+        let brighter = with
+            .iter()
+            .zip(&without)
+            .filter(|(a, b)| a[0] > b[0] + 0.01)
+            .count();
+        assert!(
+            brighter > 100,
+            "{choice:?}: the 70th light reaches {brighter} pixels"
+        );
+    }
+}
