@@ -3,10 +3,9 @@
 //! `proof_reference::Model::shade` (f64) step for step; `tests/float.rs` bounds the difference.
 //!
 //! The same bits at every level: each step is one IEEE f32 operation (add, subtract, multiply,
-//! divide, square root, floor: correctly rounded on every CPU), in the same order, with no
-//! fused multiply-add (a level without one could not follow), and the highlight power
-//! `exp2(m log2 x)` is one polynomial written once over the lanes ([`pow`]), its exponent and
-//! mantissa taken apart with integer operations on the bits.
+//! divide, square root: correctly rounded on every CPU), in the same order, with no fused
+//! multiply-add (a level without one could not follow), and the highlight power `(N·H)^m` is
+//! binary powering written once over the lanes ([`pow`]).
 
 use crate::lanes::{FloatLanes, Lanes, MAX_LANES};
 use crate::simd::{Isa, Kernel, Simd};
@@ -142,14 +141,19 @@ impl FloatSurfaces {
     }
 }
 
+/// `1/sqrt(s)`, and 0 for `s = 0` (a zero vector has no direction: it lights nothing).
 #[inline(always)]
-fn normalize3<V: FloatLanes>(v: [V; 3]) -> [V; 3] {
-    let s = v[0].mul(v[0]).add(v[1].mul(v[1])).add(v[2].mul(v[2]));
-    let r = V::select(
+fn inverse_length<V: FloatLanes>(s: V) -> V {
+    V::select(
         s.gt(V::splat(0.0)),
         V::splat(1.0).div(s.sqrt()),
         V::splat(0.0),
-    );
+    )
+}
+
+#[inline(always)]
+fn normalize3<V: FloatLanes>(v: [V; 3]) -> [V; 3] {
+    let r = inverse_length(dot3(&v, &v));
     [v[0].mul(r), v[1].mul(r), v[2].mul(r)]
 }
 
@@ -158,56 +162,35 @@ fn dot3<V: FloatLanes>(a: &[V; 3], b: &[V; 3]) -> V {
     a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
 }
 
-/// `c[0] + c[1]·x`.
+/// `x^m` for the integer lanes `m >= 0` below `2^bits`, by binary powering: `x^(2^b)` by
+/// repeated squaring, multiplied in where bit `b` of `m` is set, for `b` from 0 up. `bits`
+/// comes from the whole vector, but a lane's result depends only on its own `x` and `m` (the
+/// squarings beyond its top bit are not multiplied in), so it is the same at every width.
+/// Each multiplication rounds once: the relative error is below `2·bits·2^-24`, against
+/// about `m·2^-22` for `exp2(m log2 x)` in f32, and no polynomial's latency sits between the
+/// light's dot product and its term.
 #[inline(always)]
-fn estrin2<V: FloatLanes>(x: V, c: [f32; 2]) -> V {
-    V::splat(c[0]).add(x.mul(V::splat(c[1])))
+pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I, bits: u32) -> V {
+    let one_bit = V::I::splat(1);
+    let mut r = V::splat(1.0);
+    let mut p = x;
+    let mut rest = m;
+    for b in 0..bits {
+        r = V::select(rest.and(one_bit).eq(one_bit), r.mul(p), r);
+        if b + 1 < bits {
+            rest = rest.srl(one_bit);
+            p = p.mul(p);
+        }
+    }
+    r
 }
 
-/// `x^m` for `x` in `(0, 1]` and the integer lanes `m` in `0..2^24`, by `exp2(m log2 x)`:
-/// `log2 x = e + log2 g` with `g` in `[0.75, 1.5)` by `2 atanh((g-1)/(g+1))` to `t^9`, then
-/// `2^y = 2^floor(y) · 2^frac(y)`, the fraction by a degree-7 Taylor polynomial (relative error
-/// below 2e-6). Results below 2^-100 are 0, and `x^0 = 1`. `x` below the smallest normal f32
-/// is taken as it: its power is flushed for every `m >= 1` either way.
+/// The number of bits of the largest of `m`'s lanes (each non-negative).
 #[inline(always)]
-pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I) -> V {
-    type I<V> = <V as FloatLanes>::I;
-    let bits = x.max(V::splat(f32::MIN_POSITIVE)).to_bits();
-    // g = the mantissa in [1, 2), halved where it is at least 1.5 (bit 22), and e to match.
-    let up = bits.srl(I::<V>::splat(22)).and(I::<V>::splat(1));
-    let g_bits = bits
-        .and(I::<V>::splat(0x007f_ffff))
-        .or(I::<V>::splat(127).sub(up).sll(I::<V>::splat(23)));
-    let g = V::from_bits(g_bits);
-    let e = bits
-        .srl(I::<V>::splat(23))
-        .and(I::<V>::splat(0xff))
-        .sub(I::<V>::splat(127))
-        .add(up);
-    let one = V::splat(1.0);
-    let t = g.sub(one).div(g.add(one));
-    let t2 = t.mul(t);
-    let mut q = V::splat(1.0 / 9.0);
-    for c in [1.0 / 7.0, 1.0 / 5.0, 1.0 / 3.0, 1.0] {
-        q = q.mul(t2).add(V::splat(c));
-    }
-    let log2 = q
-        .mul(t)
-        .mul(V::splat(2.0 * std::f32::consts::LOG2_E))
-        .add(V::from_int(e));
-    let y = log2.mul(V::from_int(m)).max(V::splat(-100.0));
-    let n = y.floor();
-    let f = y.sub(n).mul(V::splat(std::f32::consts::LN_2));
-    let f2 = f.mul(f);
-    let f4 = f2.mul(f2);
-    let low = estrin2(f, [1.0, 1.0]).add(f2.mul(estrin2(f, [0.5, 1.0 / 6.0])));
-    let high =
-        estrin2(f, [1.0 / 24.0, 1.0 / 120.0]).add(f2.mul(estrin2(f, [1.0 / 720.0, 1.0 / 5040.0])));
-    let p = low.add(f4.mul(high));
-    // 2^n for n in [-100, 0]: a normal f32 built from its exponent; p · 2^n is exact.
-    let scale = V::from_bits(n.to_int().add(I::<V>::splat(127)).sll(I::<V>::splat(23)));
-    let r = p.mul(scale);
-    V::select(y.gt(V::splat(-100.0)), r, V::splat(0.0))
+fn exponent_bits<V: Lanes>(m: V) -> u32 {
+    let mut all = [0i32; MAX_LANES];
+    m.store(&mut all, 0);
+    32 - all[..V::N].iter().fold(0, |a, &x| a | x).leading_zeros()
 }
 
 /// Samples `i..i + V::N` into `out[i - base..]`.
@@ -230,6 +213,7 @@ fn shade_lanes<V: FloatLanes>(
         V::load3(&s.ks, i),
     );
     let m = V::I::load(&s.m, i);
+    let m_bits = exponent_bits(m);
     let zero = V::splat(0.0);
     let mut acc = [
         ka[0].mul(V::splat(lights.ambient[0])),
@@ -246,27 +230,33 @@ fn shade_lanes<V: FloatLanes>(
         if !V::I::any(on) {
             continue;
         }
-        let (l, h) = match light {
-            FloatLight::Directional { l, h } => (V::splat3(l), V::splat3(h)),
+        // N·L and N·H (Table 2's A for the light's two processors).
+        let (d, base_h) = match light {
+            FloatLight::Directional { l, h } => (dot3(&n, &V::splat3(l)), dot3(&n, &V::splat3(h))),
             FloatLight::Positional { p: pp, half } => {
+                // N·(v/|v|) as (N·v)/|v|: the dot products and lengths side by side, then
+                // one scaling each (a shorter chain than normalizing the vectors first).
                 let pp = V::splat3(pp);
                 let v = [pp[0].sub(p[0]), pp[1].sub(p[1]), pp[2].sub(p[2])];
-                let l = normalize3(v);
-                let w = if half { l } else { v };
-                (
-                    l,
-                    normalize3([e[0].add(w[0]), e[1].add(w[1]), e[2].add(w[2])]),
-                )
+                let rv = inverse_length(dot3(&v, &v));
+                let w = if half {
+                    [v[0].mul(rv), v[1].mul(rv), v[2].mul(rv)]
+                } else {
+                    v
+                };
+                let w = [e[0].add(w[0]), e[1].add(w[1]), e[2].add(w[2])];
+                let rw = inverse_length(dot3(&w, &w));
+                (dot3(&n, &v).mul(rv), dot3(&n, &w).mul(rw))
             }
         };
-        let d = dot3(&n, &l);
-        let base_h = dot3(&n, &h);
         // (N·H)^m, on positive bases only (the others contribute nothing).
         let pos = base_h.gt(zero);
-        let pw = pow(V::select(pos, base_h, V::splat(1.0)), m);
+        let pw = pow(base_h, m, m_bits);
         // Negative dot products contribute nothing.
         let dd = V::select(d.gt(zero), d, zero);
         let sp = V::select(pos, pw, zero);
+        // (k_d·I)·d + (k_s·I)·d_s^m per channel, only where the light reaches (the products
+        // with I wait for no dot product: the light's latency stays short).
         for c in 0..3 {
             let i_c = V::splat(intensity[c]);
             let t = kd[c].mul(i_c).mul(dd).add(ks[c].mul(i_c).mul(sp));

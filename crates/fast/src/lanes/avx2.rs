@@ -232,10 +232,6 @@ impl FloatLanes for F32x8 {
         unsafe { F32x8(_mm256_sqrt_ps(self.0)) }
     }
     #[inline(always)]
-    fn floor(self) -> Self {
-        unsafe { F32x8(_mm256_floor_ps(self.0)) }
-    }
-    #[inline(always)]
     fn gt(self, o: Self) -> M8 {
         unsafe {
             M8(_mm256_castps_si256(_mm256_cmp_ps::<_CMP_GT_OQ>(
@@ -254,13 +250,5 @@ impl FloatLanes for F32x8 {
     #[inline(always)]
     fn from_bits(i: I32x8) -> Self {
         unsafe { F32x8(_mm256_castsi256_ps(i.0)) }
-    }
-    #[inline(always)]
-    fn from_int(i: I32x8) -> Self {
-        unsafe { F32x8(_mm256_cvtepi32_ps(i.0)) }
-    }
-    #[inline(always)]
-    fn to_int(self) -> I32x8 {
-        unsafe { I32x8(_mm256_cvttps_epi32(self.0)) }
     }
 }

@@ -183,14 +183,6 @@ impl FloatLanes for F32x16 {
         unsafe { F32x16(_mm512_sqrt_ps(self.0)) }
     }
     #[inline(always)]
-    fn floor(self) -> Self {
-        unsafe {
-            F32x16(_mm512_roundscale_ps::<
-                { _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC },
-            >(self.0))
-        }
-    }
-    #[inline(always)]
     fn gt(self, o: Self) -> __mmask16 {
         unsafe { _mm512_cmp_ps_mask::<_CMP_GT_OQ>(self.0, o.0) }
     }
@@ -205,13 +197,5 @@ impl FloatLanes for F32x16 {
     #[inline(always)]
     fn from_bits(i: I32x16) -> Self {
         unsafe { F32x16(_mm512_castsi512_ps(i.0)) }
-    }
-    #[inline(always)]
-    fn from_int(i: I32x16) -> Self {
-        unsafe { F32x16(_mm512_cvtepi32_ps(i.0)) }
-    }
-    #[inline(always)]
-    fn to_int(self) -> I32x16 {
-        unsafe { I32x16(_mm512_cvttps_epi32(self.0)) }
     }
 }

@@ -117,17 +117,11 @@ pub(crate) trait FloatLanes: Copy {
     fn mul(self, o: Self) -> Self;
     fn div(self, o: Self) -> Self;
     fn sqrt(self) -> Self;
-    /// Round towards minus infinity.
-    fn floor(self) -> Self;
     /// Ordered `self > o` (false where either is NaN).
     fn gt(self, o: Self) -> <Self::I as Lanes>::M;
     fn select(m: <Self::I as Lanes>::M, a: Self, b: Self) -> Self;
     fn to_bits(self) -> Self::I;
     fn from_bits(i: Self::I) -> Self;
-    /// Integer lanes to f32 (exact below 2^24 in magnitude, where the callers use it).
-    fn from_int(i: Self::I) -> Self;
-    /// Integral lanes to integers (exact for the integral values in i32 range the callers give).
-    fn to_int(self) -> Self::I;
 
     #[inline(always)]
     fn load3(a: &[Vec<f32>; 3], i: usize) -> [Self; 3] {
@@ -140,12 +134,6 @@ pub(crate) trait FloatLanes: Copy {
     #[inline(always)]
     fn splat3(v: [f32; 3]) -> [Self; 3] {
         [Self::splat(v[0]), Self::splat(v[1]), Self::splat(v[2])]
-    }
-    /// The larger of the two, `o` where they are unordered (the same on every level, unlike
-    /// the instructions' NaN rules).
-    #[inline(always)]
-    fn max(self, o: Self) -> Self {
-        Self::select(self.gt(o), self, o)
     }
 }
 
@@ -315,10 +303,6 @@ impl FloatLanes for f32 {
         f32::sqrt(self)
     }
     #[inline(always)]
-    fn floor(self) -> f32 {
-        f32::floor(self)
-    }
-    #[inline(always)]
     fn gt(self, o: f32) -> bool {
         self > o
     }
@@ -337,14 +321,6 @@ impl FloatLanes for f32 {
     #[inline(always)]
     fn from_bits(i: i32) -> f32 {
         f32::from_bits(i as u32)
-    }
-    #[inline(always)]
-    fn from_int(i: i32) -> f32 {
-        i as f32
-    }
-    #[inline(always)]
-    fn to_int(self) -> i32 {
-        self as i32
     }
 }
 

@@ -213,10 +213,6 @@ impl FloatLanes for F32x4 {
         unsafe { F32x4(vsqrtq_f32(self.0)) }
     }
     #[inline(always)]
-    fn floor(self) -> Self {
-        unsafe { F32x4(vrndmq_f32(self.0)) }
-    }
-    #[inline(always)]
     fn gt(self, o: Self) -> M4 {
         unsafe { M4(vcgtq_f32(self.0, o.0)) }
     }
@@ -231,13 +227,5 @@ impl FloatLanes for F32x4 {
     #[inline(always)]
     fn from_bits(i: I32x4) -> Self {
         unsafe { F32x4(vreinterpretq_f32_s32(i.0)) }
-    }
-    #[inline(always)]
-    fn from_int(i: I32x4) -> Self {
-        unsafe { F32x4(vcvtq_f32_s32(i.0)) }
-    }
-    #[inline(always)]
-    fn to_int(self) -> I32x4 {
-        unsafe { I32x4(vcvtq_s32_f32(self.0)) }
     }
 }

@@ -187,10 +187,6 @@ impl FloatLanes for F32s {
         F32s(map1(self.0, f32::sqrt))
     }
     #[inline(always)]
-    fn floor(self) -> Self {
-        F32s(map1(self.0, f32::floor))
-    }
-    #[inline(always)]
     fn gt(self, o: Self) -> Ms {
         mask(map2(self.0, o.0, |a, b| a > b))
     }
@@ -205,13 +201,5 @@ impl FloatLanes for F32s {
     #[inline(always)]
     fn from_bits(i: I32s) -> Self {
         F32s(map1(i.0, |x| f32::from_bits(x as u32)))
-    }
-    #[inline(always)]
-    fn from_int(i: I32s) -> Self {
-        F32s(map1(i.0, |x| x as f32))
-    }
-    #[inline(always)]
-    fn to_int(self) -> I32s {
-        I32s(map1(self.0, |x| x as i32))
     }
 }
