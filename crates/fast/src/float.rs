@@ -162,24 +162,32 @@ fn dot3<V: FloatLanes>(a: &[V; 3], b: &[V; 3]) -> V {
     a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
 }
 
-/// `x^m` for the integer lanes `m >= 0` below `2^bits`, by binary powering: `x^(2^b)` by
-/// repeated squaring, multiplied in where bit `b` of `m` is set, for `b` from 0 up. `bits`
-/// comes from the whole vector, but a lane's result depends only on its own `x` and `m` (the
-/// squarings beyond its top bit are not multiplied in), so it is the same at every width.
-/// Each multiplication rounds once: the relative error is below `2·bits·2^-24`, against
-/// about `m·2^-22` for `exp2(m log2 x)` in f32, and no polynomial's latency sits between the
-/// light's dot product and its term.
+/// `x^m` for `x` in `[0, 1]` and the integer lanes `m >= 0` below `2^bits`, by binary
+/// powering: `x^(2^b)` by repeated squaring, multiplied in where bit `b` of `m` is set, for
+/// `b` from 0 up. `bits` comes from the whole vector, but a lane's result depends only on its
+/// own `x` and `m` (the squarings beyond its top bit are not multiplied in), so it is the same
+/// at every width. Each multiplication rounds once: the relative error is below
+/// `2·bits·2^-24`, against about `m·2^-22` for `exp2(m log2 x)` in f32, and no polynomial's
+/// latency sits between the light's dot product and its term. Every power and product below
+/// 2^-60 is 0, so that no operand is ever subnormal (whose arithmetic costs x86 cores a
+/// hundred cycles) and results below 2^-60 — under 2^-36 of an 8-bit step — are 0.
 #[inline(always)]
 pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I, bits: u32) -> V {
+    // (A function, not a closure: a closure is compiled without the caller's target features.)
+    #[inline(always)]
+    fn flush<V: FloatLanes>(v: V) -> V {
+        let tiny = V::splat(f32::from_bits((127 - 60) << 23)); // 2^-60
+        V::select(v.gt(tiny), v, V::splat(0.0))
+    }
     let one_bit = V::I::splat(1);
     let mut r = V::splat(1.0);
-    let mut p = x;
+    let mut p = flush(x);
     let mut rest = m;
     for b in 0..bits {
-        r = V::select(rest.and(one_bit).eq(one_bit), r.mul(p), r);
+        r = V::select(rest.and(one_bit).eq(one_bit), flush(r.mul(p)), r);
         if b + 1 < bits {
             rest = rest.srl(one_bit);
-            p = p.mul(p);
+            p = flush(p.mul(p));
         }
     }
     r
