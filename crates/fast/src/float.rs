@@ -115,11 +115,21 @@ impl FloatSurfaces {
     /// `counters[i + 1]` is 0. Any number of lights.
     pub fn push_counters(&mut self, s: &proof_stream::WorldSurface, counters: &[i32]) {
         let pairs = counters.get(1..).unwrap_or(&[]);
-        let mut words = vec![0i32; pairs.len().div_ceil(32)];
-        for (i, &c) in pairs.iter().enumerate() {
-            words[i / 32] |= ((c == 0) as i32) << (i % 32);
+        let fill = |words: &mut [i32]| {
+            for (i, &c) in pairs.iter().enumerate() {
+                words[i / 32] |= ((c == 0) as i32) << (i % 32);
+            }
+        };
+        // Up to 64 lights (nearly every scene) without an allocation per sample.
+        if pairs.len() <= 64 {
+            let mut words = [0i32; 2];
+            fill(&mut words);
+            self.push_words(s, &words);
+        } else {
+            let mut words = vec![0i32; pairs.len().div_ceil(32)];
+            fill(&mut words);
+            self.push_words(s, &words);
         }
-        self.push_words(s, &words);
     }
     fn push_words(&mut self, s: &proof_stream::WorldSurface, words: &[i32]) {
         for c in 0..3 {
