@@ -51,6 +51,51 @@ pub struct ObjectStage {
     pub(crate) shadow_bins: Vec<Vec<u32>>,
     /// Shadow triangles before clipping (for statistics).
     pub shadow_triangles: usize,
+    /// What the lists need of the casting triangles (with shadows on).
+    pub casting: Option<Casting>,
+}
+
+/// Per source triangle and light, what decides which shadow volumes count for a surface of
+/// that triangle (shadow.rs; docs/interpretations.md, "Shadow volumes of any mesh"), and the
+/// volumes that contain the eye.
+#[derive(Debug, Clone)]
+pub struct Casting {
+    /// Whether the eye sees the triangle's front (the side of its vertex normals).
+    pub front_seen: Vec<bool>,
+    /// Its open component's group, or `shadow::EVERYONE`.
+    pub group: Vec<u32>,
+    /// `words` words per triangle: bit `l` where it is in light `l`'s back set.
+    pub back: Vec<u64>,
+    pub words: usize,
+    /// Per light (slot − 1): the volumes that contain the eye, all sets.
+    pub eye_total: Vec<i32>,
+    /// Per group and light (`group · lights + l`): the group's front-set volumes that
+    /// contain the eye.
+    pub eye_front: Vec<i32>,
+    pub lights: usize,
+    /// Whether the eye is inside any volume.
+    pub any_eye: bool,
+}
+
+impl Casting {
+    /// The count a surface of source triangle `tri` must see for light `l` (slot − 1), from
+    /// the walls in front of it: `walls` of every set, `own` of the triangle's own group.
+    #[inline]
+    pub fn count(&self, tri: usize, l: usize, walls: i32, own: i32) -> i32 {
+        let mut d = self.eye_total[l] + walls;
+        if self.front_seen[tri] {
+            let g = self.group[tri];
+            if g != shadow::EVERYONE {
+                d -= self.eye_front[g as usize * self.lights + l] + own;
+            }
+            if (self.back[tri * self.words + l / 64] >> (l % 64)) & 1 == 1 {
+                d -= 1; // its own back triangle's volume, which the eye ray enters before it
+            }
+        }
+        // (A count below 0 is rounding at a silhouette: the walls of a volume the surface
+        // lies in missed the pixel centre.)
+        d.max(0)
+    }
 }
 
 impl ObjectStage {
@@ -81,6 +126,7 @@ impl ObjectStage {
             surface_bins: vec![Vec::new(); img.height.div_ceil(BAND_ROWS) as usize],
             shadow_bins: vec![Vec::new(); img.height.div_ceil(BAND_ROWS) as usize],
             shadow_triangles: 0,
+            casting: None,
         };
         // Lights: ambient ones summed into slot 0, the others one pair each.
         for l in &scene.lights {
@@ -134,37 +180,90 @@ impl ObjectStage {
                 Done::Setup(out) => stage.surfaces.push(out, &mut stage.surface_bins),
             }
         }
-        // Shadow polygons: per light and casting object, the silhouette extruded; the pairs
-        // in parallel, binned in order.
+        // Shadow polygons: per light and casting object, the walls of its triangles' volumes
+        // (shadow.rs); the pairs in parallel, binned in order. The walls reach past every
+        // surface and past the eye, so that no far cap lies in front of either.
         if shadows {
+            let cam = &scene.camera;
+            let (lo, hi) = scene_bounds(scene, false);
+            let centre = math::scale(math::add(lo, hi), 0.5);
             let diameter = scene_diameter(scene);
-            let pairs: Vec<(usize, &WorldLight, &proof_scene::Object)> = stage
-                .lights
-                .iter()
-                .enumerate()
-                .flat_map(|(li, l)| {
-                    scene
-                        .objects
-                        .iter()
-                        .filter(|o| o.casts_shadows)
-                        .map(move |o| (li, l, o))
-                })
+            let length = 2.0 * (diameter + math::length(math::sub(cam.eye, centre)));
+            // 1. The casting meshes, their open components numbered across the scene.
+            let casting: Vec<usize> = (0..scene.objects.len())
+                .filter(|&o| scene.objects[o].casts_shadows)
                 .collect();
-            let walls = par_map(&pairs, |&(li, light, o)| {
-                let tris = shadow::volume(&o.mesh, light, 2.0 * diameter);
-                let mut out = Chunk::with_capacity(tris.len());
-                for quad_tri in &tris {
+            let mut casters = par_map(&casting, |&o| {
+                shadow::Casters::new(&scene.objects[o].mesh, 0)
+            });
+            let mut groups = 0u32;
+            for c in &mut casters {
+                for g in c.group.iter_mut().filter(|g| **g != shadow::EVERYONE) {
+                    *g += groups;
+                }
+                groups += c.open_components;
+            }
+            // 2. Per light and casting mesh: the walls, the volumes that contain the eye, and
+            //    which triangles are in the back set.
+            let nl = stage.lights.len();
+            let pairs: Vec<(usize, usize)> = (0..nl)
+                .flat_map(|li| (0..casters.len()).map(move |ci| (li, ci)))
+                .collect();
+            let walls = par_map(&pairs, |&(li, ci)| {
+                let (light, c) = (&stage.lights[li], &casters[ci]);
+                let walls = c.walls(light, length);
+                let mut out = Chunk::with_capacity(walls.len());
+                for wall in &walls {
                     let slot = Some((li as u16 + 1, true));
                     let from = out.tris.len();
-                    raster::setup_into(&clip, *quad_tri, w, h, 0, slot, &mut out.tris);
+                    raster::setup_into(&clip, wall.tri, w, h, wall.group, slot, &mut out.tris);
                     out.bin_from(from, bands);
                 }
-                (tris.len(), out)
+                let eye = c.containing(light, cam.eye);
+                let back: Vec<bool> = (0..c.tris.len())
+                    .map(|i| c.faces_away(i, light) == Some(true))
+                    .collect();
+                (walls.len(), out, eye, back)
             });
-            for (count, sts) in walls {
+            // 3. Per source triangle: the side the eye sees, its group, its back set lights.
+            let words = nl.div_ceil(64).max(1);
+            let total = stage.sources.len();
+            let mut cast = Casting {
+                front_seen: vec![false; total],
+                group: vec![shadow::EVERYONE; total],
+                back: vec![0; total * words],
+                words,
+                eye_total: vec![0; nl],
+                eye_front: vec![0; groups as usize * nl],
+                lights: nl,
+                any_eye: false,
+            };
+            let mut first = vec![0usize; scene.objects.len() + 1];
+            for (oi, o) in scene.objects.iter().enumerate() {
+                first[oi + 1] = first[oi] + o.mesh.triangles.len();
+            }
+            for (ci, c) in casters.iter().enumerate() {
+                let base = first[casting[ci]];
+                for (i, (t, g)) in c.tris.iter().zip(&c.normals).enumerate() {
+                    let p0 = c.positions[t[0] as usize];
+                    cast.front_seen[base + i] = math::dot(*g, math::sub(cam.eye, p0)) > 0.0;
+                    cast.group[base + i] = c.group[i];
+                }
+            }
+            for (&(li, ci), (count, sts, (back, front), faces)) in pairs.iter().zip(walls) {
                 stage.shadow_triangles += count;
                 stage.shadows.push(sts, &mut stage.shadow_bins);
+                cast.eye_total[li] += back + front.iter().map(|f| f.1).sum::<i32>();
+                for (g, k) in front {
+                    cast.eye_front[g as usize * nl + li] += k;
+                }
+                let base = first[casting[ci]];
+                for (i, _) in faces.iter().enumerate().filter(|f| *f.1) {
+                    cast.back[(base + i) * words + li / 64] |= 1 << (li % 64);
+                }
             }
+            cast.any_eye = cast.eye_total.iter().any(|&k| k != 0);
+            stage.casting = Some(cast);
         }
         stage
     }

@@ -6,6 +6,7 @@
 //! triangle for which that edge is a "top-left" edge (the direction test below), so that two
 //! triangles sharing an edge never both cover, nor both miss, a subsample on it.
 
+use crate::shadow::EVERYONE;
 use crate::{ObjectStage, BAND_ROWS};
 use proof_fixed::round::round_half_away;
 use proof_scene::math::{M4, V3};
@@ -29,7 +30,7 @@ pub struct ScreenTri {
     pub inv_w: [f64; 3],
     /// Barycentric coordinates of each vertex in the source triangle.
     pub bary: [[f64; 3]; 3],
-    /// The source triangle (surfaces) or 0 (shadow polygons).
+    /// The source triangle (surfaces) or the wall's group (shadow polygons, `shadow::Wall`).
     pub src: u32,
     /// Shadow polygons: the light's slot and whether the polygon opens (front-facing).
     pub shadow: Option<(u16, bool)>,
@@ -370,6 +371,8 @@ pub struct ShadowFragment {
     pub light: u16,
     pub opens: bool,
     pub depth: f64,
+    /// The wall's group (`shadow::Wall::group`); `shadow::EVERYONE` in a band's lists.
+    pub group: u32,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -430,7 +433,6 @@ struct Scratch {
     shadow_start: Vec<u32>,
     shadow_sorted: Vec<ShadowFragment>,
     list: Vec<Fragment>,
-    run: Vec<ShadowFragment>,
     owned: Vec<(u32, u64, [f64; 2], f64, f64)>,
     /// The farthest last surface per tile of `TILE` pixels: the band's, then each row's.
     tile_max: Vec<f64>,
@@ -681,7 +683,9 @@ impl ObjectStage {
         }
         sc.dirty = true;
         self.rasterize(b, y0, y1, sc);
-        let has_shadows = !self.shadow_bins[b as usize].is_empty();
+        // (Without walls in the band every count is 0, unless the eye is inside a volume.)
+        let has_shadows = !self.shadow_bins[b as usize].is_empty()
+            || self.casting.as_ref().is_some_and(|c| c.any_eye);
         // 2. Per touched pixel (in order): the surviving surfaces, their masks, representative
         // points, depths. A pixel no subsample of which any surface won has an empty list and,
         // its last depth being -inf, takes no shadow polygon either, so only the touched
@@ -831,6 +835,7 @@ impl ObjectStage {
                                     light,
                                     opens,
                                     depth,
+                                    group: t.src,
                                 },
                             ));
                         }
@@ -856,6 +861,7 @@ impl ObjectStage {
             light: 0,
             opens: false,
             depth: 0.0,
+            group: EVERYONE,
         };
         refill(&mut sc.shadow_sorted, shadows.len(), none);
         let sorted = &mut sc.shadow_sorted;
@@ -869,7 +875,12 @@ impl ObjectStage {
         let shadow = |f: &Fragment| matches!(f, Fragment::Shadow(_));
         let surfaces = &sc.surfaces;
         fragments.reserve(surfaces.len());
-        let (list, run) = (&mut sc.list, &mut sc.run);
+        let list = &mut sc.list;
+        let casting = self
+            .casting
+            .as_ref()
+            .expect("shadow polygons without casting data");
+        let mut counts = Counts::new(casting.lights);
         let touched = &sc.touched_pixels;
         for (i, &(pix, first)) in touched.iter().enumerate() {
             let pix = pix as usize;
@@ -878,20 +889,15 @@ impl ObjectStage {
             let end = touched.get(i + 1).map_or(surfaces.len(), |t| t.1 as usize);
             let surf = &surfaces[first as usize..end];
             let shadow_begin = if pix == 0 { 0 } else { start[pix - 1] as usize };
-            let shad = &mut sorted[shadow_begin..start[pix] as usize];
+            let shad = &sorted[shadow_begin..start[pix] as usize];
             if surf.is_empty() {
                 continue; // shadow polygons behind the last surface change nothing
             }
+            counts.clear();
             if surf.len() == 1 {
-                // One surface (most pixels): every shadow polygon kept lies in front of it, so
-                // the list is one run. `net_shadows` sorts the run by light, stably: the order
-                // of the depth-sorted list within a light, i.e. (light, depth), found in one
-                // sort here (the ties kept in the order found, as before), in place.
-                sort_stable(shad, |a, b| {
-                    a.light.cmp(&b.light).then(a.depth.total_cmp(&b.depth))
-                });
-                net_shadows(shad, true, &mut fragments);
-                fragments.push(surf[0]);
+                // One surface (most pixels): every shadow polygon kept lies in front of it.
+                shad.iter().for_each(|s| counts.wall(s));
+                counts.surface(casting, &surf[0], &mut fragments);
                 continue;
             }
             list.clear();
@@ -902,18 +908,13 @@ impl ObjectStage {
                     .total_cmp(&b.depth())
                     .then_with(|| shadow(a).cmp(&shadow(b)))
             });
-            run.clear();
-            for &f in list.iter() {
+            for f in list.iter() {
                 match f {
-                    Fragment::Shadow(s) => run.push(s),
-                    Fragment::Surface(_) => {
-                        net_shadows(run, false, &mut fragments);
-                        run.clear();
-                        fragments.push(f);
-                    }
+                    Fragment::Shadow(s) => counts.wall(s),
+                    Fragment::Surface(_) => counts.surface(casting, f, &mut fragments),
                 }
             }
-            run.clear(); // shadow polygons behind the last surface change nothing
+            // (Shadow polygons behind the last surface change nothing.)
         }
         offsets.resize(pixels + 1, fragments.len() as u32);
         sc.dirty = false;
@@ -1131,37 +1132,101 @@ impl ObjectStage {
     }
 }
 
-/// Replace a run of shadow polygons between two surfaces by its net count per light: the
-/// counters of section 3.3 only matter where a surface passes, and there they see the same
-/// value. (A wall entered and left again in front of every surface adds +1 -1 = 0 and leaves
-/// the stream.) The kept polygons carry the depth of the run's last one of their light.
-/// `by_light`: the run is sorted by light already (a stable sort by light changes nothing).
-fn net_shadows(run: &mut [ShadowFragment], by_light: bool, out: &mut Vec<Fragment>) {
-    if run.is_empty() {
-        return;
-    }
-    if !by_light {
-        sort_stable(run, |a, b| a.light.cmp(&b.light));
-    }
-    let first = out.len();
-    let mut i = 0;
-    while i < run.len() {
-        let light = run[i].light;
-        let (mut net, mut depth) = (0i32, run[i].depth);
-        while i < run.len() && run[i].light == light {
-            net += if run[i].opens { 1 } else { -1 };
-            depth = depth.max(run[i].depth);
-            i += 1;
-        }
-        for _ in 0..net.unsigned_abs() {
-            out.push(Fragment::Shadow(ShadowFragment {
-                light,
-                opens: net > 0,
-                depth,
-            }));
+/// A pixel's shadow counts as its list is walked front to back (docs/interpretations.md,
+/// "Shadow volumes of any mesh"): the walls met so far, per light and for each group, and the
+/// count the shading stage's counter holds. Before each surface the object stage emits the
+/// shadow polygons that take the counter from what it holds to the count that surface must
+/// see (`Casting::count`): the net of the walls between two surfaces, corrected for the
+/// surface's own volumes and for those that contain the eye. A wall entered and left again
+/// in front of every surface adds +1 -1 = 0 and leaves the stream.
+struct Counts {
+    /// Per light (slot − 1): the walls' net count so far, the counter's value, the depth of
+    /// the run's last wall (-inf: none since the last surface).
+    walls: Vec<i32>,
+    counter: Vec<i32>,
+    depth: Vec<f64>,
+    /// `(group, light, net)` of the walls of groups so far.
+    groups: Vec<(u32, u16, i32)>,
+}
+
+impl Counts {
+    fn new(lights: usize) -> Counts {
+        Counts {
+            walls: vec![0; lights],
+            counter: vec![0; lights],
+            depth: vec![f64::NEG_INFINITY; lights],
+            groups: Vec::new(),
         }
     }
-    sort_stable(&mut out[first..], |a, b| a.depth().total_cmp(&b.depth()));
+
+    /// A new pixel: the counters are reset.
+    fn clear(&mut self) {
+        self.walls.fill(0);
+        self.counter.fill(0);
+        self.depth.fill(f64::NEG_INFINITY);
+        self.groups.clear();
+    }
+
+    /// A wall on the pixel centre's ray.
+    #[inline]
+    fn wall(&mut self, s: &ShadowFragment) {
+        let l = s.light as usize - 1;
+        let k = if s.opens { 1 } else { -1 };
+        self.walls[l] += k;
+        self.depth[l] = self.depth[l].max(s.depth);
+        if s.group != EVERYONE {
+            match self
+                .groups
+                .iter_mut()
+                .find(|g| g.0 == s.group && g.1 == s.light)
+            {
+                Some(g) => g.2 += k,
+                None => self.groups.push((s.group, s.light, k)),
+            }
+        }
+    }
+
+    /// Surface `f` (a `Fragment::Surface`): the shadow polygons that bring each light's
+    /// counter to the count `f` must see, in depth order, then `f`, appended to `out`.
+    fn surface(&mut self, casting: &crate::Casting, f: &Fragment, out: &mut Vec<Fragment>) {
+        let Fragment::Surface(sf) = f else {
+            return;
+        };
+        let tri = sf.tri as usize;
+        let group = casting.group[tri];
+        let first = out.len();
+        for l in 0..self.walls.len() {
+            let own = if group == EVERYONE || self.groups.is_empty() {
+                0
+            } else {
+                self.groups
+                    .iter()
+                    .filter(|g| g.0 == group && g.1 as usize == l + 1)
+                    .map(|g| g.2)
+                    .sum()
+            };
+            let want = casting.count(tri, l, self.walls[l], own);
+            let step = want - self.counter[l];
+            let depth = match self.depth[l] {
+                d if d == f64::NEG_INFINITY => sf.depth,
+                d => d,
+            };
+            for _ in 0..step.unsigned_abs() {
+                out.push(Fragment::Shadow(ShadowFragment {
+                    light: l as u16 + 1,
+                    opens: step > 0,
+                    depth,
+                    group: EVERYONE,
+                }));
+            }
+            self.counter[l] = want;
+            self.depth[l] = f64::NEG_INFINITY;
+        }
+        if out.len() - first > 1 {
+            sort_stable(&mut out[first..], |a, b| a.depth().total_cmp(&b.depth()));
+        }
+        out.push(*f);
+    }
 }
 
 /// `v.sort_by(cmp)`: a stable sort, so the same order (a stable sort's result is fixed by the

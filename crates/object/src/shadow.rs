@@ -1,111 +1,363 @@
-//! Shadow polygons (section 3.3, after Newman and Sproull, reference 7): the sides of the shadow
-//! polyhedron of a mesh for one light, its silhouette edges extruded away from the light.
+//! Shadow polygons (section 3.3, after Newman and Sproull, reference 7): the walls of the shadow
+//! polyhedra of a mesh for one light, for any triangle mesh — closed or open, consistently
+//! wound or not (docs/interpretations.md, "Shadow volumes of any mesh").
 //!
-//! The polyhedron is the union of the light-facing triangles swept away from the light. Its
-//! side walls rise from the boundary of the light-facing set: the directed edges of the
-//! light-facing triangles that no other light-facing triangle has in the opposite direction.
-//! For a closed, consistently oriented mesh these are exactly the silhouette edges; for an
-//! open mesh (the bunny's holes, the teapot's rim) the mesh boundary joins them, so the
-//! count stays right. Each wall is oriented outwards, so that a wall seen from its front
-//! *opens* (+1) the polyhedron and one seen from behind *closes* it (-1).
+//! **Per-triangle volumes, summed.** Each casting triangle `T` has its own polyhedron `V_T`:
+//! the points whose segment towards the light crosses `T` (Bergeron's general shadow volumes).
+//! The number of triangles of a set between a point and the light is `Σ [x ∈ V_T]`, and it is
+//! non-zero exactly where the set shades the point, whatever the mesh's topology. The walls of
+//! the `V_T` are summed edge by edge: each triangle is wound counter-clockwise as seen from the
+//! light, so that two triangles which lie on either side of a shared edge (as the light sees
+//! them) traverse it in opposite directions and their walls cancel, while two on the same side
+//! (a fold: a silhouette) add up. An edge left with multiplicity `m` becomes `|m|` walls, each
+//! oriented outwards of its volumes: seen from its front it *opens* (+1), from behind it
+//! *closes* (-1). The shading stage's z-pass count in front of a surface is then the sum.
+//!
+//! **Two sets per mesh component** (`Component`). A triangle's front is the side its vertex
+//! normals point to (the side the shading lights), whatever its winding in the file.
+//! - *Back* set: the triangles whose front faces away from the light. Their walls count for
+//!   every surface. For a closed component they are the whole shadow: a segment from a point
+//!   outside a closed surface towards the light enters it (through a back triangle) as often as
+//!   it leaves it (through a front one), so the back triangles alone say whether it is shaded.
+//! - *Front* set: the light-facing triangles, needed where the component is open (a segment
+//!   may enter through a hole and leave through a front triangle). Their walls are tagged with
+//!   the component (`Wall::group`) and do not count for the component's own surfaces seen from
+//!   their front: a smooth surface lit by its interpolated normal is not cut by its own
+//!   faceted silhouette (the terminator; the object stage also leaves out, for a surface seen
+//!   from its front, the volume of the surface's own back triangle). For a closed component
+//!   they are redundant and not made at all.
 //!
 //! The walls are finite: they reach `length` beyond the mesh, which the caller chooses past
-//! every surface (twice the scene's diameter). The caps are not needed: the shading stage
-//! counts the walls in front of each surface (the "z-pass" count), and the light cap is the
-//! mesh itself, which hides what lies behind it; the far cap lies beyond every surface.
+//! every surface and past the eye. No caps are made: the near caps are the casting triangles
+//! themselves, opaque surfaces that hide whatever lies behind them, and the far caps lie
+//! beyond every surface and the eye.
 
 use proof_scene::math::{add, cross, dot, normalize, scale, sub, V3};
 use proof_scene::Mesh;
 use proof_stream::WorldLight;
 use std::collections::HashMap;
 
-/// The wall triangles of `mesh`'s shadow polyhedron for `light` (none for ambient light).
-pub fn volume(mesh: &Mesh, light: &WorldLight, length: f64) -> Vec<[V3; 3]> {
-    // Direction away from the light at a point.
-    let away = |p: V3| -> Option<V3> {
-        match *light {
-            WorldLight::Ambient { .. } => None,
-            WorldLight::Directional { direction, .. } => normalize(scale(direction, -1.0)),
-            WorldLight::Positional { position, .. } => normalize(sub(p, position)),
-        }
-    };
-    if matches!(light, WorldLight::Ambient { .. }) {
-        return Vec::new();
-    }
-    // 0. Vertices welded by exact position: meshes built from patches (the teapot) repeat a
-    //    seam's vertices, and an edge between two light-facing triangles must cancel whatever
-    //    indices the file gave its ends, or a wall rises along every seam.
-    let mut canonical: HashMap<[u64; 3], u32> = HashMap::new();
-    let weld: Vec<u32> = mesh
-        .positions
-        .iter()
-        .enumerate()
-        .map(|(i, p)| *canonical.entry(p.map(f64::to_bits)).or_insert(i as u32))
-        .collect();
-    // 1. Directed edges of the light-facing triangles; opposite pairs cancel.
-    let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
-    for t in &mesh.triangles {
-        let t_p = t.p.map(|i| weld[i as usize]);
-        let [a, b, c] = t.p.map(|i| mesh.positions[i as usize]);
-        let n = cross(sub(b, a), sub(c, a));
-        let centre = scale(add(add(a, b), c), 1.0 / 3.0);
-        let Some(d) = away(centre) else { continue };
-        if dot(n, d) >= 0.0 {
-            continue; // faces away from the light (or edge-on)
-        }
-        for (u, v) in [(t_p[0], t_p[1]), (t_p[1], t_p[2]), (t_p[2], t_p[0])] {
-            if u == v {
-                continue; // a degenerate edge after welding
+/// No group: a wall that counts for every surface.
+pub const EVERYONE: u32 = u32::MAX;
+
+/// A wall triangle of a shadow polyhedron and the set it belongs to: `EVERYONE`, or the
+/// component (`Casters::group` numbering) whose own surfaces it does not shade.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wall {
+    pub tri: [V3; 3],
+    pub group: u32,
+}
+
+/// A mesh prepared for casting shadows: vertices welded by position, triangles with their
+/// front (the side of their vertex normals), components, and whether each is closed.
+#[derive(Debug, Clone)]
+pub struct Casters {
+    /// Welded vertex indices of each triangle, wound so that its front is counter-clockwise.
+    pub tris: Vec<[u32; 3]>,
+    /// The front normal (not unit; zero for a degenerate triangle).
+    pub normals: Vec<V3>,
+    /// Per triangle: its component's group (open components, numbered from `first_group`),
+    /// or `EVERYONE` for a closed component.
+    pub group: Vec<u32>,
+    pub positions: Vec<V3>,
+    /// Open components (each a group).
+    pub open_components: u32,
+    pub components: u32,
+}
+
+impl Casters {
+    /// Prepare `mesh`; its open components are numbered from `first_group` on.
+    pub fn new(mesh: &Mesh, first_group: u32) -> Casters {
+        // 0. Vertices welded by exact position: meshes built from patches (the teapot) repeat
+        //    a seam's vertices, and an edge between two triangles must be one edge whatever
+        //    indices the file gave its ends.
+        let mut canonical: HashMap<[u64; 3], u32> = HashMap::new();
+        let weld: Vec<u32> = mesh
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| *canonical.entry(p.map(f64::to_bits)).or_insert(i as u32))
+            .collect();
+        // 1. Each triangle wound so that its vertex normals' side is its front.
+        let n = mesh.triangles.len();
+        let mut tris = Vec::with_capacity(n);
+        let mut normals = Vec::with_capacity(n);
+        for t in &mesh.triangles {
+            let mut p = t.p.map(|i| weld[i as usize]);
+            let [a, b, c] = p.map(|i| mesh.positions[i as usize]);
+            let mut g = cross(sub(b, a), sub(c, a));
+            let shading =
+                t.n.iter()
+                    .map(|&i| mesh.normals[i as usize])
+                    .fold([0.0; 3], add);
+            if dot(g, shading) < 0.0 {
+                p.swap(1, 2);
+                g = scale(g, -1.0);
             }
-            if let Some(k) = edges.get_mut(&(v, u)) {
-                *k -= 1;
-                if *k == 0 {
-                    edges.remove(&(v, u));
-                }
-            } else {
+            let degenerate = p[0] == p[1] || p[1] == p[2] || p[2] == p[0] || dot(g, g) == 0.0;
+            tris.push(p);
+            normals.push(if degenerate { [0.0; 3] } else { g });
+        }
+        // 2. Components (triangles joined by a shared vertex), by union-find.
+        let mut parent: Vec<u32> = (0..mesh.positions.len() as u32).collect();
+        fn find(parent: &mut [u32], mut x: u32) -> u32 {
+            while parent[x as usize] != x {
+                parent[x as usize] = parent[parent[x as usize] as usize];
+                x = parent[x as usize];
+            }
+            x
+        }
+        for (t, g) in tris.iter().zip(&normals) {
+            if *g == [0.0; 3] {
+                continue;
+            }
+            let r0 = find(&mut parent, t[0]);
+            for &v in &t[1..] {
+                let r = find(&mut parent, v);
+                parent[r as usize] = r0;
+            }
+        }
+        // 3. A component is closed when every directed edge of its triangles is met once, and
+        //    its reverse once (a consistently wound, closed, manifold surface).
+        let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
+        for (t, g) in tris.iter().zip(&normals) {
+            if *g == [0.0; 3] {
+                continue;
+            }
+            for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
                 *edges.entry((u, v)).or_insert(0) += 1;
             }
         }
-    }
-    // 2. Each boundary edge a → b (counter-clockwise in its light-facing triangle) becomes the
-    //    outward wall (b, a, a', b'), in a stable order.
-    let mut boundary: Vec<((u32, u32), i32)> = edges.into_iter().collect();
-    boundary.sort_unstable();
-    let mut out = Vec::with_capacity(boundary.len() * 2);
-    for ((ia, ib), count) in boundary {
-        let (a, b) = (mesh.positions[ia as usize], mesh.positions[ib as usize]);
-        let (Some(da), Some(db)) = (away(a), away(b)) else {
-            continue;
-        };
-        let (a2, b2) = (add(a, scale(da, length)), add(b, scale(db, length)));
-        for _ in 0..count {
-            out.push([b, a, a2]);
-            out.push([b, a2, b2]);
+        let mut root_open: HashMap<u32, bool> = HashMap::new();
+        for t in tris.iter().zip(&normals).filter(|(_, g)| **g != [0.0; 3]) {
+            let r = find(&mut parent, t.0[0]);
+            root_open.entry(r).or_insert(false);
+        }
+        for (&(u, v), &k) in &edges {
+            if k != 1 || edges.get(&(v, u)) != Some(&1) {
+                let r = find(&mut parent, u);
+                root_open.insert(r, true);
+            }
+        }
+        // 4. Open components numbered in order of their first triangle.
+        let mut numbers: HashMap<u32, u32> = HashMap::new();
+        let mut group = Vec::with_capacity(n);
+        let mut next = first_group;
+        for (t, g) in tris.iter().zip(&normals) {
+            if *g == [0.0; 3] {
+                group.push(EVERYONE);
+                continue;
+            }
+            let r = find(&mut parent, t[0]);
+            if root_open[&r] {
+                let k = *numbers.entry(r).or_insert_with(|| {
+                    next += 1;
+                    next - 1
+                });
+                group.push(k);
+            } else {
+                group.push(EVERYONE);
+            }
+        }
+        Casters {
+            tris,
+            normals,
+            group,
+            positions: mesh.positions.clone(),
+            open_components: next - first_group,
+            components: root_open.len() as u32,
         }
     }
-    out
+
+    /// Whether triangle `i` is in the back set for `light`: its front faces away from the
+    /// light (strictly; an edge-on triangle casts nothing).
+    pub fn faces_away(&self, i: usize, light: &WorldLight) -> Option<bool> {
+        let g = self.normals[i];
+        if g == [0.0; 3] {
+            return None;
+        }
+        let [a, b, c] = self.tris[i].map(|k| self.positions[k as usize]);
+        let centre = scale(add(add(a, b), c), 1.0 / 3.0);
+        let d = away(light, centre)?;
+        let s = dot(g, d);
+        if s == 0.0 {
+            None
+        } else {
+            Some(s > 0.0)
+        }
+    }
+
+    /// The walls of the back set and (open components only) of the front set for `light`.
+    pub fn walls(&self, light: &WorldLight, length: f64) -> Vec<Wall> {
+        if matches!(light, WorldLight::Ambient { .. }) {
+            return Vec::new();
+        }
+        // 1. Directed edges of each set's triangles, wound counter-clockwise as seen from the
+        //    light; opposite pairs cancel, equal ones add (a fold: multiplicity 2).
+        let mut edges: HashMap<(u32, u32, u32), i32> = HashMap::new();
+        for i in 0..self.tris.len() {
+            let Some(back) = self.faces_away(i, light) else {
+                continue;
+            };
+            let group = if back { EVERYONE } else { self.group[i] };
+            if !back && group == EVERYONE {
+                continue; // a closed component's front set: redundant
+            }
+            let mut t = self.tris[i];
+            if back {
+                t.swap(1, 2); // its front faces away: counter-clockwise seen from the light
+            }
+            for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                *edges.entry((u.min(v), u.max(v), group)).or_insert(0) +=
+                    if u < v { 1 } else { -1 };
+            }
+        }
+        // 2. Each edge left with multiplicity m: |m| outward walls, in a stable order.
+        let mut boundary: Vec<((u32, u32, u32), i32)> =
+            edges.into_iter().filter(|e| e.1 != 0).collect();
+        boundary.sort_unstable();
+        let mut out = Vec::with_capacity(boundary.len() * 2);
+        for ((lo, hi, group), m) in boundary {
+            // The edge a → b as its triangles traverse it (counter-clockwise from the light).
+            let (ia, ib) = if m > 0 { (lo, hi) } else { (hi, lo) };
+            let (a, b) = (self.positions[ia as usize], self.positions[ib as usize]);
+            let (Some(da), Some(db)) = (away(light, a), away(light, b)) else {
+                continue;
+            };
+            let (a2, b2) = (add(a, scale(da, length)), add(b, scale(db, length)));
+            for _ in 0..m.unsigned_abs() {
+                out.push(Wall {
+                    tri: [b, a, a2],
+                    group,
+                });
+                out.push(Wall {
+                    tri: [b, a2, b2],
+                    group,
+                });
+            }
+        }
+        out
+    }
+
+    /// The volumes of `light` that contain the point `eye`, by set: `(back, front)`, the
+    /// front one per open component (`(group, count)`, non-zero counts only): the number of
+    /// triangles of each set that the segment from `eye` towards the light crosses.
+    pub fn containing(&self, light: &WorldLight, eye: V3) -> (i32, Vec<(u32, i32)>) {
+        let (dir, reach) = match *light {
+            WorldLight::Ambient { .. } => return (0, Vec::new()),
+            WorldLight::Directional { direction, .. } => (direction, f64::INFINITY),
+            WorldLight::Positional { position, .. } => (sub(position, eye), 1.0),
+        };
+        let (mut back_count, mut front) = (0, Vec::<(u32, i32)>::new());
+        for i in 0..self.tris.len() {
+            let Some(back) = self.faces_away(i, light) else {
+                continue;
+            };
+            let group = if back { EVERYONE } else { self.group[i] };
+            if !back && group == EVERYONE {
+                continue;
+            }
+            let p = self.tris[i].map(|k| self.positions[k as usize]);
+            if !crosses(eye, dir, reach, p) {
+                continue;
+            }
+            if back {
+                back_count += 1;
+            } else if let Some(e) = front.iter_mut().find(|e| e.0 == group) {
+                e.1 += 1;
+            } else {
+                front.push((group, 1));
+            }
+        }
+        (back_count, front)
+    }
+}
+
+/// Direction away from the light at `p` (none for ambient light, or at the light itself).
+fn away(light: &WorldLight, p: V3) -> Option<V3> {
+    match *light {
+        WorldLight::Ambient { .. } => None,
+        WorldLight::Directional { direction, .. } => normalize(scale(direction, -1.0)),
+        WorldLight::Positional { position, .. } => normalize(sub(p, position)),
+    }
+}
+
+/// Whether the segment `o + t·d`, `0 < t < reach`, crosses the triangle `p` (Möller-Trumbore;
+/// either side).
+fn crosses(o: V3, d: V3, reach: f64, p: [V3; 3]) -> bool {
+    let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
+    let h = cross(d, e2);
+    let det = dot(e1, h);
+    if det == 0.0 {
+        return false;
+    }
+    let s = sub(o, p[0]);
+    let u = dot(s, h) / det;
+    if !(0.0..=1.0).contains(&u) {
+        return false;
+    }
+    let q = cross(s, e1);
+    let v = dot(d, q) / det;
+    if v < 0.0 || u + v > 1.0 {
+        return false;
+    }
+    let t = dot(e2, q) / det;
+    t > 0.0 && t < reach
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn up() -> WorldLight {
+        WorldLight::Directional {
+            direction: [0.0, 1.0, 0.0],
+            intensity: [1.0; 3],
+        }
+    }
+
     #[test]
     fn cube_under_a_vertical_light_has_four_walls() {
         let cube = proof_scene::mesh::builtin("cube").unwrap();
-        let l = WorldLight::Directional {
-            direction: [0.0, 1.0, 0.0],
-            intensity: [1.0; 3],
-        };
-        let v = volume(&cube, &l, 10.0);
-        // The top face's 4 edges, two triangles each.
+        let c = Casters::new(&cube, 0);
+        assert_eq!((c.components, c.open_components), (1, 0));
+        let v = c.walls(&up(), 10.0);
+        // The bottom face's 4 edges (the back set of a closed cube), two triangles each.
         assert_eq!(v.len(), 8);
         // Every wall is vertical, at |x| = 1 or |z| = 1, and its normal points outwards.
-        for t in &v {
+        for w in &v {
+            let t = w.tri;
+            assert_eq!(w.group, EVERYONE);
             let n = cross(sub(t[1], t[0]), sub(t[2], t[0]));
             let c = scale(add(add(t[0], t[1]), t[2]), 1.0 / 3.0);
             assert!(n[1].abs() < 1e-9);
             assert!(dot(n, [c[0], 0.0, c[2]]) > 0.0, "{t:?}");
         }
+        // The eye above the cube is in no volume, below it in one.
+        assert_eq!(c.containing(&up(), [0.0, 3.0, 0.0]).0, 0);
+        assert_eq!(c.containing(&up(), [0.2, -3.0, 0.1]).0, 1);
+    }
+
+    #[test]
+    fn an_open_box_casts_with_every_triangle() {
+        // The cube without its top face: open, so the front set makes walls too.
+        let mut open = proof_scene::mesh::builtin("cube").unwrap();
+        open.triangles.retain(|t| {
+            let ys = t.p.map(|i| open.positions[i as usize][1]);
+            ys != [1.0; 3]
+        });
+        let c = Casters::new(&open, 7);
+        assert_eq!((c.components, c.open_components), (1, 1));
+        let slanted = WorldLight::Directional {
+            direction: [0.3, 1.0, 0.2],
+            intensity: [1.0; 3],
+        };
+        let v = c.walls(&slanted, 10.0);
+        assert!(v.iter().any(|w| w.group == 7) && v.iter().any(|w| w.group == EVERYONE));
+        // From below, the segment towards the light crosses the bottom (its front faces down:
+        // the back set), then the side x = 1 from inside (its front faces the light: the
+        // front set, the component's group).
+        let (back, front) = c.containing(&slanted, [0.2, -3.0, 0.1]);
+        assert_eq!((back, front), (1, vec![(7, 1)]));
     }
 }
