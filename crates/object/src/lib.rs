@@ -78,12 +78,25 @@ pub struct Casting {
 }
 
 impl Casting {
+    /// Whether a surface of source triangle `tri` may be spared its own volumes at all: the
+    /// eye sees its front and it is in a group or in some light's back set.
+    #[inline]
+    pub fn spares(&self, tri: usize) -> bool {
+        self.front_seen[tri]
+            && (self.group[tri] != shadow::EVERYONE
+                || self.back[tri * self.words..][..self.words]
+                    .iter()
+                    .any(|&w| w != 0))
+    }
+
     /// The count a surface of source triangle `tri` must see for light `l` (slot − 1), from
     /// the walls in front of it: `walls` of every set, `own` of the triangle's own group.
+    /// `faces`: its interpolated normal faces the light (the smooth surface is lit there);
+    /// only then is it spared its own volumes (the terminator technique).
     #[inline]
-    pub fn count(&self, tri: usize, l: usize, walls: i32, own: i32) -> i32 {
+    pub fn count(&self, tri: usize, l: usize, walls: i32, own: i32, faces: bool) -> i32 {
         let mut d = self.eye_total[l] + walls;
-        if self.front_seen[tri] {
+        if faces && self.front_seen[tri] {
             let g = self.group[tri];
             if g != shadow::EVERYONE {
                 d -= self.eye_front[g as usize * self.lights + l] + own;
@@ -95,6 +108,24 @@ impl Casting {
         // (A count below 0 is rounding at a silhouette: the walls of a volume the surface
         // lies in missed the pixel centre.)
         d.max(0)
+    }
+}
+
+impl ObjectStage {
+    /// Per light (bit `l`, slot − 1): whether the interpolated normal of surface `f` faces
+    /// the light (`N·L > 0`, `L` towards the light from `P`).
+    pub fn faces_lights(&self, f: &SurfaceFragment) -> u64 {
+        let (n, p) = self.interpolated(f);
+        let mut bits = 0u64;
+        for (l, light) in self.lights.iter().enumerate().take(64) {
+            let towards = match *light {
+                WorldLight::Directional { direction, .. } => direction,
+                WorldLight::Positional { position, .. } => math::sub(position, p),
+                WorldLight::Ambient { .. } => continue,
+            };
+            bits |= ((math::dot(n, towards) > 0.0) as u64) << l;
+        }
+        bits
     }
 }
 

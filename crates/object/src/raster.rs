@@ -897,7 +897,7 @@ impl ObjectStage {
             if surf.len() == 1 {
                 // One surface (most pixels): every shadow polygon kept lies in front of it.
                 shad.iter().for_each(|s| counts.wall(s));
-                counts.surface(casting, &surf[0], &mut fragments);
+                counts.surface(self, &surf[0], &mut fragments);
                 continue;
             }
             list.clear();
@@ -911,7 +911,7 @@ impl ObjectStage {
             for f in list.iter() {
                 match f {
                     Fragment::Shadow(s) => counts.wall(s),
-                    Fragment::Surface(_) => counts.surface(casting, f, &mut fragments),
+                    Fragment::Surface(_) => counts.surface(self, f, &mut fragments),
                 }
             }
             // (Shadow polygons behind the last surface change nothing.)
@@ -1188,11 +1188,21 @@ impl Counts {
 
     /// Surface `f` (a `Fragment::Surface`): the shadow polygons that bring each light's
     /// counter to the count `f` must see, in depth order, then `f`, appended to `out`.
-    fn surface(&mut self, casting: &crate::Casting, f: &Fragment, out: &mut Vec<Fragment>) {
+    fn surface(&mut self, stage: &ObjectStage, f: &Fragment, out: &mut Vec<Fragment>) {
         let Fragment::Surface(sf) = f else {
             return;
         };
+        let casting = stage
+            .casting
+            .as_ref()
+            .expect("shadow polygons without casting data");
         let tri = sf.tri as usize;
+        // Which lights its smooth normal faces (only where it could be spared anything).
+        let faces = if casting.spares(tri) {
+            stage.faces_lights(sf)
+        } else {
+            0
+        };
         let group = casting.group[tri];
         let first = out.len();
         for l in 0..self.walls.len() {
@@ -1205,7 +1215,7 @@ impl Counts {
                     .map(|g| g.2)
                     .sum()
             };
-            let want = casting.count(tri, l, self.walls[l], own);
+            let want = casting.count(tri, l, self.walls[l], own, (faces >> l) & 1 == 1);
             let step = want - self.counter[l];
             let depth = match self.depth[l] {
                 d if d == f64::NEG_INFINITY => sf.depth,

@@ -324,21 +324,21 @@ fn check(name: &str, scene: &Scene) -> Tally {
             };
             (s * 255.0).round() as u8
         };
-        // Each pixel shown as ZOOM × ZOOM.
-        const ZOOM: u32 = 3;
+        // Each pixel shown as zoom × zoom (`PROOF_VISIBILITY_zoom`, default 3).
+        let zoom = std::env::var("PROOF_VISIBILITY_zoom").map_or(3, |z| z.parse().unwrap());
         let save = |suffix: &str, rgb: &dyn Fn(usize) -> [u8; 3]| {
-            let mut bytes = Vec::with_capacity((w * h * ZOOM * ZOOM * 3) as usize);
-            for y in 0..h * ZOOM {
-                for x in 0..w * ZOOM {
-                    bytes.extend(rgb(((y / ZOOM) * w + x / ZOOM) as usize));
+            let mut bytes = Vec::with_capacity((w * h * zoom * zoom * 3) as usize);
+            for y in 0..h * zoom {
+                for x in 0..w * zoom {
+                    bytes.extend(rgb(((y / zoom) * w + x / zoom) as usize));
                 }
             }
             let file = dir.join(format!("{name}-{suffix}.png"));
             image::save_buffer(
                 file,
                 &bytes,
-                w * ZOOM,
-                h * ZOOM,
+                w * zoom,
+                h * zoom,
                 image::ExtendedColorType::Rgb8,
             )
             .unwrap();
@@ -448,7 +448,9 @@ fn small(mut s: Scene, w: u32, h: u32) -> Scene {
 
 #[test]
 fn the_demo_agrees_with_the_ray_cast() {
-    let demo = small(Scene::demo().unwrap(), 192, 192);
+    // `PROOF_VISIBILITY_SIZE=N`: at N × N (the docs' crops: 1024, the demo's own size).
+    let n = std::env::var("PROOF_VISIBILITY_SIZE").map_or(192, |z| z.parse().unwrap());
+    let demo = small(Scene::demo().unwrap(), n, n);
     assert_agrees("demo", &demo);
 }
 
