@@ -70,13 +70,17 @@ impl Casters {
     pub fn new(mesh: &Mesh, first_group: u32) -> Casters {
         // 0. Vertices welded by exact position: meshes built from patches (the teapot) repeat
         //    a seam's vertices, and an edge between two triangles must be one edge whatever
-        //    indices the file gave its ends.
+        //    indices the file gave its ends (and whichever sign its zero coordinates have).
         let mut canonical: HashMap<[u64; 3], u32> = HashMap::new();
         let weld: Vec<u32> = mesh
             .positions
             .iter()
             .enumerate()
-            .map(|(i, p)| *canonical.entry(p.map(f64::to_bits)).or_insert(i as u32))
+            .map(|(i, p)| {
+                // (`+ 0.0` makes -0 and +0 one key: the same point.)
+                let key = p.map(|x| (x + 0.0).to_bits());
+                *canonical.entry(key).or_insert(i as u32)
+            })
             .collect();
         // 1. Each triangle wound so that its vertex normals' side is its front.
         let n = mesh.triangles.len();
@@ -359,5 +363,15 @@ mod tests {
         // front set, the component's group).
         let (back, front) = c.containing(&slanted, [0.2, -3.0, 0.1]);
         assert_eq!((back, front), (1, vec![(7, 1)]));
+    }
+
+    #[test]
+    fn the_builtin_solids_are_closed_and_the_plane_open() {
+        for (name, components) in [("bunny", 1), ("teapot", 2), ("sphere", 1), ("cube", 1)] {
+            let c = Casters::new(&proof_scene::mesh::builtin(name).unwrap(), 0);
+            assert_eq!((c.components, c.open_components), (components, 0), "{name}");
+        }
+        let plane = Casters::new(&proof_scene::mesh::builtin("plane").unwrap(), 0);
+        assert_eq!((plane.components, plane.open_components), (1, 1));
     }
 }

@@ -89,7 +89,12 @@ struct Builder {
 
 impl Builder {
     fn position(&mut self, p: V3) -> u32 {
-        let key = [p[0].to_bits(), p[1].to_bits(), p[2].to_bits()];
+        // (`+ 0.0` makes -0 and +0 one key: the same point.)
+        let key = [
+            (p[0] + 0.0).to_bits(),
+            (p[1] + 0.0).to_bits(),
+            (p[2] + 0.0).to_bits(),
+        ];
         let next = self.positions.len() as u32;
         *self.weld.entry(key).or_insert_with(|| {
             self.positions.push(p);
@@ -657,12 +662,16 @@ pub fn builtin(name: &str) -> Option<Mesh> {
             None,
         )
         .ok(),
-        "teapot" => obj(
-            include_bytes!("../../../scenes/assets/teapot/teapot.obj"),
-            &file,
-            None,
-        )
-        .ok(),
+        "teapot" => {
+            let mut m = obj(
+                include_bytes!("../../../scenes/assets/teapot/teapot.obj"),
+                &file,
+                None,
+            )
+            .ok()?;
+            m.close_holes();
+            Some(m)
+        }
         "plane" => {
             let mut b = Builder::default();
             let c = [
@@ -747,6 +756,92 @@ pub fn builtin(name: &str) -> Option<Mesh> {
 }
 
 impl Mesh {
+    /// Close the mesh's holes: each simple loop of boundary edges (an edge `u → v` of one
+    /// triangle that no triangle has as `v → u`) filled with a fan from the loop's centroid,
+    /// wound to match its neighbours and flat-shaded by the loop's (Newell) normal. Loops
+    /// through a vertex with more than one boundary edge out are left open. Returns the
+    /// number of loops filled. The built-in teapot is closed so (the real object is closed;
+    /// the Newell model leaves the lid's seat and the spout open).
+    pub fn close_holes(&mut self) -> usize {
+        use std::collections::{HashMap, HashSet};
+        let mut edges: HashSet<(u32, u32)> = HashSet::new();
+        for t in &self.triangles {
+            for k in 0..3 {
+                edges.insert((t.p[k], t.p[(k + 1) % 3]));
+            }
+        }
+        // Boundary edges, by their start.
+        let mut next: HashMap<u32, Vec<u32>> = HashMap::new();
+        for &(u, v) in &edges {
+            if !edges.contains(&(v, u)) {
+                next.entry(u).or_default().push(v);
+            }
+        }
+        let mut starts: Vec<u32> = next.keys().copied().collect();
+        starts.sort_unstable();
+        let mut used: HashSet<u32> = HashSet::new();
+        let mut filled = 0;
+        for s in starts {
+            if used.contains(&s) || next[&s].len() != 1 {
+                continue;
+            }
+            // Walk the loop s → … → s.
+            let mut lp = vec![s];
+            let mut at = s;
+            let closed = loop {
+                let Some(n) = next.get(&at).filter(|n| n.len() == 1).map(|n| n[0]) else {
+                    break false;
+                };
+                if n == s {
+                    break true;
+                }
+                if lp.len() > next.len() || used.contains(&n) {
+                    break false;
+                }
+                lp.push(n);
+                at = n;
+            };
+            used.extend(lp.iter().copied());
+            if !closed || lp.len() < 3 {
+                continue;
+            }
+            // The fan: centre, then each boundary edge u → v as the triangle (centre, v, u).
+            let k = lp.len() as f64;
+            let centre = lp
+                .iter()
+                .fold([0.0; 3], |c, &i| add(c, self.positions[i as usize]));
+            let centre = [centre[0] / k, centre[1] / k, centre[2] / k];
+            let mut newell = [0.0; 3];
+            for i in 0..lp.len() {
+                let (a, b) = (
+                    self.positions[lp[(i + 1) % lp.len()] as usize],
+                    self.positions[lp[i] as usize],
+                );
+                newell = add(newell, cross(sub(a, centre), sub(b, centre)));
+            }
+            let c = self.positions.len() as u32;
+            self.positions.push(centre);
+            let n = self.normals.len() as u32;
+            self.normals
+                .push(normalize(newell).unwrap_or([0.0, 1.0, 0.0]));
+            let material = self
+                .triangles
+                .iter()
+                .find(|t| t.p.contains(&s))
+                .map_or(0, |t| t.material);
+            for i in 0..lp.len() {
+                let (u, v) = (lp[i], lp[(i + 1) % lp.len()]);
+                self.triangles.push(Triangle {
+                    p: [c, v, u],
+                    n: [n; 3],
+                    material,
+                });
+            }
+            filled += 1;
+        }
+        filled
+    }
+
     /// The index into `materials` of triangle `t`'s material, or `materials.len()` for the
     /// default material (a triangle whose file named none).
     #[inline]
