@@ -15,8 +15,9 @@
 //! - *other*: none allowed beyond 0.01 % of the pairs.
 //!
 //! `PROOF_VISIBILITY_IMAGES=DIR` writes, per scene, the light reaching each pixel by the
-//! counters and by the ray cast (ambient plus the colour of every light that reaches it) and
-//! the disagreements (red: other, yellow: silhouette, blue: by design), as PNGs.
+//! counters and by the ray cast (ambient plus, for every light that reaches it, its colour
+//! times `max(N·L, 0)` of the unit interpolated normal: white surfaces, diffuse only) and the
+//! disagreements (red: other, yellow: silhouette, blue: by design), as PNGs.
 
 use proof_object::{Fragment, ObjectStage, BAND_ROWS};
 use proof_scene::math::{add, cross, dot, normalize, scale, sub, V3};
@@ -171,6 +172,8 @@ struct Pixel {
     away: u64,
     counters: u64,
     ray: u64,
+    /// Per light `max(N·L, 0)` of the unit interpolated normal (for the pictures).
+    diffuse: Vec<f32>,
 }
 
 fn check(name: &str, scene: &Scene) -> Tally {
@@ -207,6 +210,7 @@ fn check(name: &str, scene: &Scene) -> Tally {
                     away: 0,
                     counters: 0,
                     ray: 0,
+                    diffuse: Vec::new(),
                 };
                 for f in band.pixel(x, y) {
                     match f {
@@ -247,6 +251,9 @@ fn check(name: &str, scene: &Scene) -> Tally {
                                 if front_seen && dot(g, d) < 0.0 {
                                     px.away |= 1 << l;
                                 }
+                                let (n, d) = (normalize(n_shading), normalize(d));
+                                let nl = n.zip(d).map_or(0.0, |(n, d)| dot(n, d).max(0.0));
+                                px.diffuse.push(nl as f32);
                             }
                         }
                     }
@@ -277,9 +284,10 @@ fn check(name: &str, scene: &Scene) -> Tally {
                     WorldLight::Ambient { .. } => unreachable!(),
                 };
                 let (c, r) = ((p.counters >> l) & 1 == 1, (p.ray >> l) & 1 == 1);
+                let nl = p.diffuse[l] as f64;
                 for k in 0..3 {
-                    image_c[i][k] += c as u8 as f64 * intensity[k];
-                    image_r[i][k] += r as u8 as f64 * intensity[k];
+                    image_c[i][k] += c as u8 as f64 * intensity[k] * nl;
+                    image_r[i][k] += r as u8 as f64 * intensity[k] * nl;
                 }
                 t.pairs += 1;
                 if c == r {
