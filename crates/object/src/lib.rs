@@ -62,16 +62,17 @@ pub struct ObjectStage {
 pub struct Casting {
     /// Whether the eye sees the triangle's front (the side of its vertex normals).
     pub front_seen: Vec<bool>,
-    /// Its open component's group, or `shadow::EVERYONE`.
+    /// Its component's group (`shadow::EVERYONE`: a degenerate triangle or a mesh that
+    /// casts no shadow).
     pub group: Vec<u32>,
-    /// `words` words per triangle: bit `l` where it is in light `l`'s back set.
+    /// `words` words per triangle: bit `l` where it is in light `l`'s deep set.
     pub back: Vec<u64>,
     pub words: usize,
     /// Per light (slot − 1): the volumes that contain the eye, all sets.
     pub eye_total: Vec<i32>,
-    /// Per group and light (`group · lights + l`): the group's front-set volumes that
-    /// contain the eye.
-    pub eye_front: Vec<i32>,
+    /// Per group and light (`group · lights + l`): the group's band- and front-set volumes
+    /// that contain the eye.
+    pub eye_group: Vec<i32>,
     pub lights: usize,
     /// Whether the eye is inside any volume.
     pub any_eye: bool,
@@ -79,14 +80,10 @@ pub struct Casting {
 
 impl Casting {
     /// Whether a surface of source triangle `tri` may be spared its own volumes at all: the
-    /// eye sees its front and it is in a group or in some light's back set.
+    /// eye sees its front and it belongs to a casting mesh.
     #[inline]
     pub fn spares(&self, tri: usize) -> bool {
-        self.front_seen[tri]
-            && (self.group[tri] != shadow::EVERYONE
-                || self.back[tri * self.words..][..self.words]
-                    .iter()
-                    .any(|&w| w != 0))
+        self.front_seen[tri] && self.group[tri] != shadow::EVERYONE
     }
 
     /// The count a surface of source triangle `tri` must see for light `l` (slot − 1), from
@@ -99,10 +96,12 @@ impl Casting {
         if faces && self.front_seen[tri] {
             let g = self.group[tri];
             if g != shadow::EVERYONE {
-                d -= self.eye_front[g as usize * self.lights + l] + own;
+                // Its own component's band and front sets (its own triangle's volume among
+                // them where that is in the band set).
+                d -= self.eye_group[g as usize * self.lights + l] + own;
             }
             if (self.back[tri * self.words + l / 64] >> (l % 64)) & 1 == 1 {
-                d -= 1; // its own back triangle's volume, which the eye ray enters before it
+                d -= 1; // its own deep triangle's volume, which the eye ray enters before it
             }
         }
         // (A count below 0 is rounding at a silhouette: the walls of a volume the surface
@@ -232,7 +231,8 @@ impl ObjectStage {
                 for g in c.group.iter_mut().filter(|g| **g != shadow::EVERYONE) {
                     *g += groups;
                 }
-                groups += c.open_components;
+                c.first = groups;
+                groups += c.components;
             }
             // 2. Per light and casting mesh: the walls, the volumes that contain the eye, and
             //    which triangles are in the back set.
@@ -252,7 +252,7 @@ impl ObjectStage {
                 }
                 let eye = c.containing(light, cam.eye);
                 let back: Vec<bool> = (0..c.tris.len())
-                    .map(|i| c.faces_away(i, light) == Some(true))
+                    .map(|i| c.set(i, light) == shadow::Set::Deep)
                     .collect();
                 (walls.len(), out, eye, back)
             });
@@ -265,7 +265,7 @@ impl ObjectStage {
                 back: vec![0; total * words],
                 words,
                 eye_total: vec![0; nl],
-                eye_front: vec![0; groups as usize * nl],
+                eye_group: vec![0; groups as usize * nl],
                 lights: nl,
                 any_eye: false,
             };
@@ -286,7 +286,7 @@ impl ObjectStage {
                 stage.shadows.push(sts, &mut stage.shadow_bins);
                 cast.eye_total[li] += back + front.iter().map(|f| f.1).sum::<i32>();
                 for (g, k) in front {
-                    cast.eye_front[g as usize * nl + li] += k;
+                    cast.eye_group[g as usize * nl + li] += k;
                 }
                 let base = first[casting[ci]];
                 for (i, _) in faces.iter().enumerate().filter(|f| *f.1) {

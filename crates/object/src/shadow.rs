@@ -56,13 +56,34 @@ pub struct Casters {
     pub tris: Vec<[u32; 3]>,
     /// The front normal (not unit; zero for a degenerate triangle).
     pub normals: Vec<V3>,
-    /// Per triangle: its component's group (open components, numbered from `first_group`),
-    /// or `EVERYONE` for a closed component.
+    /// Per triangle: its component's group (numbered from `first_group`), or `EVERYONE` for
+    /// a degenerate triangle.
     pub group: Vec<u32>,
+    /// The unit vertex normals of each triangle, in its (front) winding order.
+    pub vertex_normals: Vec<[V3; 3]>,
+    /// Per group (from `first`): whether its component is open.
+    pub open: Vec<bool>,
+    /// The first group's number.
+    pub first: u32,
     pub positions: Vec<V3>,
-    /// Open components (each a group).
+    /// Open components.
     pub open_components: u32,
+    /// Components, each a group.
     pub components: u32,
+}
+
+/// The set a triangle casts in for a light (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Set {
+    /// Casts nothing: edge-on, degenerate, or light-facing in a closed component.
+    None,
+    /// Faces away from the light and so do all its vertex normals: casts for every surface.
+    Deep,
+    /// Faces away from the light while a vertex normal faces it (the smooth surface's lit
+    /// side: the terminator band): casts for every surface but its own component's lit ones.
+    Band,
+    /// Faces the light, in an open component: as `Band`.
+    Front,
 }
 
 impl Casters {
@@ -86,8 +107,10 @@ impl Casters {
         let n = mesh.triangles.len();
         let mut tris = Vec::with_capacity(n);
         let mut normals = Vec::with_capacity(n);
+        let mut vertex_normals = Vec::with_capacity(n);
         for t in &mesh.triangles {
             let mut p = t.p.map(|i| weld[i as usize]);
+            let mut vn = t.n.map(|i| mesh.normals[i as usize]);
             let [a, b, c] = p.map(|i| mesh.positions[i as usize]);
             let mut g = cross(sub(b, a), sub(c, a));
             let shading =
@@ -96,8 +119,10 @@ impl Casters {
                     .fold([0.0; 3], add);
             if dot(g, shading) < 0.0 {
                 p.swap(1, 2);
+                vn.swap(1, 2);
                 g = scale(g, -1.0);
             }
+            vertex_normals.push(vn);
             let degenerate = p[0] == p[1] || p[1] == p[2] || p[2] == p[0] || dot(g, g) == 0.0;
             tris.push(p);
             normals.push(if degenerate { [0.0; 3] } else { g });
@@ -143,33 +168,32 @@ impl Casters {
                 root_open.insert(r, true);
             }
         }
-        // 4. Open components numbered in order of their first triangle.
+        // 4. Components numbered in order of their first triangle.
         let mut numbers: HashMap<u32, u32> = HashMap::new();
         let mut group = Vec::with_capacity(n);
-        let mut next = first_group;
+        let mut open = Vec::new();
         for (t, g) in tris.iter().zip(&normals) {
             if *g == [0.0; 3] {
                 group.push(EVERYONE);
                 continue;
             }
             let r = find(&mut parent, t[0]);
-            if root_open[&r] {
-                let k = *numbers.entry(r).or_insert_with(|| {
-                    next += 1;
-                    next - 1
-                });
-                group.push(k);
-            } else {
-                group.push(EVERYONE);
-            }
+            let k = *numbers.entry(r).or_insert_with(|| {
+                open.push(root_open[&r]);
+                first_group + open.len() as u32 - 1
+            });
+            group.push(k);
         }
         Casters {
             tris,
             normals,
             group,
+            vertex_normals,
+            open_components: open.iter().filter(|&&o| o).count() as u32,
+            components: open.len() as u32,
+            open,
+            first: first_group,
             positions: mesh.positions.clone(),
-            open_components: next - first_group,
-            components: root_open.len() as u32,
         }
     }
 
@@ -191,7 +215,27 @@ impl Casters {
         }
     }
 
-    /// The walls of the back set and (open components only) of the front set for `light`.
+    /// The set triangle `i` casts in for `light`.
+    pub fn set(&self, i: usize, light: &WorldLight) -> Set {
+        match self.faces_away(i, light) {
+            None => Set::None,
+            Some(true) => {
+                let p = self.tris[i].map(|k| self.positions[k as usize]);
+                let lit = (0..3).any(|k| {
+                    towards(light, p[k]).is_some_and(|d| dot(self.vertex_normals[i][k], d) > 0.0)
+                });
+                if lit {
+                    Set::Band
+                } else {
+                    Set::Deep
+                }
+            }
+            Some(false) if self.open[(self.group[i] - self.first) as usize] => Set::Front,
+            Some(false) => Set::None,
+        }
+    }
+
+    /// The walls of the deep, band and (open components only) front sets for `light`.
     pub fn walls(&self, light: &WorldLight, length: f64) -> Vec<Wall> {
         if matches!(light, WorldLight::Ambient { .. }) {
             return Vec::new();
@@ -200,13 +244,12 @@ impl Casters {
         //    light; opposite pairs cancel, equal ones add (a fold: multiplicity 2).
         let mut edges: HashMap<(u32, u32, u32), i32> = HashMap::new();
         for i in 0..self.tris.len() {
-            let Some(back) = self.faces_away(i, light) else {
-                continue;
+            let (back, group) = match self.set(i, light) {
+                Set::None => continue, // (a closed component's front set: redundant)
+                Set::Deep => (true, EVERYONE),
+                Set::Band => (true, self.group[i]),
+                Set::Front => (false, self.group[i]),
             };
-            let group = if back { EVERYONE } else { self.group[i] };
-            if !back && group == EVERYONE {
-                continue; // a closed component's front set: redundant
-            }
             let mut t = self.tris[i];
             if back {
                 t.swap(1, 2); // its front faces away: counter-clockwise seen from the light
@@ -243,8 +286,8 @@ impl Casters {
         out
     }
 
-    /// The volumes of `light` that contain the point `eye`, by set: `(back, front)`, the
-    /// front one per open component (`(group, count)`, non-zero counts only): the number of
+    /// The volumes of `light` that contain the point `eye`, by set: `(deep, groups)`, the
+    /// band and front sets' per group (`(group, count)`, non-zero counts only): the number of
     /// triangles of each set that the segment from `eye` towards the light crosses.
     pub fn containing(&self, light: &WorldLight, eye: V3) -> (i32, Vec<(u32, i32)>) {
         let (dir, reach) = match *light {
@@ -254,18 +297,16 @@ impl Casters {
         };
         let (mut back_count, mut front) = (0, Vec::<(u32, i32)>::new());
         for i in 0..self.tris.len() {
-            let Some(back) = self.faces_away(i, light) else {
-                continue;
+            let group = match self.set(i, light) {
+                Set::None => continue,
+                Set::Deep => EVERYONE,
+                Set::Band | Set::Front => self.group[i],
             };
-            let group = if back { EVERYONE } else { self.group[i] };
-            if !back && group == EVERYONE {
-                continue;
-            }
             let p = self.tris[i].map(|k| self.positions[k as usize]);
             if !crosses(eye, dir, reach, p) {
                 continue;
             }
-            if back {
+            if group == EVERYONE {
                 back_count += 1;
             } else if let Some(e) = front.iter_mut().find(|e| e.0 == group) {
                 e.1 += 1;
@@ -274,6 +315,15 @@ impl Casters {
             }
         }
         (back_count, front)
+    }
+}
+
+/// Direction towards the light from `p` (not unit; none for ambient light).
+fn towards(light: &WorldLight, p: V3) -> Option<V3> {
+    match *light {
+        WorldLight::Ambient { .. } => None,
+        WorldLight::Directional { direction, .. } => Some(direction),
+        WorldLight::Positional { position, .. } => Some(sub(position, p)),
     }
 }
 

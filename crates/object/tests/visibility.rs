@@ -5,9 +5,11 @@
 //! pixel's list (section 3.3: lit where the light's counter is 0).
 //!
 //! Disagreements are sorted into three kinds:
-//! - *by design*: the eye sees the front of a triangle that faces away from the light (its
-//!   diffuse term is zero or nearly): the terminator technique leaves out the surface's own
-//!   volumes there, where the ray cast is shaded by the triangle itself or its neighbours;
+//! - *by design*: lit by the counters, shaded by the ray cast, on a surface seen from its front
+//!   whose interpolated normal faces the light, and lit again when the ray cast leaves out the
+//!   surface's own mesh but for its *deep* triangles (those that face away from the light with
+//!   all their vertex normals): the terminator technique (docs/interpretations.md, entry 22).
+//!   Those on a triangle that itself faces away from the light are counted apart again;
 //! - *silhouette*: within a pixel of a ray-cast shadow edge (a pixel of the 3×3 neighbourhood
 //!   whose ray-cast visibility of that light differs) or of an object edge: the shadow
 //!   polygons are decided on the pixel centre at pixel resolution, as the paper's architecture
@@ -29,6 +31,8 @@ use std::path::Path;
 
 struct Bvh {
     tris: Vec<[V3; 3]>,
+    /// Each triangle's index in the input.
+    ids: Vec<u32>,
     /// Nodes: bounds, and either two children (`left`, `left + 1`) or a leaf range.
     nodes: Vec<Node>,
 }
@@ -42,9 +46,10 @@ struct Node {
 }
 
 impl Bvh {
-    fn new(mut tris: Vec<[V3; 3]>) -> Bvh {
+    fn new(tris: Vec<[V3; 3]>) -> Bvh {
         let mut nodes = Vec::new();
         let n = tris.len();
+        let mut tris: Vec<([V3; 3], u32)> = tris.into_iter().zip(0..).collect();
         nodes.push(Node {
             lo: [0.0; 3],
             hi: [0.0; 3],
@@ -52,10 +57,15 @@ impl Bvh {
             count: 0,
         });
         Self::build(&mut tris, &mut nodes, 0, 0, n);
-        Bvh { tris, nodes }
+        let (tris, ids) = tris.into_iter().unzip();
+        Bvh { tris, ids, nodes }
     }
 
     fn bounds(tris: &[[V3; 3]]) -> (V3, V3) {
+        Self::bounds_of(tris.iter())
+    }
+
+    fn bounds_of<'a>(tris: impl Iterator<Item = &'a [V3; 3]>) -> (V3, V3) {
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         for t in tris {
@@ -69,8 +79,14 @@ impl Bvh {
         (lo, hi)
     }
 
-    fn build(tris: &mut [[V3; 3]], nodes: &mut Vec<Node>, at: usize, first: usize, end: usize) {
-        let (lo, hi) = Self::bounds(&tris[first..end]);
+    fn build(
+        tris: &mut [([V3; 3], u32)],
+        nodes: &mut Vec<Node>,
+        at: usize,
+        first: usize,
+        end: usize,
+    ) {
+        let (lo, hi) = Self::bounds_of(tris[first..end].iter().map(|t| &t.0));
         nodes[at].lo = lo;
         nodes[at].hi = hi;
         if end - first <= 4 {
@@ -82,7 +98,7 @@ impl Bvh {
         let axis = (0..3)
             .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
             .unwrap();
-        let key = |t: &[V3; 3]| t[0][axis] + t[1][axis] + t[2][axis];
+        let key = |t: &([V3; 3], u32)| t.0[0][axis] + t.0[1][axis] + t.0[2][axis];
         tris[first..end].sort_by(|a, b| key(a).total_cmp(&key(b)));
         let mid = (first + end) / 2;
         let left = nodes.len();
@@ -101,6 +117,18 @@ impl Bvh {
 
     /// Whether any triangle meets the ray `o + t·d`, `tmin < t < tmax`.
     fn occluded(&self, o: V3, d: V3, tmin: f64, tmax: f64) -> bool {
+        self.occluded_but(o, d, tmin, tmax, |_| false)
+    }
+
+    /// `occluded`, the triangles (input indices) for which `skip` holds left out.
+    fn occluded_but(
+        &self,
+        o: V3,
+        d: V3,
+        tmin: f64,
+        tmax: f64,
+        skip: impl Fn(usize) -> bool,
+    ) -> bool {
         let inv = d.map(|x| 1.0 / x);
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
@@ -121,7 +149,11 @@ impl Bvh {
                 stack.push(n.first as usize + 1);
                 continue;
             }
-            for t in &self.tris[n.first as usize..(n.first + n.count) as usize] {
+            let range = n.first as usize..(n.first + n.count) as usize;
+            for (t, &id) in self.tris[range.clone()].iter().zip(&self.ids[range]) {
+                if skip(id as usize) {
+                    continue;
+                }
                 if let Some(t) = hit(o, d, t) {
                     if t > tmin && t < tmax {
                         return true;
@@ -161,6 +193,8 @@ struct Tally {
     pairs: u64,
     agree: u64,
     by_design: u64,
+    /// Of those, the pairs on a triangle that faces away from the light.
+    facing_away: u64,
     silhouette: u64,
     other: u64,
 }
@@ -170,6 +204,10 @@ struct Tally {
 struct Pixel {
     object: u32,
     away: u64,
+    /// By design: lit by the counters, shaded by the ray cast, seen from the front with the
+    /// interpolated normal facing the light, and lit when the ray cast leaves out the
+    /// surface's own mesh but for its deep triangles (the terminator technique, entry 22).
+    design: u64,
     counters: u64,
     ray: u64,
     /// Per light `max(N·L, 0)` of the unit interpolated normal (for the pictures).
@@ -185,14 +223,36 @@ fn check(name: &str, scene: &Scene) -> Tally {
     let lights = &stage.lights;
     let nl = lights.len();
     assert!(nl <= 64);
-    // The occluders: every triangle of every object that casts shadows.
+    // The occluders: every triangle of every object that casts shadows, with its object,
+    // its front normal (the side of its vertex normals) and its vertex normals.
     let mut tris = Vec::new();
-    for o in scene.objects.iter().filter(|o| o.casts_shadows) {
+    let mut info: Vec<(u32, V3, [V3; 3])> = Vec::new();
+    for (oi, o) in scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|o| o.1.casts_shadows)
+    {
         let m = &o.mesh;
         for t in &m.triangles {
-            tris.push(t.p.map(|i| m.positions[i as usize]));
+            let p = t.p.map(|i| m.positions[i as usize]);
+            let vn = t.n.map(|i| m.normals[i as usize]);
+            let mut g = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            if dot(g, add(add(vn[0], vn[1]), vn[2])) < 0.0 {
+                g = scale(g, -1.0);
+            }
+            tris.push(p);
+            info.push((oi as u32, g, vn));
         }
     }
+    let tri_points = tris.clone();
+    // Whether occluder `k` is in the deep set of the light `towards` (a function of the
+    // point): it faces away from the light and so do its vertex normals.
+    let deep = |k: usize, towards: &dyn Fn(V3) -> V3| {
+        let p = &tri_points[k];
+        let c = scale(add(add(p[0], p[1]), p[2]), 1.0 / 3.0);
+        dot(info[k].1, towards(c)) < 0.0 && (0..3).all(|v| dot(info[k].2[v], towards(p[v])) <= 0.0)
+    };
     let (lo, hi) = Bvh::bounds(&tris);
     let diameter = proof_scene::math::length(sub(hi, lo)).max(1e-6);
     let eps = 1e-7 * diameter;
@@ -208,6 +268,7 @@ fn check(name: &str, scene: &Scene) -> Tally {
                 let mut px = Pixel {
                     object: u32::MAX,
                     away: 0,
+                    design: 0,
                     counters: 0,
                     ray: 0,
                     diffuse: Vec::new(),
@@ -245,8 +306,21 @@ fn check(name: &str, scene: &Scene) -> Tally {
                                     }
                                     WorldLight::Ambient { .. } => unreachable!(),
                                 };
-                                if !bvh.occluded(origin, d, eps / 1e3, tmax) {
+                                let ray_lit = !bvh.occluded(origin, d, eps / 1e3, tmax);
+                                if ray_lit {
                                     px.ray |= 1 << l;
+                                }
+                                let smooth_lit = dot(n_shading, d) > 0.0;
+                                if counter[l] == 0 && !ray_lit && front_seen && smooth_lit {
+                                    let towards = |q: V3| match *light {
+                                        WorldLight::Positional { position, .. } => sub(position, q),
+                                        _ => d,
+                                    };
+                                    let own = src.object;
+                                    let skip = |k: usize| info[k].0 == own && !deep(k, &towards);
+                                    if !bvh.occluded_but(origin, d, eps / 1e3, tmax, skip) {
+                                        px.design |= 1 << l;
+                                    }
                                 }
                                 if front_seen && dot(g, d) < 0.0 {
                                     px.away |= 1 << l;
@@ -294,8 +368,9 @@ fn check(name: &str, scene: &Scene) -> Tally {
                     t.agree += 1;
                     continue;
                 }
-                if (p.away >> l) & 1 == 1 {
+                if (p.design >> l) & 1 == 1 {
                     t.by_design += 1;
+                    t.facing_away += ((p.away >> l) & 1) as u64;
                     image_d[i] = [60, 110, 255];
                     continue;
                 }
@@ -364,11 +439,14 @@ fn assert_agrees(name: &str, scene: &Scene) -> Tally {
     let judged = t.pairs - t.by_design;
     let agree = t.agree as f64 / judged as f64;
     println!(
-        "{name}: {} (pixel, light) pairs; agree {:.4} % of those not by design; by design {}, \
-         silhouette {}, other {}",
+        "{name}: {} (pixel, light) pairs; agree {:.4} % of those not by design ({:.4} % of \
+         all); by design {} ({} on triangles facing away from the light), silhouette {}, \
+         other {}",
         t.pairs,
         100.0 * agree,
+        100.0 * t.agree as f64 / t.pairs as f64,
         t.by_design,
+        t.facing_away,
         t.silhouette,
         t.other
     );
