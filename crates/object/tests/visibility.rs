@@ -575,6 +575,9 @@ fn the_eye_inside_shadows_sees_them_the_right_way_round() {
 eye = [0.0, 1.5, 5.0]
 target = [0.0, 0.5, 0.0]
 [[light]]
+type = "ambient"
+intensity = [0.15, 0.15, 0.15]
+[[light]]
 type = "directional"
 direction = [0.3, 1.0, 0.1]
 intensity = [0.6, 0.6, 0.5]
