@@ -13,19 +13,21 @@
 //! oriented outwards of its volumes: seen from its front it *opens* (+1), from behind it
 //! *closes* (-1). The shading stage's z-pass count in front of a surface is then the sum.
 //!
-//! **Two sets per mesh component** (`Component`). A triangle's front is the side its vertex
-//! normals point to (the side the shading lights), whatever its winding in the file.
-//! - *Back* set: the triangles whose front faces away from the light. Their walls count for
-//!   every surface. For a closed component they are the whole shadow: a segment from a point
-//!   outside a closed surface towards the light enters it (through a back triangle) as often as
-//!   it leaves it (through a front one), so the back triangles alone say whether it is shaded.
-//! - *Front* set: the light-facing triangles, needed where the component is open (a segment
-//!   may enter through a hole and leave through a front triangle). Their walls are tagged with
-//!   the component (`Wall::group`) and do not count for the component's own surfaces seen from
-//!   their front: a smooth surface lit by its interpolated normal is not cut by its own
-//!   faceted silhouette (the terminator; the object stage also leaves out, for a surface seen
-//!   from its front, the volume of the surface's own back triangle). For a closed component
-//!   they are redundant and not made at all.
+//! **Sets per mesh component** (`Set`; each component is a group). A triangle's front is the
+//! side its vertex normals point to (the side the shading lights), whatever its winding.
+//! - *Deep*: its front and all its vertex normals face away from the light. Its walls count
+//!   for every surface.
+//! - *Band*: its front faces away from the light while a vertex normal faces it (the smooth
+//!   surface's terminator band). Its walls are tagged with the component (`Wall::group`).
+//! - *Front*: light-facing, made only where the component is open (a segment may enter
+//!   through a hole and leave through a front triangle); tagged like the band. For a closed
+//!   component they are redundant — a segment from a point outside a closed surface enters it
+//!   (through a back triangle) as often as it leaves it (through a front one) — and not made.
+//!
+//! The tagged walls do not count for the component's own surfaces seen from their front where
+//! the interpolated normal faces the light: a smooth surface lit by its interpolated normal is
+//! not cut by its own faceted silhouette nor by the coarse mesh's bumps (the terminator; the
+//! object stage, `Casting::count`).
 //!
 //! The walls are finite: they reach `length` beyond the mesh, which the caller chooses past
 //! every surface and past the eye. No caps are made: the near caps are the casting triangles
