@@ -1133,12 +1133,12 @@ impl ObjectStage {
 }
 
 /// A pixel's shadow counts as its list is walked front to back (docs/interpretations.md,
-/// "Shadow volumes of any mesh"): the walls met so far, per light and for each group, and the
-/// count the shading stage's counter holds. Before each surface the object stage emits the
-/// shadow polygons that take the counter from what it holds to the count that surface must
-/// see (`Casting::count`): the net of the walls between two surfaces, corrected for the
-/// surface's own volumes and for those that contain the eye. A wall entered and left again
-/// in front of every surface adds +1 -1 = 0 and leaves the stream.
+/// entries 20–24): the walls met so far, per light and for each group, and the value the
+/// shading stage's counter holds. Before each surface the object stage emits the shadow
+/// polygons that take the counter from what it holds to 1 where the surface is in a volume
+/// and 0 where it is in none (`Casting::count`: the walls in front of it, corrected for the
+/// surface's own volumes and for those that contain the eye). A wall entered and left again
+/// in front of every surface leaves the stream.
 struct Counts {
     /// Per light (slot − 1): the walls' net count so far, the counter's value, the depth of
     /// the run's last wall (-inf: none since the last surface).
@@ -1215,7 +1215,11 @@ impl Counts {
                     .map(|g| g.2)
                     .sum()
             };
-            let want = casting.count(tri, l, self.walls[l], own, (faces >> l) & 1 == 1);
+            // Only zero or not matters to the counter (section 3.3): a surface in several
+            // volumes needs it at 1, not at their number (interpretation 23).
+            let want = casting
+                .count(tri, l, self.walls[l], own, (faces >> l) & 1 == 1)
+                .min(1);
             let step = want - self.counter[l];
             let depth = match self.depth[l] {
                 d if d == f64::NEG_INFINITY => sf.depth,
