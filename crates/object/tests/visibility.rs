@@ -351,8 +351,8 @@ fn check(name: &str, scene: &Scene) -> Tally {
             }
             image_c[i] = ambient;
             image_r[i] = ambient;
-            for l in 0..nl {
-                let intensity = match lights[l] {
+            for (l, light) in lights.iter().enumerate() {
+                let intensity = match *light {
                     WorldLight::Directional { intensity, .. }
                     | WorldLight::Positional { intensity, .. } => intensity,
                     WorldLight::Ambient { .. } => unreachable!(),
@@ -370,7 +370,7 @@ fn check(name: &str, scene: &Scene) -> Tally {
                 }
                 if (p.design >> l) & 1 == 1 {
                     t.by_design += 1;
-                    t.facing_away += ((p.away >> l) & 1) as u64;
+                    t.facing_away += (p.away >> l) & 1;
                     image_d[i] = [60, 110, 255];
                     continue;
                 }
