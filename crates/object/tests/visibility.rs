@@ -494,7 +494,9 @@ fn open_box(x0: f64, x1: f64, z0: f64, z1: f64, h: f64) -> String {
     s
 }
 
-/// A tube of radius `r` about the y axis at `(cx, cz)`, from y = 0 to `h`, without caps.
+/// A tube of radius `r` about the y axis at `(cx, cz)`, from y = 0 to `h`, without caps,
+/// normals outwards; every other quad wound the other way (a file inconsistently wound: the
+/// normals say which side is the front).
 fn open_tube(cx: f64, cz: f64, r: f64, h: f64, segments: usize) -> String {
     let mut s = String::new();
     for i in 0..segments {
@@ -512,7 +514,11 @@ fn open_tube(cx: f64, cz: f64, r: f64, h: f64, segments: usize) -> String {
     for i in 0..segments {
         let j = (i + 1) % segments;
         let (a0, a1, b0, b1) = (2 * i + 1, 2 * i + 2, 2 * j + 1, 2 * j + 2);
-        s += &format!("f {a0}//{a0} {b0}//{b0} {b1}//{b1} {a1}//{a1}\n");
+        if i % 2 == 0 {
+            s += &format!("f {a0}//{a0} {b0}//{b0} {b1}//{b1} {a1}//{a1}\n");
+        } else {
+            s += &format!("f {a1}//{a1} {b1}//{b1} {b0}//{b0} {a0}//{a0}\n");
+        }
     }
     s
 }
@@ -541,7 +547,7 @@ fn the_demo_agrees_with_the_ray_cast() {
 }
 
 #[test]
-fn an_open_box_and_an_open_tube_shade_like_closed_ones() {
+fn an_open_box_and_an_inconsistently_wound_open_tube_shade_right() {
     let lit = r#"
 [camera]
 eye = [0.0, 6.0, 9.0]
