@@ -425,6 +425,8 @@ struct Scratch {
     zy: Vec<f64>,
     sxf: Vec<f64>,
     last_depth: Vec<f64>,
+    /// Phase 2's groups (mod 64) of each pixel's surfaces that may be spared (bit per group).
+    groups: Vec<u64>,
     /// Phase 2's surfaces, pixel after pixel, and each touched pixel with where its begin.
     surfaces: Vec<Fragment>,
     touched_pixels: Vec<(u32, u32)>,
@@ -708,6 +710,26 @@ impl ObjectStage {
                     sc.last_depth[pix] = depth;
                 },
             );
+            // Per pixel, the groups (mod 64) of its surfaces seen from their front: the
+            // tagged walls of other groups are not collected there (no surface would see
+            // them).
+            refill(&mut sc.groups, pixels, 0);
+            if let Some(c) = &self.casting {
+                for (i, &(pix, first)) in sc.touched_pixels.iter().enumerate() {
+                    let end = sc
+                        .touched_pixels
+                        .get(i + 1)
+                        .map_or(surfaces.len(), |t| t.1 as usize);
+                    for f in &surfaces[first as usize..end] {
+                        if let Fragment::Surface(sf) = f {
+                            let tri = sf.tri as usize;
+                            if c.spares(tri) {
+                                sc.groups[pix as usize] |= 1 << (c.group[tri] % 64);
+                            }
+                        }
+                    }
+                }
+            }
             sc.surfaces = surfaces;
         } else {
             // No shadow polygon: each list is its surfaces sorted stably by depth (phase 4
@@ -732,6 +754,7 @@ impl ObjectStage {
             };
         }
         let last_depth = &mut sc.last_depth;
+        let groups = &sc.groups;
         let s = SUBPIXEL as f64;
         // 3. Shadow polygons on the pixel centre's ray, in front of the pixel's last surface.
         // A polygon's computed depth `fl(fl(fl(a·X) + fl(b·Y)) + c)` is monotone in X and in Y
@@ -826,6 +849,9 @@ impl ObjectStage {
                         let last = last_depth[pix];
                         if last == f64::NEG_INFINITY {
                             continue;
+                        }
+                        if t.src != EVERYONE && (groups[pix] >> (t.src % 64)) & 1 == 0 {
+                            continue; // a tagged wall where its group does not show
                         }
                         let depth = depth_at(x, zy);
                         if depth < last {
@@ -1167,14 +1193,16 @@ impl Counts {
         self.groups.clear();
     }
 
-    /// A wall on the pixel centre's ray.
+    /// A wall on the pixel centre's ray (a tagged one counts only for its group's lit
+    /// surfaces).
     #[inline]
     fn wall(&mut self, s: &ShadowFragment) {
         let l = s.light as usize - 1;
         let k = if s.opens { 1 } else { -1 };
-        self.walls[l] += k;
         self.depth[l] = self.depth[l].max(s.depth);
-        if s.group != EVERYONE {
+        if s.group == EVERYONE {
+            self.walls[l] += k;
+        } else {
             match self
                 .groups
                 .iter_mut()

@@ -24,10 +24,13 @@
 //!   component they are redundant — a segment from a point outside a closed surface enters it
 //!   (through a back triangle) as often as it leaves it (through a front one) — and not made.
 //!
-//! The tagged walls do not count for the component's own surfaces seen from their front where
-//! the interpolated normal faces the light: a smooth surface lit by its interpolated normal is
-//! not cut by its own faceted silhouette nor by the coarse mesh's bumps (the terminator; the
-//! object stage, `Casting::count`).
+//! The walls of all three sets count for every surface; the band and front sets' walls are
+//! made a second time, tagged with the component (`Wall::group`), and a surface of the
+//! component seen from its front where its interpolated normal faces the light takes those off
+//! its count: a smooth surface lit by its interpolated normal is not cut by its own faceted
+//! silhouette nor by the coarse mesh's bumps (the terminator; the object stage,
+//! `Casting::count`). No other surface sees a tagged wall, so the object stage collects them
+//! only in pixels where the component shows.
 //!
 //! The walls are finite: they reach `length` beyond the mesh, which the caller chooses past
 //! every surface and past the eye. No caps are made: the near caps are the casting triangles
@@ -42,8 +45,10 @@ use std::collections::HashMap;
 /// No group: a wall that counts for every surface.
 pub const EVERYONE: u32 = u32::MAX;
 
-/// A wall triangle of a shadow polyhedron and the set it belongs to: `EVERYONE`, or the
-/// component (`Casters::group` numbering) whose own surfaces it does not shade.
+/// A wall triangle of a shadow polyhedron: of every set (`EVERYONE`: it counts for every
+/// surface), or a copy of a band- or front-set wall tagged with its component
+/// (`Casters::group` numbering), which that component's lit surfaces take off their count
+/// and no other surface sees.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wall {
     pub tri: [V3; 3],
@@ -246,19 +251,24 @@ impl Casters {
         //    light; opposite pairs cancel, equal ones add (a fold: multiplicity 2).
         let mut edges: HashMap<(u32, u32, u32), i32> = HashMap::new();
         for i in 0..self.tris.len() {
-            let (back, group) = match self.set(i, light) {
+            // Every set's walls count for every surface (`EVERYONE`); the band and front sets'
+            // again, tagged with the group, for the group's lit surfaces to take off.
+            let (back, tagged) = match self.set(i, light) {
                 Set::None => continue, // (a closed component's front set: redundant)
-                Set::Deep => (true, EVERYONE),
-                Set::Band => (true, self.group[i]),
-                Set::Front => (false, self.group[i]),
+                Set::Deep => (true, None),
+                Set::Band => (true, Some(self.group[i])),
+                Set::Front => (false, Some(self.group[i])),
             };
             let mut t = self.tris[i];
             if back {
                 t.swap(1, 2); // its front faces away: counter-clockwise seen from the light
             }
             for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                *edges.entry((u.min(v), u.max(v), group)).or_insert(0) +=
-                    if u < v { 1 } else { -1 };
+                let k = if u < v { 1 } else { -1 };
+                *edges.entry((u.min(v), u.max(v), EVERYONE)).or_insert(0) += k;
+                if let Some(g) = tagged {
+                    *edges.entry((u.min(v), u.max(v), g)).or_insert(0) += k;
+                }
             }
         }
         // 2. Each edge left with multiplicity m: |m| outward walls, in a stable order.
