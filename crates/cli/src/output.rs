@@ -44,8 +44,8 @@ pub fn read_input(path: Option<&Path>) -> Result<(Vec<u8>, String)> {
     use std::io::Read;
     match path {
         Some(p) if p != Path::new("-") => {
-            let bytes =
-                std::fs::read(p).with_context(|| format!("{}: cannot read", p.display()))?;
+            let bytes = proof_fixed::input::read_regular(p, proof_fixed::input::MAX_DATA_BYTES)
+                .with_context(|| format!("{}: cannot read", p.display()))?;
             Ok((bytes, p.display().to_string()))
         }
         _ => {

@@ -7,6 +7,7 @@
 //! exponentiation and `1/sqrt(x)` units are table based ([`table`], [`unit`]).
 
 pub mod format;
+pub mod input;
 pub mod profile;
 pub mod round;
 pub mod table;

@@ -120,10 +120,11 @@ impl Profile {
     pub fn load(name: &str) -> Result<Profile, ProfileError> {
         if name.contains('/') || name.ends_with(".toml") {
             let text =
-                std::fs::read_to_string(Path::new(name)).map_err(|source| ProfileError::Io {
-                    path: name.to_string(),
-                    source,
-                })?;
+                crate::input::read_regular_text(Path::new(name), crate::input::MAX_TEXT_BYTES)
+                    .map_err(|source| ProfileError::Io {
+                        path: name.to_string(),
+                        source,
+                    })?;
             return Profile::parse(&text, name);
         }
         let (_, text) = BUILTIN

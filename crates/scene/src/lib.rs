@@ -332,11 +332,12 @@ impl Scene {
     /// Load a scene file; mesh paths are relative to the file's folder.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-            file: file.clone(),
-            line: None,
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = proof_fixed::input::read_regular_text(path, proof_fixed::input::MAX_TEXT_BYTES)
+            .map_err(|e| SceneError {
+                file: file.clone(),
+                line: None,
+                message: format!("cannot read: {e}"),
+            })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Scene::parse(&text, &file, &dir)
     }
@@ -505,7 +506,7 @@ impl Scene {
                 },
                 None => {
                     let path: PathBuf = dir.join(&name);
-                    if !path.is_file() {
+                    if !path.exists() {
                         return cx.err(
                             Some(o.mesh.span()),
                             format!("mesh file `{}` not found", path.display()),

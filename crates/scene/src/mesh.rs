@@ -1,5 +1,7 @@
-//! Triangle meshes: Wavefront OBJ with MTL materials (through `tobj`), PLY in ASCII and
-//! binary (through `ply-rs-bw`), and a few built-in meshes. Polygons are fan-triangulated,
+//! Triangle meshes: Wavefront OBJ with MTL materials (our own line parser: every refusal and
+//! warning names its file and line), PLY in ASCII and binary (through `ply-rs-bw`), and a few
+//! built-in meshes. Polygons are triangulated (convex ones as fans, concave ones by ear
+//! clipping in their best plane),
 //! positions are welded (bitwise equal coordinates become one vertex, so that adjacency and
 //! smooth normals see through duplicated vertices), and vertex normals come from the file or
 //! are computed as area-weighted smooth normals where the file has none.
@@ -97,11 +99,26 @@ impl Builder {
         })
     }
 
-    /// A polygon of (welded position, normal or MAX) corners, fan-triangulated; triangles with
-    /// two equal corners are dropped (they cover nothing).
+    /// A polygon of (welded position, normal or MAX) corners, triangulated: a convex polygon
+    /// as a fan from its first corner, a concave one by ear clipping in its best plane
+    /// ([`concave_triangles`]). Triangles with two equal corners are dropped (they cover
+    /// nothing).
     fn polygon(&mut self, corners: &[(u32, u32)], material: u32) {
-        for i in 1..corners.len().saturating_sub(1) {
-            let c = [corners[0], corners[i], corners[i + 1]];
+        let fan: Vec<[usize; 3]>;
+        let tris: &[[usize; 3]] = match self.concave_triangles(corners) {
+            Some(t) => {
+                fan = t;
+                &fan
+            }
+            None => {
+                fan = (1..corners.len().saturating_sub(1))
+                    .map(|i| [0, i, i + 1])
+                    .collect();
+                &fan
+            }
+        };
+        for &[i, j, k] in tris {
+            let c = [corners[i], corners[j], corners[k]];
             let p = [c[0].0, c[1].0, c[2].0];
             if p[0] == p[1] || p[1] == p[2] || p[0] == p[2] {
                 continue;
@@ -112,6 +129,63 @@ impl Builder {
                 material,
             });
         }
+    }
+
+    /// The ear-clipping triangles of a polygon of four or more corners that is not convex,
+    /// projected onto the plane of its Newell normal (the best plane of a non-planar
+    /// polygon); `None` for a convex polygon (a fan is right for it and keeps the triangles
+    /// of earlier versions), a degenerate one, or one ear clipping cannot cut.
+    fn concave_triangles(&self, corners: &[(u32, u32)]) -> Option<Vec<[usize; 3]>> {
+        let n = corners.len();
+        if n < 4 {
+            return None;
+        }
+        let pts: Vec<V3> = corners
+            .iter()
+            .map(|c| self.positions[c.0 as usize])
+            .collect();
+        // Newell's normal: the polygon's area vector.
+        let mut normal = [0.0; 3];
+        for i in 0..n {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
+            normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
+            normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        let normal = normalize(normal)?;
+        // Convex: every corner turns the same way as the normal.
+        let convex = (0..n).all(|i| {
+            let (a, b, c) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
+            let t = cross(sub(b, a), sub(c, b));
+            t[0] * normal[0] + t[1] * normal[1] + t[2] * normal[2] >= 0.0
+        });
+        if convex {
+            return None;
+        }
+        // Project onto the plane: drop the normal's largest axis, keeping the orientation.
+        let axis = (0..3)
+            .max_by(|&a, &b| normal[a].abs().total_cmp(&normal[b].abs()))
+            .unwrap_or(2);
+        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+        let flat: Vec<f64> = pts.iter().flat_map(|p| [p[u], p[v]]).collect();
+        let tris = earcutr::earcut(&flat, &[], 2).ok()?;
+        if tris.len() != 3 * (n - 2) {
+            return None;
+        }
+        // earcut's winding is its own: turn each triangle to face the polygon's normal.
+        Some(
+            tris.chunks_exact(3)
+                .map(|t| {
+                    let (a, b, c) = (pts[t[0]], pts[t[1]], pts[t[2]]);
+                    let f = cross(sub(b, a), sub(c, a));
+                    if f[0] * normal[0] + f[1] * normal[1] + f[2] * normal[2] < 0.0 {
+                        [t[0], t[2], t[1]]
+                    } else {
+                        [t[0], t[1], t[2]]
+                    }
+                })
+                .collect(),
+        )
     }
 
     /// Fill in smooth normals where missing, and make every normal unit.
@@ -188,8 +262,8 @@ pub fn load(path: &Path) -> Result<Mesh, MeshError> {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
-    let bytes =
-        std::fs::read(path).map_err(|e| mesh_err(&file, None, format!("cannot read: {e}")))?;
+    let bytes = proof_fixed::input::read_regular(path, proof_fixed::input::MAX_DATA_BYTES)
+        .map_err(|e| mesh_err(&file, None, format!("cannot read: {e}")))?;
     // The parsers are third-party: a panic inside one is turned into a refusal, never a crash.
     let r = std::panic::catch_unwind(|| match ext.as_str() {
         "obj" => obj(&bytes, &file, path.parent()),
@@ -210,53 +284,177 @@ pub fn load(path: &Path) -> Result<Mesh, MeshError> {
     }
 }
 
-fn clamp_unit(v: [f32; 3], what: &str, name: &str, warnings: &mut Vec<String>) -> V3 {
-    let v = v.map(|x| x as f64);
-    if v.iter().any(|x| !(0.0..=1.0).contains(x)) {
-        warnings.push(format!("material {name}: {what} {v:?} clamped to [0, 1]"));
+/// One line of a text file as characters: UTF-8 where it is, Latin-1 otherwise (every byte a
+/// character; old exporters write material names in it). `latin1` says which.
+fn decode_line(raw: &[u8]) -> (std::borrow::Cow<'_, str>, bool) {
+    match std::str::from_utf8(raw) {
+        Ok(s) => (std::borrow::Cow::Borrowed(s), false),
+        Err(_) => (
+            std::borrow::Cow::Owned(raw.iter().map(|&b| b as char).collect()),
+            true,
+        ),
     }
-    v.map(|x| {
-        if x.is_finite() {
-            x.clamp(0.0, 1.0)
-        } else {
-            0.0
+}
+
+/// The logical lines of an OBJ or MTL file: (1-based first line, text without its comment),
+/// a trailing `\` joining the next line. Lines that are not UTF-8 are read as Latin-1 with a
+/// warning naming the first such line.
+fn logical_lines(bytes: &[u8], file: &str, warnings: &mut Vec<String>) -> Vec<(usize, String)> {
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    let mut out = Vec::new();
+    let mut joined = String::new();
+    let mut first = 0;
+    let mut latin1_line = None;
+    let mut raw_lines: Vec<&[u8]> = bytes.split(|&b| b == b'\n').collect();
+    if raw_lines.last().is_some_and(|l| l.is_empty()) {
+        raw_lines.pop();
+    }
+    for (i, raw) in raw_lines.iter().enumerate() {
+        let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
+        let (text, latin1) = decode_line(raw);
+        if latin1 && latin1_line.is_none() {
+            latin1_line = Some(i + 1);
         }
-    })
-}
-
-/// `Ka`, `Kd`, `Ks`, `Ns` → `k_a`, `k_d`, `k_s`, `m` (rounded to an integer in [0, 1023]).
-fn mtl_material(m: &tobj::Material, warnings: &mut Vec<String>) -> Material {
-    let d = Material::default();
-    let name = &m.name;
-    let kd = m
-        .diffuse
-        .map(|v| clamp_unit(v, "Kd", name, warnings))
-        .unwrap_or(d.kd);
-    Material {
-        ka: m
-            .ambient
-            .map(|v| clamp_unit(v, "Ka", name, warnings))
-            .unwrap_or(kd),
-        kd,
-        ks: m
-            .specular
-            .map(|v| clamp_unit(v, "Ks", name, warnings))
-            .unwrap_or(d.ks),
-        m: m.shininess
-            .map(|s| {
-                if s.is_finite() {
-                    (s as f64).round().clamp(0.0, 1023.0)
-                } else {
-                    d.m
-                }
-            })
-            .unwrap_or(d.m),
+        if joined.is_empty() {
+            first = i + 1;
+        }
+        if let Some(s) = text.strip_suffix('\\') {
+            joined.push_str(s);
+            joined.push(' ');
+            continue;
+        }
+        joined.push_str(&text);
+        let line = std::mem::take(&mut joined);
+        let line = line.split('#').next().unwrap_or("").to_string();
+        out.push((first, line));
     }
+    if !joined.is_empty() {
+        warnings.push(format!(
+            "{file}:{first}: a `\\` continuation at the end of the file (the line is read as it is)"
+        ));
+        let line = joined.split('#').next().unwrap_or("").to_string();
+        out.push((first, line));
+    }
+    if let Some(l) = latin1_line {
+        warnings.push(format!(
+            "{file}:{l}: not UTF-8 text; lines that are not are read as Latin-1"
+        ));
+    }
+    out
 }
 
-/// Wavefront OBJ through `tobj`, with its MTL files looked up beside the OBJ.
+/// A material as an MTL file gives it, before clamping: each value with its text, so that a
+/// warning prints the file's number, not a widened float.
+#[derive(Default)]
+struct MtlEntry {
+    name: String,
+    ka: Option<(V3, String)>,
+    kd: Option<(V3, String)>,
+    ks: Option<(V3, String)>,
+    ns: Option<(f64, String)>,
+}
+
+/// Parse an MTL file (`newmtl`, `Ka`, `Kd`, `Ks`, `Ns`; other statements ignored). A malformed
+/// line costs that value only (the material keeps its default), with a warning naming the file
+/// and line; so does a value outside its range (clamped, once per material).
+fn mtl(bytes: &[u8], file: &str, warnings: &mut Vec<String>) -> Vec<(String, Material)> {
+    let mut entries: Vec<MtlEntry> = Vec::new();
+    for (at, line) in logical_lines(bytes, file, warnings) {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let Some((&key, rest)) = words.split_first() else {
+            continue;
+        };
+        if key == "newmtl" {
+            let name = line.trim_start()[6..].trim().to_string();
+            if name.is_empty() {
+                warnings.push(format!(
+                    "{file}:{at}: `newmtl` names no material; its values are ignored"
+                ));
+            }
+            entries.push(MtlEntry {
+                name,
+                ..Default::default()
+            });
+            continue;
+        }
+        if !matches!(key, "Ka" | "Kd" | "Ks" | "Ns") {
+            continue;
+        }
+        let Some(e) = entries.last_mut() else {
+            warnings.push(format!("{file}:{at}: `{key}` before any `newmtl`; ignored"));
+            continue;
+        };
+        let numbers: Option<Vec<f64>> = rest
+            .iter()
+            .map(|w| w.parse::<f64>().ok().filter(|x| x.is_finite()))
+            .collect();
+        let text = rest.join(" ");
+        match (key, numbers) {
+            // `Kd r [g b]`: g and b default to r (the MTL specification).
+            ("Ka" | "Kd" | "Ks", Some(v)) if v.len() == 1 || v.len() == 3 => {
+                let c = if v.len() == 1 { [v[0]; 3] } else { [v[0], v[1], v[2]] };
+                let slot = match key {
+                    "Ka" => &mut e.ka,
+                    "Kd" => &mut e.kd,
+                    _ => &mut e.ks,
+                };
+                *slot = Some((c, text));
+            }
+            ("Ns", Some(v)) if v.len() == 1 => e.ns = Some((v[0], text)),
+            _ => warnings.push(format!(
+                "{file}:{at}: `{}` is not {} finite number{}; material `{}` keeps its default {key}",
+                line.trim(),
+                if key == "Ns" { "one" } else { "one or three" },
+                if key == "Ns" { "" } else { "s" },
+                e.name
+            )),
+        }
+    }
+    let d = Material::default();
+    let mut out = Vec::new();
+    for e in entries {
+        if e.name.is_empty() {
+            continue;
+        }
+        let name = &e.name;
+        let mut clamp = |v: &Option<(V3, String)>, what: &str, default: V3| -> V3 {
+            let Some((c, text)) = v else { return default };
+            if c.iter().any(|x| !(0.0..=1.0).contains(x)) {
+                warnings.push(format!(
+                    "{file}: material `{name}`: {what} {text} clamped to [0, 1]"
+                ));
+            }
+            c.map(|x| x.clamp(0.0, 1.0))
+        };
+        let kd = clamp(&e.kd, "Kd", d.kd);
+        let ka = clamp(&e.ka, "Ka", kd);
+        let ks = clamp(&e.ks, "Ks", d.ks);
+        let m = match &e.ns {
+            None => d.m,
+            Some((x, text)) => {
+                let m = x.round().clamp(0.0, 1023.0);
+                if !(0.0..=1023.0).contains(x) {
+                    warnings.push(format!(
+                        "{file}: material `{name}`: Ns {text} clamped to {m} (m is an integer in [0, 1023])"
+                    ));
+                } else if m != *x {
+                    warnings.push(format!(
+                        "{file}: material `{name}`: Ns {text} rounded to {m} (m is an integer)"
+                    ));
+                }
+                m
+            }
+        };
+        out.push((e.name.clone(), Material { ka, kd, ks, m }));
+    }
+    out
+}
+
+/// Wavefront OBJ, with its MTL files (`mtllib`) looked up beside it. Faces are polygons of
+/// any size (triangulated by [`Builder::polygon`]); `l` and `p` are skipped with a warning
+/// (lines and points are not surfaces); `vt` is checked and ignored. Every refusal names its
+/// line.
 pub fn obj(bytes: &[u8], file: &str, dir: Option<&Path>) -> Result<Mesh, MeshError> {
-    // tobj reads UTF-8 lines and says only "read error" otherwise: name the line here.
     if bytes.starts_with(&[0xfe, 0xff]) || bytes.starts_with(&[0xff, 0xfe]) {
         return Err(mesh_err(
             file,
@@ -264,116 +462,198 @@ pub fn obj(bytes: &[u8], file: &str, dir: Option<&Path>) -> Result<Mesh, MeshErr
             "UTF-16 text (a byte order mark at offset 0); OBJ files are ASCII or UTF-8",
         ));
     }
-    if let Some(i) = bytes
-        .split(|&b| b == b'\n')
-        .position(|l| std::str::from_utf8(l).is_err())
-    {
-        return Err(mesh_err(file, Some(i + 1), "not UTF-8 text"));
-    }
-    let text = String::from_utf8_lossy(bytes);
-    // Refuse what tobj would take silently or fail on without a line number.
-    if let Some((line, message)) = check_obj(&text) {
-        return Err(mesh_err(file, Some(line), message));
-    }
-    let opts = tobj::LoadOptions {
-        triangulate: false,
-        single_index: false,
-        ignore_points: true,
-        ignore_lines: true,
-    };
     let mut warnings = Vec::new();
-    let mut reader = std::io::BufReader::new(bytes);
-    // A material file that does not parse costs its materials, not the mesh: tobj would fail
-    // the whole OBJ with "material parse error" and no file or line.
-    let mtl_warnings = std::cell::RefCell::new(Vec::new());
-    let (models, mats) = tobj::load_obj_buf(&mut reader, &opts, |p| {
-        let full = dir.map(|d| d.join(p)).unwrap_or_else(|| p.to_path_buf());
-        let f = std::fs::File::open(&full).map_err(|_| tobj::LoadError::OpenFileFailed)?;
-        tobj::load_mtl_buf(&mut std::io::BufReader::new(f)).or_else(|e| {
-            mtl_warnings.borrow_mut().push(format!(
-                "{}: material file not loaded ({e}); using the default material",
-                full.display()
-            ));
-            Ok((Vec::new(), Default::default()))
-        })
-    })
-    .map_err(|e| mesh_err(file, None, format!("OBJ parse error: {e}")))?;
-    warnings.extend(mtl_warnings.into_inner());
-    let materials: Vec<Material> = match mats {
-        Ok(ms) => ms.iter().map(|m| mtl_material(m, &mut warnings)).collect(),
-        Err(e) => {
-            warnings.push(format!(
-                "{file}: materials not loaded ({e}); using the default material"
-            ));
-            Vec::new()
-        }
-    };
+    let lines = logical_lines(bytes, file, &mut warnings);
+    // Raw file vertices and normals; welded / appended on first use by a face, so that
+    // unused vertices do not count in the mesh's bounds.
+    let mut raw_v: Vec<V3> = Vec::new();
+    let mut raw_n: Vec<V3> = Vec::new();
+    let mut nt = 0i64;
+    let mut used_v: Vec<u32> = Vec::new();
+    let mut used_n: Vec<u32> = Vec::new();
+    let mut materials: Vec<Material> = Vec::new();
+    let mut by_name: HashMap<String, u32> = HashMap::new();
+    let mut unknown: HashMap<String, usize> = HashMap::new();
+    // Faces before any `usemtl`, and after an empty or unknown one: the default material.
+    let default_material = u32::MAX;
+    let mut material = default_material;
+    let (mut lines_skipped, mut points_skipped) = (None, None);
     let mut b = Builder::default();
-    for model in &models {
-        let m = &model.mesh;
-        let npos = m.positions.len() / 3;
-        let nnorm = m.normals.len() / 3;
-        let material = m.material_id.filter(|&i| i < materials.len()).unwrap_or(0) as u32;
-        // Positions and normals of this model, welded / appended.
-        let pos: Vec<u32> = (0..npos)
-            .map(|i| {
-                let p = [
-                    m.positions[3 * i] as f64,
-                    m.positions[3 * i + 1] as f64,
-                    m.positions[3 * i + 2] as f64,
-                ];
-                b.position(p)
-            })
-            .collect();
-        let nbase = b.normals.len() as u32;
-        for i in 0..nnorm {
-            b.normals.push([
-                m.normals[3 * i] as f64,
-                m.normals[3 * i + 1] as f64,
-                m.normals[3 * i + 2] as f64,
-            ]);
-        }
-        let arities: Vec<u32> = if m.face_arities.is_empty() {
-            vec![3; m.indices.len() / 3]
-        } else {
-            m.face_arities.clone()
+    let mut corners = Vec::new();
+    for (at, line) in &lines {
+        let at = *at;
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let Some((&key, rest)) = words.split_first() else {
+            continue;
         };
-        let mut start = 0usize;
-        let mut corners = Vec::new();
-        for &arity in &arities {
-            let end = start + arity as usize;
-            if end > m.indices.len() {
-                return Err(mesh_err(
+        let numbers = |n_min: usize, n_max: usize, what: &str| -> Result<Vec<f64>, MeshError> {
+            match parse_numbers(rest) {
+                Some(v) if (n_min..=n_max).contains(&v.len()) => Ok(v),
+                _ => Err(mesh_err(
                     file,
-                    None,
-                    "OBJ parse error: face list shorter than its arities",
-                ));
+                    Some(at),
+                    format!("{what}: `{}`", line.trim()),
+                )),
             }
-            corners.clear();
-            for k in start..end {
-                let pi = m.indices[k] as usize;
-                let p = *pos.get(pi).ok_or_else(|| {
-                    mesh_err(
-                        file,
-                        None,
-                        format!("face refers to vertex {} of {npos}", pi + 1),
-                    )
-                })?;
-                let n = match m.normal_indices.get(k) {
-                    Some(&ni) if (ni as usize) < nnorm => nbase + ni,
-                    _ => u32::MAX,
+        };
+        match key {
+            // `v x y z [w]`, or with a vertex colour `v x y z r g b`.
+            "v" => {
+                let v = numbers(3, 7, "vertex position needs three finite numbers")?;
+                raw_v.push([v[0], v[1], v[2]]);
+                used_v.push(u32::MAX);
+            }
+            "vn" => {
+                let v = numbers(3, 3, "vertex normal needs three finite numbers")?;
+                raw_n.push([v[0], v[1], v[2]]);
+                used_n.push(u32::MAX);
+            }
+            "vt" => {
+                numbers(1, 3, "texture coordinate needs one to three finite numbers")?;
+                nt += 1;
+            }
+            "l" => {
+                lines_skipped.get_or_insert(at);
+            }
+            "p" => {
+                points_skipped.get_or_insert(at);
+            }
+            "usemtl" => {
+                let name = line.trim_start()[6..].trim();
+                material = if name.is_empty() {
+                    warnings.push(format!(
+                        "{file}:{at}: `usemtl` names no material; the default material is used"
+                    ));
+                    default_material
+                } else if let Some(&k) = by_name.get(name) {
+                    k
+                } else {
+                    unknown.entry(name.to_string()).or_insert(at);
+                    default_material
                 };
-                corners.push((p, n));
             }
-            b.polygon(&corners, material);
-            start = end;
-            if b.triangles.len() > MAX_TRIANGLES {
-                return Err(mesh_err(
-                    file,
-                    None,
-                    format!("more than {MAX_TRIANGLES} triangles"),
-                ));
+            "mtllib" => {
+                for lib in rest {
+                    let path = dir.map(|d| d.join(lib)).unwrap_or_else(|| lib.into());
+                    let shown = path.display().to_string();
+                    match proof_fixed::input::read_regular(&path, proof_fixed::input::MAX_TEXT_BYTES) {
+                        Err(e) => warnings.push(format!(
+                            "{file}:{at}: material file {shown} not loaded ({e}); its materials are the default material"
+                        )),
+                        Ok(bytes) => {
+                            for (name, m) in mtl(&bytes, &shown, &mut warnings) {
+                                if !by_name.contains_key(&name) {
+                                    by_name.insert(name, materials.len() as u32);
+                                    materials.push(m);
+                                }
+                            }
+                        }
+                    }
+                }
             }
+            "f" | "fo" => {
+                if rest.len() < 3 {
+                    return Err(mesh_err(
+                        file,
+                        Some(at),
+                        format!("face with fewer than three vertices: `{}`", line.trim()),
+                    ));
+                }
+                corners.clear();
+                for corner in rest {
+                    let parts: Vec<&str> = corner.split('/').collect();
+                    if parts.len() > 3 || parts[0].is_empty() {
+                        return Err(mesh_err(
+                            file,
+                            Some(at),
+                            format!("malformed face vertex `{corner}`"),
+                        ));
+                    }
+                    let mut idx = [None; 3];
+                    for (k, part) in parts.iter().enumerate() {
+                        if part.is_empty() {
+                            continue;
+                        }
+                        let (count, what) = [
+                            (raw_v.len() as i64, "vertex"),
+                            (nt, "texture coordinate"),
+                            (raw_n.len() as i64, "normal"),
+                        ][k];
+                        let Ok(i) = part.parse::<i64>() else {
+                            return Err(mesh_err(
+                                file,
+                                Some(at),
+                                format!("face vertex `{corner}`: `{part}` is not an index"),
+                            ));
+                        };
+                        let resolved = if i < 0 {
+                            count.saturating_add(i).saturating_add(1)
+                        } else {
+                            i
+                        };
+                        if i == 0 || resolved < 1 || resolved > count {
+                            return Err(mesh_err(
+                                file,
+                                Some(at),
+                                format!("face vertex `{corner}` refers to {what} {i}, but {count} are defined so far"),
+                            ));
+                        }
+                        idx[k] = Some(resolved as usize - 1);
+                    }
+                    let vi = idx[0].unwrap_or(0);
+                    if used_v[vi] == u32::MAX {
+                        used_v[vi] = b.position(raw_v[vi]);
+                    }
+                    let n = match idx[2] {
+                        Some(ni) => {
+                            if used_n[ni] == u32::MAX {
+                                used_n[ni] = b.normals.len() as u32;
+                                b.normals.push(raw_n[ni]);
+                            }
+                            used_n[ni]
+                        }
+                        None => u32::MAX,
+                    };
+                    corners.push((used_v[vi], n));
+                }
+                b.polygon(&corners, material);
+                if b.triangles.len() > MAX_TRIANGLES {
+                    return Err(mesh_err(
+                        file,
+                        Some(at),
+                        format!("more than {MAX_TRIANGLES} triangles"),
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut unknown: Vec<(usize, String)> = unknown.into_iter().map(|(n, l)| (l, n)).collect();
+    unknown.sort();
+    for (at, name) in unknown {
+        warnings.push(format!(
+            "{file}:{at}: `usemtl {name}`: no material file defines it; the default material is used"
+        ));
+    }
+    if let Some(at) = lines_skipped {
+        warnings.push(format!(
+            "{file}:{at}: `l` polylines skipped (lines are not surfaces)"
+        ));
+    }
+    if let Some(at) = points_skipped {
+        warnings.push(format!(
+            "{file}:{at}: `p` points skipped (points are not surfaces)"
+        ));
+    }
+    // The default material is the one after the file's (Mesh::material_index).
+    let n = materials.len() as u32;
+    for t in &mut b.triangles {
+        t.material = t.material.min(n);
+    }
+    if n == 0 {
+        // finish() gives a mesh without materials the default one, at index 0.
+        for t in &mut b.triangles {
+            t.material = 0;
         }
     }
     b.finish(file, materials, warnings)
@@ -383,120 +663,6 @@ fn parse_numbers(rest: &[&str]) -> Option<Vec<f64>> {
     rest.iter()
         .map(|s| s.parse::<f64>().ok().filter(|x| x.is_finite()))
         .collect()
-}
-
-/// A line-by-line check of an OBJ file for what `tobj` reports without a line number (or
-/// accepts silently): unparsable or non-finite numbers, faces with too few corners, and face
-/// indices that are zero or out of range. Returns the 1-based line and the cause.
-pub fn check_obj(text: &str) -> Option<(usize, String)> {
-    let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
-    let mut joined = String::new();
-    let mut first_line = 0;
-    for (i, raw) in text.lines().enumerate() {
-        // Backslash continuation joins lines, as tobj does.
-        if joined.is_empty() {
-            first_line = i + 1;
-        }
-        if let Some(s) = raw.strip_suffix('\\') {
-            joined.push_str(s);
-            joined.push(' ');
-            continue;
-        }
-        joined.push_str(raw);
-        let line = std::mem::take(&mut joined);
-        let line = line.split('#').next().unwrap_or("");
-        let words: Vec<&str> = line.split_whitespace().collect();
-        let Some((&key, rest)) = words.split_first() else {
-            continue;
-        };
-        let at = first_line;
-        match key {
-            "v" => {
-                match parse_numbers(rest) {
-                    Some(v) if v.len() >= 3 => {}
-                    _ => {
-                        return Some((
-                            at,
-                            format!(
-                                "vertex position needs three finite numbers: `{}`",
-                                line.trim()
-                            ),
-                        ))
-                    }
-                }
-                nv += 1;
-            }
-            "vn" => {
-                match parse_numbers(rest) {
-                    Some(v) if v.len() == 3 => {}
-                    _ => {
-                        return Some((
-                            at,
-                            format!(
-                                "vertex normal needs three finite numbers: `{}`",
-                                line.trim()
-                            ),
-                        ))
-                    }
-                }
-                nn += 1;
-            }
-            "usemtl" | "mtllib" if rest.is_empty() => {
-                return Some((at, format!("`{key}` names no material")))
-            }
-            "vt" => {
-                match parse_numbers(rest) {
-                    Some(v) if !v.is_empty() && v.len() <= 3 => {}
-                    _ => {
-                        return Some((
-                            at,
-                            format!(
-                                "texture coordinate needs one to three numbers: `{}`",
-                                line.trim()
-                            ),
-                        ))
-                    }
-                }
-                nt += 1;
-            }
-            "f" => {
-                if rest.len() < 3 {
-                    return Some((
-                        at,
-                        format!("face with fewer than three vertices: `{}`", line.trim()),
-                    ));
-                }
-                for corner in rest {
-                    let parts: Vec<&str> = corner.split('/').collect();
-                    if parts.len() > 3 || parts[0].is_empty() {
-                        return Some((at, format!("malformed face vertex `{corner}`")));
-                    }
-                    for (k, (part, count, what)) in parts
-                        .iter()
-                        .zip([(nv, "vertex"), (nt, "texture coordinate"), (nn, "normal")])
-                        .map(|(p, (c, w))| (p, c, w))
-                        .enumerate()
-                    {
-                        if part.is_empty() && k > 0 {
-                            continue;
-                        }
-                        let Ok(idx) = part.parse::<i64>() else {
-                            return Some((
-                                at,
-                                format!("face vertex `{corner}`: `{part}` is not an index"),
-                            ));
-                        };
-                        let resolved = if idx < 0 { count + idx + 1 } else { idx };
-                        if idx == 0 || resolved < 1 || resolved > count {
-                            return Some((at, format!("face vertex `{corner}` refers to {what} {idx}, but {count} are defined so far")));
-                        }
-                    }
-                }
-            }
-            _ => {}
-        }
-    }
-    None
 }
 
 fn prop_f64(e: &ply_rs_bw::ply::DefaultElement, key: &str) -> Option<f64> {
@@ -785,24 +951,211 @@ mod tests {
     use super::*;
 
     #[test]
-    fn obj_text_that_is_not_utf8_is_refused_with_its_line() {
+    fn obj_text_that_is_not_utf8_is_read_as_latin1() {
+        // A Latin-1 byte in a number is still not a number: refused on its line.
         let e = obj(b"v 0 0 0\nv 1 0 0\nv 0 1\xff 0\nf 1 2 3\n", "t.obj", None).unwrap_err();
-        assert_eq!((e.line, e.message.as_str()), (Some(3), "not UTF-8 text"));
+        assert_eq!(e.line, Some(3), "{e}");
+        assert!(e.message.contains("three finite numbers"), "{e}");
         let e = obj(&[0xfe, 0xff, 0, b'v'], "t.obj", None).unwrap_err();
         assert_eq!(e.line, Some(1));
         assert!(e.message.contains("UTF-16"), "{}", e.message);
+        // In a material name it is a character (issue 11), with a warning.
+        let m = obj(
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl caf\xe9\nf 1 2 3\n",
+            "t.obj",
+            None,
+        )
+        .unwrap();
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.contains("t.obj:4") && w.contains("Latin-1")),
+            "{:?}",
+            m.warnings
+        );
+        assert!(
+            m.warnings.iter().any(|w| w.contains("usemtl café")),
+            "{:?}",
+            m.warnings
+        );
     }
 
     #[test]
-    fn obj_usemtl_without_a_name_is_refused_with_its_line() {
-        let e = obj(
+    fn obj_usemtl_without_a_name_is_the_default_material_with_a_warning() {
+        let m = obj(
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \nf 1 2 3\n",
             "t.obj",
             None,
         )
+        .unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        assert_eq!(
+            m.material(m.material_index(&m.triangles[0])),
+            Material::default()
+        );
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.starts_with("t.obj:4: `usemtl` names no material")),
+            "{:?}",
+            m.warnings
+        );
+    }
+
+    /// A scratch folder under the target directory, removed when dropped.
+    struct Scratch(std::path::PathBuf);
+    impl Scratch {
+        fn new(tag: &str) -> Scratch {
+            let d = std::env::temp_dir().join(format!("proof-mesh-{tag}-{}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&d);
+            std::fs::create_dir_all(&d).unwrap();
+            Scratch(d)
+        }
+    }
+    impl Drop for Scratch {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    const TRI_MTL: &[u8] = b"mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+
+    fn with_mtl(tag: &str, mtl_text: &[u8]) -> Mesh {
+        let d = Scratch::new(tag);
+        std::fs::write(d.0.join("m.mtl"), mtl_text).unwrap();
+        obj(TRI_MTL, "t.obj", Some(&d.0)).unwrap()
+    }
+
+    #[test]
+    fn mtl_colour_lines_with_one_or_no_number() {
+        // `Kd r`: g and b are r (the MTL specification); tobj panicked on it (issue 11).
+        let m = with_mtl("one", b"newmtl a\nKd 0.5\nKa Inf\nKs\n");
+        assert_eq!(m.materials[0].kd, [0.5; 3]);
+        // `Ka Inf` and `Ks` cost their value only, with the MTL file and line.
+        assert_eq!(m.materials[0].ka, [0.5; 3]);
+        assert_eq!(m.materials[0].ks, Material::default().ks);
+        let w = m.warnings.join("\n");
+        assert!(
+            w.contains("m.mtl:3: `Ka Inf` is not one or three finite numbers"),
+            "{w}"
+        );
+        assert!(w.contains("m.mtl:4: `Ks`"), "{w}");
+    }
+
+    #[test]
+    fn mtl_ns_rounding_and_clamping_warn_once_with_the_files_numbers() {
+        let m = with_mtl("ns", b"newmtl a\nNs 33.4\nKs 1.2 0.5 0.5\n");
+        assert_eq!(m.materials[0].m, 33.0);
+        assert_eq!(m.materials[0].ks, [1.0, 0.5, 0.5]);
+        let w = m.warnings.join("\n");
+        assert!(w.contains("material `a`: Ns 33.4 rounded to 33"), "{w}");
+        assert!(
+            w.contains("material `a`: Ks 1.2 0.5 0.5 clamped to [0, 1]"),
+            "{w}"
+        );
+        assert!(!w.contains("1.2000000476837158"), "{w}");
+        let m = with_mtl("clamp", b"newmtl a\nNs 2000\n");
+        assert_eq!(m.materials[0].m, 1023.0);
+        assert!(
+            m.warnings.join("\n").contains("Ns 2000 clamped to 1023"),
+            "{:?}",
+            m.warnings
+        );
+    }
+
+    #[test]
+    fn mtllib_naming_a_device_fifo_or_directory_costs_its_materials_only() {
+        let d = Scratch::new("dev");
+        std::os::unix::fs::symlink("/dev/zero", d.0.join("m.mtl")).unwrap();
+        let m = obj(TRI_MTL, "t.obj", Some(&d.0)).unwrap();
+        assert!(
+            m.warnings.join("\n").contains("character device"),
+            "{:?}",
+            m.warnings
+        );
+        let m = obj(
+            b"mtllib .\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            "t.obj",
+            Some(&d.0),
+        )
+        .unwrap();
+        assert!(
+            m.warnings.join("\n").contains("directory"),
+            "{:?}",
+            m.warnings
+        );
+    }
+
+    #[test]
+    fn lines_and_points_are_skipped_with_a_warning() {
+        let e = obj(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\np 1\n", "l.obj", None).unwrap_err();
+        assert!(e.message.contains("no triangles"), "{e}");
+        let m = obj(
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nl 1 2 3 4 1\nf 1 2 3\n",
+            "l.obj",
+            None,
+        )
+        .unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.starts_with("l.obj:5: `l` polylines skipped")),
+            "{:?}",
+            m.warnings
+        );
+    }
+
+    #[test]
+    fn concave_polygons_are_ear_clipped() {
+        // An L-shaped hexagon (area 3): a fan from corner 1 would cover the notch.
+        let m = obj(
+            b"v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n",
+            "c.obj",
+            None,
+        )
+        .unwrap();
+        assert_eq!(m.triangles.len(), 4);
+        let mut area = 0.0;
+        for t in &m.triangles {
+            let [a, b, c] = t.p.map(|i| m.positions[i as usize]);
+            let n = cross(sub(b, a), sub(c, a));
+            assert!(n[2] > 0.0, "every triangle faces the polygon's way");
+            area += n[2] / 2.0;
+            // No triangle covers the notch's centre (1.5, 1.5).
+            let inside = |p: V3| {
+                let s =
+                    |u: V3, v: V3| (v[0] - u[0]) * (p[1] - u[1]) - (v[1] - u[1]) * (p[0] - u[0]);
+                s(a, b) > 0.0 && s(b, c) > 0.0 && s(c, a) > 0.0
+            };
+            assert!(!inside([1.5, 1.5, 0.0]));
+        }
+        assert!((area - 3.0).abs() < 1e-12, "{area}");
+    }
+
+    #[test]
+    fn obj_continuations_and_short_texture_coordinates() {
+        let m = obj(
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0\nf 1 2 \\\n3 \\\n",
+            "t.obj",
+            None,
+        )
+        .unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        assert!(
+            m.warnings
+                .iter()
+                .any(|w| w.starts_with("t.obj:5: a `\\` continuation")),
+            "{:?}",
+            m.warnings
+        );
+        let e = obj(
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nl a b\nvt\nf 1 2 3\n",
+            "t.obj",
+            None,
+        )
         .unwrap_err();
-        assert_eq!(e.line, Some(4));
-        assert!(e.message.contains("usemtl"), "{}", e.message);
+        assert_eq!(e.line, Some(5), "{e}");
     }
 
     #[test]

@@ -5,7 +5,6 @@ use crate::command::Stream;
 use crate::error::{Location, StreamError};
 use crate::text;
 use proof_fixed::Profile;
-use std::fs::File;
 use std::io::{self, Read};
 use std::path::Path;
 
@@ -66,7 +65,8 @@ pub fn read_file(path: &Path) -> Result<(Stream, Profile), StreamError> {
             format!("cannot read the stream: {e}"),
         )
     };
-    let mut file = File::open(path).map_err(cannot)?;
+    let mut file = proof_fixed::input::open_regular(path, proof_fixed::input::MAX_DATA_BYTES)
+        .map_err(cannot)?;
     // Peek at the magic, then hand the reader those bytes followed by the rest of the file.
     let mut head = Vec::with_capacity(MAGIC.len());
     (&mut file)
