@@ -2,12 +2,15 @@
 //! reference (max, 99.9th percentile, mean, in LSB of the intensity bus) on seeded random
 //! inputs, per profile and processor version. `docs/accuracy.md` is written from its output.
 
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, bail, Result};
 use proof_fixed::Profile;
 use proof_reference::accuracy::{distribution, sample, Config};
 use proof_stream::{Highlight, ProcessorVersion};
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Profiles to measure (built-in names or .toml paths).
     #[arg(long, value_delimiter = ',', default_value = "paper,wide,narrow")]
@@ -24,27 +27,74 @@ pub struct Args {
     /// Positional lights P (the normalizing version only).
     #[arg(long, default_value_t = 5)]
     positional: usize,
-    /// Range of the highlight exponent m, `LO..HI` inclusive.
-    #[arg(long, default_value = "1..128")]
-    m: String,
+    /// Range of the highlight exponent m, `LO..HI` inclusive (default 1..128, or up to the
+    /// largest m a profile's `exponent_bits` hold, whichever is less).
+    #[arg(long, allow_hyphen_values = true)]
+    m: Option<String>,
     /// Use the true half vector for positional lights instead of equation (3) as printed.
     #[arg(long)]
     half_vector: bool,
 }
 
+/// The most surfaces times processors one run shades (each surface passes every processor of
+/// its pipeline): about a minute of the golden model.
+pub const MAX_WORK: u64 = 200_000_000;
+
+/// The largest `m` a profile's exponent format holds (`exponent_bits` bits, section 3.1).
+fn max_m(profile: &Profile) -> u32 {
+    ((1u64 << profile.formats.exponent_bits) - 1).min(u32::MAX as u64) as u32
+}
+
 pub fn run(args: Args) -> Result<()> {
-    let (lo, hi) = args
-        .m
-        .split_once("..")
-        .and_then(|(a, b)| Some((a.parse::<u32>().ok()?, b.parse::<u32>().ok()?)))
-        .filter(|(a, b)| a <= b)
-        .ok_or_else(|| anyhow!("--m {}: expected LO..HI with integers LO <= HI", args.m))?;
+    let m_range = match &args.m {
+        None => None,
+        Some(m) => Some(
+            m.split_once("..")
+                .and_then(|(a, b)| Some((a.parse::<u32>().ok()?, b.parse::<u32>().ok()?)))
+                .filter(|(a, b)| a <= b)
+                .ok_or_else(|| anyhow!("--m {m}: expected LO..HI with integers 0 <= LO <= HI"))?,
+        ),
+    };
+    if args.samples == 0 {
+        bail!("--samples 0: at least one sample is needed");
+    }
+    let lights = args.directional as u64 + args.positional as u64;
+    if lights > u16::MAX as u64 {
+        bail!(
+            "--directional {} --positional {}: {lights} lights, more than the stream's {} processor pairs",
+            args.directional,
+            args.positional,
+            u16::MAX
+        );
+    }
+    let work = (args.samples as u64).saturating_mul(2 * lights + 1);
+    if work > MAX_WORK {
+        bail!(
+            "--samples {} with {lights} lights: {work} surface-processor steps per row, more than the {MAX_WORK} this command allows (fewer samples or lights)",
+            args.samples
+        );
+    }
+    // Every profile is loaded and its m range checked before anything is printed.
+    let mut profiles = Vec::new();
+    for name in &args.profiles {
+        let profile = Profile::load(name).map_err(|e| anyhow!("{e}"))?;
+        let top = max_m(&profile);
+        let (lo, hi) = match m_range {
+            Some((lo, hi)) if hi > top => bail!(
+                "--m {lo}..{hi}: profile `{}` has exponent_bits = {}, so m must lie in [0, {top}]",
+                profile.name,
+                profile.formats.exponent_bits
+            ),
+            Some(r) => r,
+            None => (1, 128.min(top)),
+        };
+        profiles.push((profile, lo, hi));
+    }
     // The tables' own error over every input, then the error of the whole datapath.
     println!("| profile | table | segments | interpolation | max error (LSB of 2^-frac_bits) | storage bits |");
     println!("|---|---|---:|---|---:|---:|");
-    for name in &args.profiles {
-        let profile = Profile::load(name).map_err(|e| anyhow!("{e}"))?;
-        let u = proof_fixed::Units::new(&profile);
+    for (profile, _, _) in &profiles {
+        let u = proof_fixed::Units::new(profile);
         for t in [
             &u.exponent.log,
             &u.exponent.exp,
@@ -64,15 +114,29 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     println!();
+    // One range for all profiles, as before, unless a profile's exponent format cuts it.
+    let mut ranges: Vec<String> = profiles
+        .iter()
+        .map(|(p, lo, hi)| format!("[{lo}, {hi}] ({})", p.name))
+        .collect();
+    if let Some((_, lo, hi)) = profiles.first() {
+        if profiles.iter().all(|(_, l, h)| (l, h) == (lo, hi)) {
+            ranges = vec![format!("[{lo}, {hi}]")];
+        }
+    }
     println!(
-        "seed {}, {} samples per row, R = {}, P = {}, m in [{lo}, {hi}]",
-        args.seed, args.samples, args.directional, args.positional
+        "seed {}, {} samples per row, R = {}, P = {}, m in {}",
+        args.seed,
+        args.samples,
+        args.directional,
+        args.positional,
+        ranges.join(", ")
     );
     println!();
     println!("| profile | processor | channels | max (LSB) | 99.9% (LSB) | 99% (LSB) | mean (LSB) | LSB |");
     println!("|---|---|---:|---:|---:|---:|---:|---|");
-    for name in &args.profiles {
-        let profile = Profile::load(name).map_err(|e| anyhow!("{e}"))?;
+    for (profile, lo, hi) in &profiles {
+        let (lo, hi) = (*lo, *hi);
         for processor in [ProcessorVersion::Simple, ProcessorVersion::Normalizing] {
             let cfg = Config {
                 profile: profile.clone(),
@@ -93,7 +157,7 @@ pub fn run(args: Args) -> Result<()> {
                 seed: args.seed,
                 batch: 100,
             };
-            let d = distribution(&sample(&cfg), &profile);
+            let d = distribution(&sample(&cfg), profile);
             println!(
                 "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | 2^-{} |",
                 profile.name,

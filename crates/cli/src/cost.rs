@@ -7,10 +7,13 @@ use proof_stream::ProcessorVersion;
 use proof_timing::cost::trim;
 use proof_timing::{table5, CostInput, CostModel};
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// M, pixels per frame: a count (1000000, 1e6, 1M = 10^6, 1Mi = 2^20) or WxH (1280x1024).
-    #[arg(long, short = 'M', default_value = "1M")]
+    #[arg(long, short = 'M', default_value = "1M", allow_hyphen_values = true)]
     pixels: String,
     /// Frames per second.
     #[arg(long, default_value_t = 30.0)]

@@ -1,7 +1,7 @@
 //! `proof render`: a scene (or the built-in demo) through the object stage, the shading stage
 //! and the filter stage, into a PNG. See docs/render.md.
 
-use crate::output::write_atomic;
+use crate::output::Outputs;
 use anyhow::{bail, Context, Result};
 use proof_filter::encode_png;
 use proof_fixed::Profile;
@@ -27,18 +27,22 @@ pub enum FilterArg {
     Mitchell,
 }
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The scene file (TOML); without one, the built-in demo.
     pub scene: Option<PathBuf>,
-    /// The PNG to write (atomically: a failed render leaves any old file as it was).
+    /// The PNG to write (atomically: a failed render leaves any old file as it was; `-`:
+    /// standard output).
     #[arg(short, long, default_value = "render.png")]
     pub output: PathBuf,
     /// Shading choice (overrides the scene's).
     #[arg(long, value_enum)]
     pub shading: Option<ChoiceArg>,
     /// Image size WIDTHxHEIGHT (overrides the scene's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub size: Option<String>,
     /// Subsamples per pixel, 1 to 64 (overrides the scene's).
     #[arg(long)]
@@ -65,17 +69,119 @@ pub struct Args {
     #[arg(long)]
     pub stats: bool,
     /// Print pixel X,Y's object list and each processor's I_in -> I_out.
-    #[arg(long, value_name = "X,Y")]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub pixel: Option<String>,
+    /// The most memory the render may use, e.g. `2G`, `512M` (default: the machine's
+    /// available memory); a render whose estimate exceeds it is refused before it starts.
+    #[arg(long, value_name = "BYTES")]
+    pub max_memory: Option<String>,
 }
 
-fn parse_pair(s: &str, sep: char, what: &str) -> Result<(u32, u32)> {
-    let (a, b) = s
-        .split_once(sep)
-        .with_context(|| format!("{what} `{s}`: expected A{sep}B"))?;
+/// A byte count with an optional binary suffix: `4096`, `512K`, `64M`, `2G`, `1T`.
+pub fn parse_bytes(s: &str) -> Result<u64> {
+    let t = s.trim();
+    let (digits, shift) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                _ => bail!(
+                    "--max-memory {s}: expected a number of bytes with an optional K, M, G or T"
+                ),
+            };
+            (&t[..i], shift)
+        }
+        _ => (t, 0),
+    };
+    let n: u64 = digits.parse().ok().with_context(|| {
+        format!("--max-memory {s}: expected a number of bytes with an optional K, M, G or T")
+    })?;
+    n.checked_mul(1u64 << shift)
+        .filter(|&b| b > 0)
+        .with_context(|| format!("--max-memory {s}: must lie in [1, {}] bytes", u64::MAX))
+}
+
+/// The machine's available memory (`MemAvailable` of /proc/meminfo), where known.
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb: u64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    kb.checked_mul(1024)
+}
+
+/// A lower estimate of a render's memory, in bytes, from what it must hold whatever the scene
+/// looks like: the meshes' source triangles, the frame's linear image (3 × f32 per pixel), the
+/// encoded pixels (3 or 6 bytes), the filter stage's frame of surfaces for the neighbourhood
+/// filters (an offset and at least one 24-byte entry per pixel), and the recorded stream
+/// (at least a *new pixel* and one object per pixel).
+pub fn memory_estimate(scene: &Scene, record: bool) -> u64 {
+    let img = &scene.image;
+    let pixels = img.width as u64 * img.height as u64;
+    let mut per_pixel = 12 + 3;
+    if img.encoding == Encoding::Linear16 {
+        per_pixel += 3;
+    }
+    if img.filter != Filter::Box {
+        per_pixel += 4 + 24;
+    }
+    if record {
+        per_pixel += 2 * std::mem::size_of::<proof_stream::Command>() as u64;
+    }
+    // Source and screen triangles (positions, normals, material; vertices, depths, weights).
+    let triangles: u64 = scene
+        .objects
+        .iter()
+        .map(|o| o.mesh.triangles.len() as u64)
+        .sum();
+    pixels
+        .saturating_mul(per_pixel)
+        .saturating_add(triangles.saturating_mul(600))
+}
+
+/// Refuse a render whose [`memory_estimate`] exceeds the budget (`--max-memory`, else the
+/// machine's available memory).
+fn check_memory(scene: &Scene, record: bool, max: Option<&str>) -> Result<()> {
+    let estimate = memory_estimate(scene, record);
+    let (budget, from) = match max {
+        Some(m) => (parse_bytes(m)?, "--max-memory"),
+        None => match available_memory() {
+            Some(b) => (b, "the available memory; set another with --max-memory"),
+            None => return Ok(()),
+        },
+    };
+    if estimate > budget {
+        let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+        bail!(
+            "this render needs at least {estimate} bytes ({:.0} MiB: {}x{} pixels{}), more than the budget of {budget} bytes ({:.0} MiB, {from})",
+            mib(estimate),
+            scene.image.width,
+            scene.image.height,
+            if record { " and the recorded stream" } else { "" },
+            mib(budget)
+        );
+    }
+    Ok(())
+}
+
+pub fn parse_pair(s: &str, sep: char, what: &str) -> Result<(u32, u32)> {
+    let bad = || {
+        format!(
+            "{what} {s}: expected A{sep}B with integers in [0, {}]",
+            u32::MAX
+        )
+    };
+    let (a, b) = s.split_once(sep).with_context(bad)?;
     Ok((
-        a.trim().parse().with_context(|| format!("{what} `{s}`"))?,
-        b.trim().parse().with_context(|| format!("{what} `{s}`"))?,
+        a.trim().parse().ok().with_context(bad)?,
+        b.trim().parse().ok().with_context(bad)?,
     ))
 }
 
@@ -157,6 +263,10 @@ pub fn run(a: Args) -> Result<()> {
             );
         }
     }
+    if a.output == std::path::Path::new("-") && (a.stats || pixel.is_some()) {
+        bail!("-o - writes the PNG to standard output: --stats and --pixel would print into it");
+    }
+    check_memory(&scene, a.stream.is_some(), a.max_memory.as_deref())?;
     let choice = scene.shading.choice;
     let profile = Profile::load(&scene.shading.profile)
         .with_context(|| format!("profile `{}`", scene.shading.profile))?;
@@ -196,19 +306,24 @@ pub fn run(a: Args) -> Result<()> {
         Encoding::Srgb8 => proof_filter::Encoding::Srgb8,
         Encoding::Linear16 => proof_filter::Encoding::Linear16,
     };
-    write_atomic(&a.output, |w| {
+    // Every output is written before any is committed: a failed `--stream` leaves the PNG
+    // as it was, and the other way round.
+    let mut outputs = Outputs::default();
+    outputs.stage(&a.output, |w| {
         encode_png(pixels, scene.image.width, scene.image.height, encoding, w)
             .with_context(|| format!("{}: PNG encoding failed", a.output.display()))
     })?;
     if let Some(path) = &a.stream {
         // The form follows the extension, as everywhere a stream is written (`.txt`: text).
-        crate::stream_cmd::write_commands(
+        crate::stream_cmd::stage_commands(
+            &mut outputs,
             path,
             crate::stream_cmd::form_of(path),
             &frame.enc.header,
             shaded.commands.iter(),
         )?;
     }
+    outputs.commit()?;
     let elapsed = start.elapsed().as_secs_f64();
     if terminal {
         eprintln!(

@@ -16,7 +16,10 @@ use proof_timing::{
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// A scene to render first (as `proof render` does); without one and without --stream, the
     /// built-in demo.
@@ -25,7 +28,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE", conflicts_with_all = ["scene", "size", "samples", "shading", "no_shadows"])]
     stream: Option<PathBuf>,
     /// Image size WIDTHxHEIGHT of the scene's render (as `proof render --size`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     size: Option<String>,
     /// Subsamples per pixel of the scene's render (as `proof render --samples`).
     #[arg(long)]
@@ -41,7 +44,7 @@ pub struct Args {
     #[arg(long)]
     profile: Option<String>,
     /// Parallel pipelines p: a number, or `auto` for the fewest that meet the frame rate.
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pipelines: String,
     /// How pixels are dealt to the pipelines: pixels, scanlines, tiles (8x8) or tiles:WxH.
     #[arg(long, default_value = "pixels")]

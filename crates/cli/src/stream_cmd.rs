@@ -1,7 +1,7 @@
 //! `proof stream IN [-o OUT]`: convert a command stream between its binary and text forms
 //! (the form of OUT follows its extension, or `--to`) and print the stream's statistics.
 
-use crate::output::write_atomic;
+use crate::output::Outputs;
 use anyhow::{anyhow, Result};
 use proof_stream::stats::Stats;
 use proof_stream::{binary, text, Command, Header, Stream};
@@ -13,7 +13,10 @@ pub enum Form {
     Text,
 }
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The stream to read (either form; detected from its first bytes).
     input: PathBuf,
@@ -49,7 +52,20 @@ pub fn write_commands<'a>(
     header: &Header,
     commands: impl Iterator<Item = &'a Command>,
 ) -> Result<()> {
-    write_atomic(path, |w| {
+    let mut o = Outputs::default();
+    stage_commands(&mut o, path, form, header, commands)?;
+    o.commit()
+}
+
+/// [`write_commands`] staged among a run's outputs (committed with them).
+pub fn stage_commands<'a>(
+    o: &mut Outputs,
+    path: &Path,
+    form: Form,
+    header: &Header,
+    commands: impl Iterator<Item = &'a Command>,
+) -> Result<()> {
+    o.stage(path, |w| {
         match form {
             Form::Binary => {
                 let mut sw = binary::Writer::new(w, header)?;

@@ -5,7 +5,10 @@
 
 use std::path::PathBuf;
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Number-format profile (name or file).
     #[arg(long, default_value = proof_fixed::profile::DEFAULT)]

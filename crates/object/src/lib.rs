@@ -55,7 +55,10 @@ pub struct ObjectStage {
 
 impl ObjectStage {
     /// Prepare the stage for `scene` (with `shadows` off, no shadow polygon is made).
-    pub fn new(scene: &Scene, shadows: bool) -> ObjectStage {
+    ///
+    /// Refused only past [`MAX_SCREEN_TRIANGLES`] screen triangles (surfaces or shadow
+    /// polygons), far more than memory holds.
+    pub fn new(scene: &Scene, shadows: bool) -> Result<ObjectStage, TooManyTriangles> {
         let img = &scene.image;
         let cam = &scene.camera;
         // Clip-space transform: gluPerspective · gluLookAt.
@@ -131,7 +134,11 @@ impl ObjectStage {
         for d in done {
             match d {
                 Done::Sources(s) => stage.sources = s,
-                Done::Setup(out) => stage.surfaces.push(out, &mut stage.surface_bins),
+                Done::Setup(out) => {
+                    stage
+                        .surfaces
+                        .push(out, &mut stage.surface_bins, "surfaces")?
+                }
             }
         }
         // Shadow polygons: per light and casting object, the silhouette extruded; the pairs
@@ -163,10 +170,12 @@ impl ObjectStage {
             });
             for (count, sts) in walls {
                 stage.shadow_triangles += count;
-                stage.shadows.push(sts, &mut stage.shadow_bins);
+                stage
+                    .shadows
+                    .push(sts, &mut stage.shadow_bins, "shadow polygons")?;
             }
         }
-        stage
+        Ok(stage)
     }
 
     pub fn bands(&self) -> u32 {
@@ -265,6 +274,22 @@ fn sources(scene: &Scene) -> Vec<SourceTri> {
 /// Bits of a screen triangle's index within its chunk in its id.
 const CHUNK_BITS: u32 = 16;
 
+/// The most chunks of screen triangles (u32::MAX is no id).
+const MAX_CHUNKS: u32 = (1 << (32 - CHUNK_BITS)) - 1;
+
+/// The fewest screen triangles (of one kind: surfaces, or shadow polygons) the ids always
+/// hold: chunks are filled before a new one is begun, so every chunk but the last is at least
+/// half full (a job's chunk that does not fit in the last one begins one of its own).
+pub const MAX_SCREEN_TRIANGLES: u64 = (MAX_CHUNKS as u64 - 1) << (CHUNK_BITS - 1);
+
+/// More screen triangles than the object stage's 32-bit ids hold.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("more screen triangles ({kind}) than the object stage holds: {count} set up, the limit is at least {MAX_SCREEN_TRIANGLES} (fewer objects, lights or triangles)")]
+pub struct TooManyTriangles {
+    pub kind: &'static str,
+    pub count: u64,
+}
+
 /// Screen triangles in the chunks their parallel set-up made them in (kept, not copied into
 /// one vector): a triangle's id is `chunk << CHUNK_BITS | index`, so that ids ascend in
 /// set-up order, the order of the bins and of a sequential set-up's indices.
@@ -284,27 +309,47 @@ impl Tris {
         self.len
     }
 
-    /// Append `chunk`'s triangles (in order), each id in its bands' bins.
-    fn push(&mut self, chunk: Chunk, bins: &mut [Vec<u32>]) {
+    /// Append `chunk`'s triangles (in order), each id in its bands' bins: into the last
+    /// chunk while it has room (many small objects, or lights × objects shadow volumes, would
+    /// otherwise use up the chunk ids), else as chunks of their own.
+    fn push(
+        &mut self,
+        chunk: Chunk,
+        bins: &mut [Vec<u32>],
+        kind: &'static str,
+    ) -> Result<(), TooManyTriangles> {
         const MAX: usize = 1 << CHUNK_BITS;
         if chunk.tris.len() > MAX {
             for (tris, bands) in chunk.tris.chunks(MAX).zip(chunk.bands.chunks(MAX)) {
                 let (tris, bands) = (tris.to_vec(), bands.to_vec());
-                self.push(Chunk { tris, bands }, bins);
+                self.push(Chunk { tris, bands }, bins, kind)?;
             }
-            return;
+            return Ok(());
         }
-        let c = u32::try_from(self.chunks.len())
-            .ok()
-            .filter(|c| *c < (1 << (32 - CHUNK_BITS)) - 1) // u32::MAX is no id
-            .expect("too many screen triangles");
-        for (i, &(first, last)) in chunk.bands.iter().enumerate() {
-            for b in &mut bins[first as usize..=last as usize] {
-                b.push(c << CHUNK_BITS | i as u32);
+        let fits = self
+            .chunks
+            .last()
+            .is_some_and(|last| last.len() + chunk.tris.len() <= MAX);
+        if !fits {
+            if self.chunks.len() as u64 >= MAX_CHUNKS as u64 {
+                return Err(TooManyTriangles {
+                    kind,
+                    count: (self.len + chunk.tris.len()) as u64,
+                });
+            }
+            self.chunks.push(Vec::with_capacity(chunk.tris.len()));
+        }
+        let c = (self.chunks.len() - 1) as u32;
+        let last = self.chunks.last_mut().expect("a chunk was just ensured");
+        let base = last.len() as u32;
+        for (i, &(first, end)) in chunk.bands.iter().enumerate() {
+            for b in &mut bins[first as usize..=end as usize] {
+                b.push(c << CHUNK_BITS | (base + i as u32));
             }
         }
         self.len += chunk.tris.len();
-        self.chunks.push(chunk.tris);
+        last.extend(chunk.tris);
+        Ok(())
     }
 }
 

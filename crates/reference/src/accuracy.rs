@@ -34,7 +34,8 @@ pub struct Config {
 /// One shaded surface: its inputs, the golden model's output and the reference's.
 #[derive(Debug, Clone)]
 pub struct Sample {
-    pub lights: Vec<WorldLight>,
+    /// The set of lights in force (shared by the batch's samples: one copy per batch).
+    pub lights: std::sync::Arc<Vec<WorldLight>>,
     pub surface: WorldSurface,
     /// `exact_raw / 2^intensity_bits`.
     pub exact: [f64; 3],
@@ -114,11 +115,13 @@ pub fn sample(cfg: &Config) -> Vec<Sample> {
     let mut rng = Rng::new(cfg.seed);
     let one = (1u64 << cfg.profile.formats.intensity_bits) as f64;
     let mut out = Vec::with_capacity(cfg.samples);
-    let mut lights = Vec::new();
+    let mut lights = std::sync::Arc::new(Vec::new());
+    let mut lit = Vec::new();
     for i in 0..cfg.samples {
         if i % cfg.batch.max(1) == 0 {
             // A new set of lights, loaded with define the first time and redefine after.
-            lights = random_lights(&mut rng, cfg.directional, cfg.positional);
+            lights = std::sync::Arc::new(random_lights(&mut rng, cfg.directional, cfg.positional));
+            lit = vec![true; lights.len()];
             for (slot, l) in lights.iter().enumerate() {
                 let light = encoder.light(l).expect("random lights are in range");
                 let slot = slot as u16;
@@ -141,7 +144,7 @@ pub fn sample(cfg: &Config) -> Vec<Sample> {
             .expect("a surface is shaded");
         let exact_raw = shaded.intensity.map(|v| v.0);
         out.push(Sample {
-            float: model.shade(&surface, &lights, &vec![true; lights.len()]),
+            float: model.shade(&surface, &lights, &lit),
             exact: exact_raw.map(|v| v as f64 / one),
             exact_raw,
             surface,

@@ -58,6 +58,8 @@ pub enum FrameError {
     Lights(EncodeError),
     #[error("pixel {x},{y}: {source}")]
     Pixel { x: u32, y: u32, source: EncodeError },
+    #[error("object stage: {0}")]
+    Triangles(#[from] proof_object::TooManyTriangles),
 }
 
 /// What to do besides the image.
@@ -186,7 +188,7 @@ impl Frame {
     /// Set up the object stage for `scene` (with `shadows` off it makes no shadow polygon) and
     /// the stream's encoding under `profile`.
     pub fn new(scene: &Scene, profile: &Profile, shadows: bool) -> Result<Frame, FrameError> {
-        let stage = ObjectStage::new(scene, shadows);
+        let stage = ObjectStage::new(scene, shadows)?;
         let choice = scene.shading.choice;
         let processor = if choice == ShadingChoice::Simple {
             ProcessorVersion::Simple

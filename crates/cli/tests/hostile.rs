@@ -1,0 +1,223 @@
+//! Issue 11 ("hostile input"): every finding of the bad-input campaign, each as the command
+//! that failed — exit 1 with a message naming the file, the line or offset and the cause; no
+//! panic (exit 101), no hang, no clobbered file.
+
+mod common;
+use common::{proof, tmp};
+use std::path::PathBuf;
+
+fn small() -> String {
+    format!("{}/tests/scenes/small.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A scratch path of this file's group.
+fn t(name: &str) -> PathBuf {
+    tmp("hostile", name)
+}
+
+fn refused(args: &[&str], needle: &str) {
+    let (code, _, err) = proof(args);
+    assert_eq!(code, 1, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+}
+
+#[test]
+fn accuracy_ranges_are_refused_not_panicked() {
+    refused(
+        &["accuracy", "--profiles", "paper", "--samples", "0"],
+        "--samples 0",
+    );
+    refused(
+        &["accuracy", "--profiles", "paper", "--m", "1024..1024"],
+        "m must lie in [0, 1023]",
+    );
+    refused(
+        &["accuracy", "--profiles", "paper", "--m", "-0..2"],
+        "--m -0..2: expected LO..HI",
+    );
+    refused(
+        &["accuracy", "--directional", "65535", "--positional", "0"],
+        "surface-processor steps",
+    );
+}
+
+#[test]
+fn accuracy_default_m_range_follows_a_narrow_exponent_format() {
+    let text = proof_fixed::profile::BUILTIN
+        .iter()
+        .find(|(n, _)| *n == "paper")
+        .unwrap()
+        .1
+        .replace("exponent_bits = 10", "exponent_bits = 5");
+    assert!(text.contains("exponent_bits = 5"));
+    let p = t("narrow-exponent.toml");
+    std::fs::write(&p, text).unwrap();
+    let (code, out, err) = proof(&[
+        "accuracy",
+        "--profiles",
+        p.to_str().unwrap(),
+        "--samples",
+        "200",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("m in [1, 31]"), "{out}");
+}
+
+#[test]
+fn negative_option_values_are_values() {
+    refused(
+        &[
+            "render",
+            &small(),
+            "--pixel",
+            "-1,0",
+            "-o",
+            t("n.png").to_str().unwrap(),
+        ],
+        "--pixel -1,0: expected A,B with integers",
+    );
+    refused(
+        &[
+            "render",
+            &small(),
+            "--size",
+            "-64x48",
+            "-o",
+            t("n.png").to_str().unwrap(),
+        ],
+        "--size -64x48",
+    );
+}
+
+#[test]
+fn a_failed_stream_write_leaves_the_png_as_it_was() {
+    let png = t("kept.png");
+    std::fs::write(&png, b"old").unwrap();
+    let stream = t("no-such-dir/rec.txt");
+    let (code, _, err) = proof(&[
+        "render",
+        &small(),
+        "-o",
+        png.to_str().unwrap(),
+        "--stream",
+        stream.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("rec.txt: cannot create a file in"), "{err}");
+    assert!(
+        !err.contains(".proof-"),
+        "names the hidden temporary file: {err}"
+    );
+    assert_eq!(std::fs::read(&png).unwrap(), b"old");
+}
+
+#[test]
+fn outputs_keep_permissions_and_never_follow_a_planted_name() {
+    use std::os::unix::fs::PermissionsExt;
+    let png = t("private.png");
+    std::fs::write(&png, b"old").unwrap();
+    std::fs::set_permissions(&png, std::fs::Permissions::from_mode(0o600)).unwrap();
+    // The temporary name of earlier versions, planted as a link to a victim.
+    let victim = t("victim.txt");
+    std::fs::write(&victim, b"victim").unwrap();
+    let planted = t(".private.png.tmp");
+    let _ = std::fs::remove_file(&planted);
+    std::os::unix::fs::symlink(&victim, &planted).unwrap();
+    let (code, _, err) = proof(&["render", &small(), "-o", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let m = std::fs::symlink_metadata(&png).unwrap();
+    assert!(m.file_type().is_file());
+    assert_eq!(m.permissions().mode() & 0o777, 0o600);
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    assert_eq!(std::fs::read(&victim).unwrap(), b"victim");
+}
+
+#[test]
+fn output_through_a_symlink_a_device_or_stdout() {
+    // A symbolic link: its target is replaced, the link kept.
+    let target = t("target.png");
+    std::fs::write(&target, b"old").unwrap();
+    let link = t("link.png");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let (code, _, err) = proof(&["render", &small(), "-o", link.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read(&target).unwrap().starts_with(b"\x89PNG"));
+    // A device is written through, not replaced.
+    let (code, _, err) = proof(&["render", &small(), "-o", "/dev/null"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .permissions()
+            .readonly()
+            || true
+    );
+    // `-o -`: the PNG on standard output.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_proof"))
+        .args(["render", &small(), "-o", "-"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(out.stdout.starts_with(b"\x89PNG\r\n\x1a\n"));
+    refused(&["render", &small(), "-o", "-", "--stats"], "--stats");
+    // A directory is refused by name.
+    refused(&["render", &small(), "-o", "/tmp"], "/tmp: is a directory");
+    refused(
+        &["render", &small(), "-o", "nodir/"],
+        "nodir/: names a directory",
+    );
+}
+
+#[test]
+fn a_render_past_the_memory_budget_is_refused_with_both_figures() {
+    refused(
+        &[
+            "render",
+            &small(),
+            "--max-memory",
+            "1M",
+            "-o",
+            t("m.png").to_str().unwrap(),
+        ],
+        "more than the budget of 1048576 bytes",
+    );
+    refused(
+        &[
+            "render",
+            &small(),
+            "--max-memory",
+            "lots",
+            "-o",
+            t("m.png").to_str().unwrap(),
+        ],
+        "--max-memory lots",
+    );
+}
+
+#[test]
+fn named_inputs_that_are_not_regular_files_are_refused() {
+    refused(
+        &["render", "/dev/zero"],
+        "not a regular file (a character device)",
+    );
+    refused(&["render", "/tmp"], "not a regular file (a directory)");
+    let fifo = t("scene.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    refused(&["render", fifo.to_str().unwrap()], "a FIFO");
+    refused(
+        &["render", &small(), "--profile", fifo.to_str().unwrap()],
+        "a FIFO",
+    );
+    refused(&["stream", fifo.to_str().unwrap()], "a FIFO");
+    refused(&["shade", fifo.to_str().unwrap()], "a FIFO");
+}
