@@ -221,3 +221,40 @@ fn named_inputs_that_are_not_regular_files_are_refused() {
     refused(&["stream", fifo.to_str().unwrap()], "a FIFO");
     refused(&["shade", fifo.to_str().unwrap()], "a FIFO");
 }
+
+/// A tiny scene of `objects` planes and `lights` directional lights.
+fn many(objects: usize, lights: usize) -> PathBuf {
+    let mut s = String::from(
+        "[camera]\neye = [0, 5, 5]\ntarget = [0, 0, 0]\n[image]\nwidth = 8\nheight = 8\nsamples = 1\n",
+    );
+    for i in 0..lights {
+        s += &format!(
+            "[[light]]\ntype = \"directional\"\ndirection = [{}, 1, 0.5]\nintensity = [0.01, 0.01, 0.01]\n",
+            i as f64 / lights as f64
+        );
+    }
+    for i in 0..objects {
+        s += &format!(
+            "[[object]]\nmesh = \"builtin:plane\"\ntranslate = [0, {}, 0]\nscale = 0.5\n",
+            i as f64 * 1e-3
+        );
+    }
+    let p = t(&format!("many-{objects}-{lights}.toml"));
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+#[test]
+fn many_objects_and_lights_render_past_the_old_screen_triangle_limit() {
+    for (objects, lights) in [(656, 100), (66_000, 0)] {
+        let scene = many(objects, lights);
+        let out = t("many.png");
+        let (code, _, err) = proof(&[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{objects} objects, {lights} lights: {err}");
+    }
+}
