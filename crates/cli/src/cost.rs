@@ -50,7 +50,11 @@ pub fn parse_pixels(s: &str) -> Result<f64> {
     if let Some((w, h)) = s.split_once('x') {
         let w: u64 = w.trim().parse().with_context(bad)?;
         let h: u64 = h.trim().parse().with_context(bad)?;
-        return Ok((w * h) as f64);
+        let m = w
+            .checked_mul(h)
+            .filter(|&m| m >= 1)
+            .with_context(|| format!("pixels `{s}`: W × H must lie in [1, {}]", u64::MAX))?;
+        return Ok(m as f64);
     }
     let (num, scale) = if let Some(n) = s.strip_suffix("Mi") {
         (n, (1u64 << 20) as f64)

@@ -91,6 +91,9 @@ fn parse_feed(s: &str) -> Result<Feed> {
 /// The most pipelines simulated (Table 5's p is about 60 for the paper's example; each pipeline
 /// keeps its own processors' state).
 const MAX_PIPELINES: usize = 100_000;
+/// The most processors simulated at once, all pipelines together (`p · (2·pairs + 1)`): each
+/// keeps about 70 bytes of state, so this is under a GB however the two are combined.
+const MAX_PROCESSORS: usize = 10_000_000;
 /// The deepest buffer between two processors simulated.
 const MAX_BUFFER: usize = 4096;
 
@@ -214,6 +217,19 @@ pub fn run(a: Args) -> Result<()> {
     };
     let path = Path::new(&label);
     let profile = cycle_profile.unwrap_or(stream_profile);
+    // Limits are checked together: pipelines times the processors of each.
+    let per_pipeline = stream.header.processors();
+    let most_pipelines = (MAX_PROCESSORS / per_pipeline).clamp(1, MAX_PIPELINES);
+    if let Some(p) = fixed {
+        if p > most_pipelines {
+            bail!(
+                "--pipelines {p}: {p} pipelines of {per_pipeline} processors ({} light pairs in {}) is {} processors, more than the {MAX_PROCESSORS} simulated at once (at most {most_pipelines} pipelines here)",
+                stream.header.light_pairs,
+                path.display(),
+                p as u64 * per_pipeline as u64
+            );
+        }
+    }
     let base = SimConfig {
         pipelines: 1,
         deal,
@@ -243,7 +259,8 @@ pub fn run(a: Args) -> Result<()> {
     let (p, met) = match fixed {
         Some(p) => (p, None),
         None => {
-            let (p, met) = fewest_pipelines(&stream, &profile, &base, &single, budget)?;
+            let (p, met) =
+                fewest_pipelines(&stream, &profile, &base, &single, budget, most_pipelines)?;
             (p, Some(met))
         }
     };
@@ -326,13 +343,14 @@ fn formula(f: &FrameReport, stream: &Stream, profile: &Profile, fps: f64) -> Opt
 /// The fewest pipelines for which every frame takes at most `budget` cycles, assuming that more
 /// pipelines never make a frame slower: from the perfectly balanced share of one pipeline's
 /// cycles, doubling until it fits, then bisecting. `false` when even one pipeline per pixel
-/// (at most [`MAX_PIPELINES`]) does not fit.
+/// (at most `most_pipelines`) does not fit.
 fn fewest_pipelines(
     stream: &Stream,
     profile: &Profile,
     base: &SimConfig,
     single: &Report,
     budget: f64,
+    most_pipelines: usize,
 ) -> Result<(usize, bool)> {
     let worst = single.frames.iter().map(|f| f.cycles).max().unwrap_or(0) as f64;
     let most = single
@@ -341,7 +359,7 @@ fn fewest_pipelines(
         .map(|f| f.pixels)
         .max()
         .unwrap_or(1)
-        .clamp(1, MAX_PIPELINES as u64) as usize;
+        .clamp(1, most_pipelines as u64) as usize;
     let fits = |p: usize| -> Result<bool> {
         let r = simulate(
             stream,

@@ -258,3 +258,36 @@ fn many_objects_and_lights_render_past_the_old_screen_triangle_limit() {
         assert_eq!(code, 0, "{objects} objects, {lights} lights: {err}");
     }
 }
+
+#[test]
+fn cost_refuses_products_that_would_wrap() {
+    refused(
+        &["cost", "-M", "4294967297x4294967297"],
+        "W × H must lie in",
+    );
+    refused(&["cost", "-o", "1e308"], "o = 1e308");
+    refused(&["cost", "--fps", "1e308"], "frame rate 1e308");
+    refused(&["cost", "-o", "0"], "o = 0");
+    refused(&["cost", "-o", "-1"], "o = -1");
+}
+
+#[test]
+fn simulate_checks_pipelines_times_processors() {
+    let s = t("wide.txt");
+    std::fs::write(
+        &s,
+        "proof-stream 1\nprofile paper\nprocessor simple\nlight-pairs 65535\nframe\nscanline\npixel\n\
+         surface N=0,0,16384 P=0,0,0 ka=256,256,256 kd=205,51,51 ks=128,128,128 m=32 tag=0x0\nend\n",
+    )
+    .unwrap();
+    refused(
+        &[
+            "simulate",
+            "--stream",
+            s.to_str().unwrap(),
+            "--pipelines",
+            "2000",
+        ],
+        "more than the 10000000 simulated at once (at most 76 pipelines here)",
+    );
+}

@@ -244,7 +244,7 @@ fn simulate_refuses_what_it_cannot_do() {
     for (args, says) in [
         (vec!["--size", "0x3"], "each side must lie"),
         (vec!["--samples", "100"], "--samples 100"),
-        (vec!["--size", "big"], "--size `big`"),
+        (vec!["--size", "big"], "--size big: expected"),
     ] {
         let mut all = vec!["simulate", &small];
         all.extend(args);

@@ -165,6 +165,18 @@ fn two_figures(v: f64) -> f64 {
 }
 
 /// Table 5 for `input`, with the cycle counts of `timing`.
+/// A number as a user wrote it: plainly, or in e-notation past 10^15 (`1e308`, not 309 digits).
+fn short(x: f64) -> String {
+    if x.is_finite() && x.abs() >= 1e15 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// The most pipelines a cost model counts: 10^12, far past any machine, and exact in f64.
+pub const MAX_PIPELINES: u64 = 1_000_000_000_000;
+
 pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingError> {
     // Step 1: the parameters must make sense.
     let bad = |m: String| Err(TimingError::Input(m));
@@ -177,10 +189,17 @@ pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingErr
             input.fps
         ));
     }
-    if !(input.objects.is_finite() && input.objects >= 0.0) {
+    if !(input.objects.is_finite() && input.objects > 0.0) {
         return bad(format!(
-            "o = {}: the objects per pixel must be a number at least 0",
+            "o = {}: the objects per pixel must be a positive number (a pixel has at least one object to shade)",
             input.objects
+        ));
+    }
+    if !(input.fps * input.pixels).is_finite() {
+        return bad(format!(
+            "frame rate {} × M = {} pixels: the pixel rate is beyond any number",
+            short(input.fps),
+            short(input.pixels)
         ));
     }
     if !(input.clock_mhz.is_finite() && input.clock_mhz > 0.0) {
@@ -239,6 +258,33 @@ pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingErr
         ProcessorVersion::Simple => 2 * r + 1,
         ProcessorVersion::Normalizing => 2 * r + 2 * p + 1,
     };
+    // Step 4: whole numbers of pipelines and processors that can be counted (no wrap).
+    let paper_quotient = pixel_ns / due_ns_paper;
+    for (what, q) in [
+        ("p", pipelines_exact),
+        ("p (the paper's rounding)", paper_quotient),
+    ] {
+        if !(q.is_finite() && q <= MAX_PIPELINES as f64) {
+            return bad(format!(
+                "{what} = {} pipelines: more than {MAX_PIPELINES} (M = {}, {} frames per second, o = {}, {} MHz)",
+                short(q),
+                short(input.pixels),
+                short(input.fps),
+                short(input.objects),
+                short(input.clock_mhz)
+            ));
+        }
+    }
+    let processors = |pipelines: u64| {
+        pipelines.checked_mul(per_pipeline).ok_or_else(|| {
+            TimingError::Input(format!(
+                "L = {pipelines} pipelines × {per_pipeline} processors: more than {} processors",
+                u64::MAX
+            ))
+        })
+    };
+    let (processors_paper, processors_min) =
+        (processors(pipelines_paper)?, processors(pipelines_min)?);
     Ok(CostModel {
         input: *input,
         cycle_ns,
@@ -257,8 +303,8 @@ pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingErr
         pipelines_paper,
         pipelines_min,
         processors_per_pipeline: per_pipeline,
-        processors_paper: pipelines_paper * per_pipeline,
-        processors_min: pipelines_min * per_pipeline,
+        processors_paper,
+        processors_min,
     })
 }
 
@@ -269,6 +315,25 @@ mod tests {
 
     fn paper() -> Timing {
         Profile::default_profile().timing
+    }
+
+    #[test]
+    fn products_past_any_machine_are_refused_not_wrapped() {
+        let mut i = CostInput::paper_example();
+        i.objects = 1e308;
+        let e = table5(&i, &paper()).unwrap_err().to_string();
+        assert!(e.contains("o = 1e308"), "{e}");
+        let mut i = CostInput::paper_example();
+        i.fps = 1e308;
+        let e = table5(&i, &paper()).unwrap_err().to_string();
+        assert!(e.contains("beyond any number"), "{e}");
+        let mut i = CostInput::paper_example();
+        i.objects = 0.0;
+        assert!(table5(&i, &paper()).is_err());
+        let mut i = CostInput::paper_example();
+        i.pixels = 1.8e19;
+        let e = table5(&i, &paper()).unwrap_err().to_string();
+        assert!(e.contains("more than 1000000000000"), "{e}");
     }
 
     #[test]
