@@ -67,10 +67,14 @@ pub fn run(args: Args) -> Result<()> {
             u16::MAX
         );
     }
-    let work = (args.samples as u64).saturating_mul(2 * lights + 1);
+    // Two rows (processor versions) per profile, each surface through 2·lights + 1 processors.
+    let rows = 2 * args.profiles.len() as u64;
+    let work = (args.samples as u64)
+        .saturating_mul(2 * lights + 1)
+        .saturating_mul(rows);
     if work > MAX_WORK {
         bail!(
-            "--samples {} with {lights} lights: {work} surface-processor steps per row, more than the {MAX_WORK} this command allows (fewer samples or lights)",
+            "--samples {} with {lights} lights over {rows} rows: {work} surface-processor steps, more than the {MAX_WORK} this command allows (fewer samples, lights or profiles)",
             args.samples
         );
     }

@@ -291,3 +291,50 @@ fn simulate_checks_pipelines_times_processors() {
         "more than the 10000000 simulated at once (at most 76 pipelines here)",
     );
 }
+
+/// `proof shade` on a document of `lights` lights (one ambient) and `pixels` pixels.
+fn many_lights_document(lights: usize, pixels: usize) -> PathBuf {
+    let mut s = String::from(
+        "{\"processor\": \"normalizing\", \"lights\": [{\"type\": \"ambient\", \"intensity\": [0.1, 0.1, 0.1]}",
+    );
+    for _ in 1..lights {
+        s +=
+            ", {\"type\": \"directional\", \"direction\": [0, 0, 1], \"intensity\": [0.001, 0, 0]}";
+    }
+    s += "], \"pixels\": [";
+    for p in 0..pixels {
+        s += if p == 0 { "" } else { ", " };
+        s += "{\"objects\": [{\"normal\": [0, 0, 1], \"point\": [0, 0, 0], \"ka\": [1, 1, 1], \"kd\": [1, 1, 1], \"ks\": [1, 1, 1], \"m\": 10}]}";
+    }
+    s += "]}";
+    let p = t(&format!("lights-{lights}-{pixels}.json"));
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+#[test]
+fn work_is_linear_in_the_number_of_lights() {
+    // 65,535 lights, two pixels: over 10 s when every define visited every processor.
+    let doc = many_lights_document(65_535, 2);
+    let start = std::time::Instant::now();
+    let (code, out, err) = proof(&["shade", doc.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.matches("exact_raw").count(), 2);
+    let s = start.elapsed().as_secs_f64();
+    assert!(s < 5.0, "{s} s");
+    let start = std::time::Instant::now();
+    let (code, _, err) = proof(&[
+        "accuracy",
+        "--profiles",
+        "paper",
+        "--samples",
+        "50",
+        "--directional",
+        "65535",
+        "--positional",
+        "0",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let s = start.elapsed().as_secs_f64();
+    assert!(s < 10.0, "{s} s");
+}

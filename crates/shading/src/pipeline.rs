@@ -122,8 +122,16 @@ impl Pipeline {
     }
 
     /// Load (or, with `None`, delete) a light in slot 0 (processor 0) or a processor pair.
+    /// Only the slot's own processors are visited (`2·slot − 1` and `2·slot`, the inverse of
+    /// [`ShadingProcessor::new`]'s rule, which the `slot` test below keeps honest): a loading
+    /// mode of `L` lights costs `O(L)`, not `O(L²)` (issue 11: 65,535 lights).
     fn load(&mut self, slot: u16, light: Option<proof_stream::LightData>) {
-        for p in self.processors.iter_mut().filter(|p| p.slot == slot) {
+        let first = (2 * slot as usize).saturating_sub(1);
+        let end = (2 * slot as usize + 1).min(self.processors.len());
+        for p in self.processors[first.min(end)..end]
+            .iter_mut()
+            .filter(|p| p.slot == slot)
+        {
             p.light = light;
         }
     }
