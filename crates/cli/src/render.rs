@@ -185,6 +185,33 @@ pub fn parse_pair(s: &str, sep: char, what: &str) -> Result<(u32, u32)> {
     ))
 }
 
+/// The scene's profile; one named by the scene is blamed on its `[shading] profile` line.
+pub fn load_profile(scene: &Scene, from_command_line: bool) -> Result<Profile> {
+    let name = &scene.shading.profile;
+    Profile::load(name).map_err(|e| {
+        let o = &scene.origin;
+        match (from_command_line, o.profile) {
+            (false, Some(line)) => anyhow::anyhow!("{}:{line}: shading.profile: {e}", o.file),
+            _ => anyhow::anyhow!("profile `{name}`: {e}"),
+        }
+    })
+}
+
+/// A frame's refusal with the scene file and line of the part it names, and the profile.
+pub fn frame_error(scene: &Scene, profile: &Profile, e: proof_render::FrameError) -> anyhow::Error {
+    use proof_render::FrameError as F;
+    let at = |field: &str| scene.origin.locate(scene, field);
+    let p = if scene.shading.profile == profile.name {
+        format!("profile `{}`", profile.name)
+    } else {
+        format!("profile `{}` from {}", profile.name, scene.shading.profile)
+    };
+    match e {
+        F::Encode(e) | F::Lights(e) => anyhow::anyhow!("{}{e} ({p})", at(&e.field)),
+        other => anyhow::anyhow!("{}{other} ({p})", at("")),
+    }
+}
+
 pub fn run(a: Args) -> Result<()> {
     let start = Instant::now();
     let terminal = std::io::stderr().is_terminal();
@@ -268,8 +295,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     check_memory(&scene, a.stream.is_some(), a.max_memory.as_deref())?;
     let choice = scene.shading.choice;
-    let profile = Profile::load(&scene.shading.profile)
-        .with_context(|| format!("profile `{}`", scene.shading.profile))?;
+    let profile = load_profile(&scene, a.profile.is_some())?;
 
     // 2. Object stage set-up, and the stream's header and loading mode.
     let phase = |what: &str| {
@@ -278,7 +304,8 @@ pub fn run(a: Args) -> Result<()> {
         }
     };
     phase("scene loaded");
-    let frame = Frame::new(&scene, &profile, !a.no_shadows)?;
+    let frame = Frame::new(&scene, &profile, !a.no_shadows)
+        .map_err(|e| frame_error(&scene, &profile, e))?;
     phase("object stage set up");
 
     // 3. Bands: object stage → shading stage, in parallel, in order (crates/render). --stats

@@ -179,7 +179,12 @@ pub fn prepare(bytes: &[u8], source: &str) -> Result<Prepared> {
             ambient_seen = true;
             0
         } else {
-            pairs = pairs.checked_add(1).context("too many lights")?;
+            pairs = pairs.checked_add(1).with_context(|| {
+                format!(
+                    "{source}: {at}: more than {} lights that are not ambient (the stream's light-pairs is 16 bits)",
+                    u16::MAX
+                )
+            })?;
             pairs
         };
         slot_of.push(slot);

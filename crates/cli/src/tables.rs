@@ -20,7 +20,15 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let p = proof_fixed::Profile::load(&a.profile)?;
-    for f in proof_rtl_cosim::tables::write(&p, &a.out)? {
+    let out = a.out.display();
+    if a.out.exists() && !a.out.is_dir() {
+        anyhow::bail!(
+            "{out}: not a directory (-o names the directory the tables are written into)"
+        );
+    }
+    let files = proof_rtl_cosim::tables::write(&p, &a.out)
+        .map_err(|e| anyhow::anyhow!("{out}: cannot write the tables there: {e}"))?;
+    for f in files {
         println!("{}", f.display());
     }
     Ok(())

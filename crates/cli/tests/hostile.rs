@@ -338,3 +338,123 @@ fn work_is_linear_in_the_number_of_lights() {
     let s = start.elapsed().as_secs_f64();
     assert!(s < 10.0, "{s} s");
 }
+
+#[test]
+fn messages_name_the_scene_line_and_the_profile() {
+    let text = std::fs::read_to_string(small()).unwrap();
+    // An m the profile's exponent format cannot hold: the object's line and the profile.
+    let two_bits = proof_fixed::profile::BUILTIN
+        .iter()
+        .find(|(n, _)| *n == "paper")
+        .unwrap()
+        .1
+        .replace("exponent_bits = 10", "exponent_bits = 2");
+    let prof = t("two-bits.toml");
+    std::fs::write(&prof, two_bits).unwrap();
+    let scene = t("m.toml");
+    std::fs::write(&scene, &text).unwrap();
+    let s = scene.to_str().unwrap();
+    let (code, _, err) = proof(&[
+        "render",
+        s,
+        "--profile",
+        prof.to_str().unwrap(),
+        "-o",
+        t("m.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("m.toml:37: object 0: m: 10 must be an integer in [0, 3]"),
+        "{err}"
+    );
+    assert!(err.contains("profile `paper` from"), "{err}");
+    // A positional light with --shading simple: the light's line.
+    refused(
+        &[
+            "render",
+            s,
+            "--shading",
+            "simple",
+            "-o",
+            t("m.png").to_str().unwrap(),
+        ],
+        "m.toml:32: light 3: type: positional light",
+    );
+    // A bad [shading] profile: the scene's line.
+    let bad = t("bad-profile.toml");
+    std::fs::write(
+        &bad,
+        format!("{text}\n[shading]\nprofile = \"nope.toml\"\n"),
+    )
+    .unwrap();
+    refused(
+        &[
+            "render",
+            bad.to_str().unwrap(),
+            "-o",
+            t("m.png").to_str().unwrap(),
+        ],
+        "bad-profile.toml:55: shading.profile: ",
+    );
+    // A mesh path that is a directory.
+    let dir = t("dir-mesh.toml");
+    std::fs::write(&dir, text.replace("builtin:cube", ".")).unwrap();
+    refused(
+        &[
+            "render",
+            dir.to_str().unwrap(),
+            "-o",
+            t("m.png").to_str().unwrap(),
+        ],
+        "dir-mesh.toml:42: mesh file `",
+    );
+}
+
+#[test]
+fn a_mesh_used_twice_warns_once() {
+    let obj = t("twice.obj");
+    std::fs::write(
+        &obj,
+        "mtllib twice.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n",
+    )
+    .unwrap();
+    std::fs::write(t("twice.mtl"), "newmtl a\nKs 1.2 0.5 0.5\n").unwrap();
+    let scene = t("twice.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\neye = [0, 0, 3]\ntarget = [0, 0, 0]\n[image]\nwidth = 8\nheight = 8\n\
+         [[object]]\nmesh = \"twice.obj\"\n[[object]]\nmesh = \"twice.obj\"\ntranslate = [0.1, 0, 0]\n",
+    )
+    .unwrap();
+    let (code, _, err) = proof(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        t("twice.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(err.matches("Ks 1.2 0.5 0.5 clamped").count(), 1, "{err}");
+}
+
+#[test]
+fn tables_output_errors_name_the_path() {
+    let f = t("a-file");
+    std::fs::write(&f, b"x").unwrap();
+    refused(
+        &["tables", "-o", f.to_str().unwrap()],
+        "a-file: not a directory",
+    );
+    refused(
+        &["tables", "-o", "/proc/x"],
+        "/proc/x: cannot write the tables there",
+    );
+}
+
+#[test]
+fn too_many_lights_in_a_shade_document_names_the_light() {
+    let doc = many_lights_document(65_537, 0);
+    refused(
+        &["shade", doc.to_str().unwrap()],
+        "lights[65536]: more than 65535 lights that are not ambient",
+    );
+}

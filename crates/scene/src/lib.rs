@@ -167,7 +167,62 @@ pub struct Scene {
     pub lights: Vec<WorldLight>,
     pub objects: Vec<Object>,
     pub warnings: Vec<String>,
+    /// Where each part came from, for messages about it after loading.
+    pub origin: Origin,
 }
+
+/// The scene file and the lines of its parts (`None`: built in, or a default).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Origin {
+    pub file: String,
+    /// The `[[light]]` of each light, in file order.
+    pub lights: Vec<Option<usize>>,
+    /// The `mesh = ` of each object.
+    pub objects: Vec<Option<usize>>,
+    /// The `[shading] profile = ` line.
+    pub profile: Option<usize>,
+}
+
+impl Origin {
+    /// `file:line: ` of a message about the part an encoder's field names (`object N: ...`,
+    /// `light N: ...`, where light `N` counts the lights that are not ambient from 1), or
+    /// `file: ` where the part is not known.
+    pub fn locate(&self, scene: &Scene, field: &str) -> String {
+        let index = |prefix: &str| -> Option<usize> {
+            field
+                .strip_prefix(prefix)?
+                .split(':')
+                .next()?
+                .trim()
+                .parse()
+                .ok()
+        };
+        let line = if let Some(i) = index("object ") {
+            self.objects.get(i).copied().flatten()
+        } else if let Some(n) = index("light ") {
+            scene
+                .lights
+                .iter()
+                .zip(&self.lights)
+                .filter(|(l, _)| !matches!(l, WorldLight::Ambient { .. }))
+                .nth(n.wrapping_sub(1))
+                .and_then(|(_, line)| *line)
+        } else {
+            None
+        };
+        match line {
+            Some(l) => format!("{}:{l}: ", self.file),
+            None => format!("{}: ", self.file),
+        }
+    }
+}
+
+/// The largest coordinate a mesh (after its transform) or a light position may have: far past
+/// any scene, and small enough that squares and cross products stay finite in f64.
+pub const MAX_COORDINATE: f64 = 1e30;
+
+/// The most lights that are not ambient: the stream's `light-pairs` is 16 bits.
+pub const MAX_LIGHTS: usize = u16::MAX as usize;
 
 // ---- the TOML form ----
 
@@ -227,7 +282,7 @@ struct FileImage {
 struct FileShading {
     choice: Option<ShadingChoice>,
     interpolation: Option<Interpolation>,
-    profile: Option<String>,
+    profile: Option<Spanned<String>>,
     highlight: Option<Spanned<String>>,
 }
 
@@ -276,17 +331,30 @@ struct FileMaterial {
     m: Spanned<f64>,
 }
 
-/// The 1-based line of a byte offset.
-fn line_of(text: &str, offset: usize) -> usize {
-    text.as_bytes()[..offset.min(text.len())]
-        .iter()
-        .filter(|&&c| c == b'\n')
-        .count()
-        + 1
+/// The 1-based line of a byte offset, from the offsets where lines start (found once per
+/// file: a scene of 65,535 lights asks for a line per light).
+struct Lines(Vec<usize>);
+
+impl Lines {
+    fn new(text: &str) -> Lines {
+        let starts = std::iter::once(0)
+            .chain(
+                text.bytes()
+                    .enumerate()
+                    .filter(|(_, c)| *c == b'\n')
+                    .map(|(i, _)| i + 1),
+            )
+            .collect();
+        Lines(starts)
+    }
+
+    fn of(&self, offset: usize) -> usize {
+        self.0.partition_point(|&s| s <= offset)
+    }
 }
 
 struct Ctx<'a> {
-    text: &'a str,
+    lines: Lines,
     file: &'a str,
 }
 
@@ -296,9 +364,7 @@ impl Ctx<'_> {
         span: Option<std::ops::Range<usize>>,
         message: impl Into<String>,
     ) -> Result<T, SceneError> {
-        let line = span
-            .filter(|s| s.end > 0)
-            .map(|s| line_of(self.text, s.start));
+        let line = span.filter(|s| s.end > 0).map(|s| self.lines.of(s.start));
         Err(SceneError {
             file: self.file.to_string(),
             line,
@@ -349,11 +415,14 @@ impl Scene {
 
     /// Parse a scene's text; `file` names it in errors, `dir` resolves mesh paths.
     pub fn parse(text: &str, file: &str, dir: &Path) -> Result<Scene, SceneError> {
-        let cx = Ctx { text, file };
+        let cx = Ctx {
+            lines: Lines::new(text),
+            file,
+        };
         // Syntax, unknown keys and wrong types: toml's message names line and column.
         let f: FileScene = toml::from_str(text).map_err(|e| SceneError {
             file: file.to_string(),
-            line: e.span().map(|s| line_of(text, s.start)),
+            line: e.span().map(|s| cx.lines.of(s.start)),
             message: e.message().to_string(),
         })?;
         // Camera.
@@ -447,10 +516,20 @@ impl Scene {
             profile: "paper".into(),
             highlight: Highlight::Printed,
         };
+        let mut profile_line = None;
         if let Some(s) = &f.shading {
             shading.choice = s.choice.unwrap_or(shading.choice);
             shading.interpolation = s.interpolation.unwrap_or(shading.interpolation);
-            shading.profile = s.profile.clone().unwrap_or(shading.profile);
+            if let Some(p) = &s.profile {
+                let name = p.get_ref();
+                // A profile file is found beside the scene, as its meshes are.
+                shading.profile = if name.contains('/') || name.ends_with(".toml") {
+                    dir.join(name).display().to_string()
+                } else {
+                    name.clone()
+                };
+                profile_line = Some(cx.lines.of(p.span().start));
+            }
             if let Some(h) = &s.highlight {
                 shading.highlight = match Highlight::from_name(h.get_ref()) {
                     Some(h) => h,
@@ -468,54 +547,96 @@ impl Scene {
         }
         // Lights.
         let mut lights = Vec::new();
+        let mut light_lines = Vec::new();
+        let mut pairs = 0usize;
         for l in &f.light {
             let intensity = cx.unit_rgb(&l.intensity, "light intensity")?;
+            if l.kind.get_ref() != "ambient" {
+                pairs += 1;
+                if pairs > MAX_LIGHTS {
+                    return cx.err(
+                        Some(l.kind.span()),
+                        format!("light {pairs}: more than {MAX_LIGHTS} lights that are not ambient (the stream's light-pairs is 16 bits)"),
+                    );
+                }
+            }
             let light = match (l.kind.get_ref().as_str(), &l.direction, &l.position) {
                 ("ambient", None, None) => WorldLight::Ambient { intensity },
                 ("directional", Some(d), None) => {
-                    let direction = cx.finite3(d, "light direction")?;
+                    let mut direction = cx.finite3(d, "light direction")?;
                     if math::normalize(direction).is_none() {
-                        return cx.err(Some(d.span()), "light direction: the zero vector has no direction");
+                        // Huge components overflow the length: only the direction matters.
+                        let big = direction.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+                        if big == 0.0 {
+                            return cx.err(Some(d.span()), "light direction: the zero vector has no direction");
+                        }
+                        direction = direction.map(|c| c / big);
                     }
                     WorldLight::Directional { direction, intensity }
                 }
-                ("positional", None, Some(p)) => WorldLight::Positional { position: cx.finite3(p, "light position")?, intensity },
+                ("positional", None, Some(p)) => {
+                    let position = cx.finite3(p, "light position")?;
+                    if position.iter().any(|c| c.abs() > MAX_COORDINATE) {
+                        return cx.err(Some(p.span()), format!("light position {position:?}: every coordinate must lie within ±{MAX_COORDINATE:e}"));
+                    }
+                    WorldLight::Positional { position, intensity }
+                }
                 ("ambient" | "directional" | "positional", _, _) => {
                     return cx.err(Some(l.kind.span()), format!("light `{}`: ambient takes only intensity, directional a direction (towards the light), positional a position", l.kind.get_ref()))
                 }
                 (other, _, _) => return cx.err(Some(l.kind.span()), format!("light type `{other}`: expected ambient, directional or positional")),
             };
             lights.push(light);
+            light_lines.push(Some(cx.lines.of(l.kind.span().start)));
         }
         // Objects.
         let mut objects = Vec::new();
+        let mut object_lines = Vec::new();
         let mut warnings = Vec::new();
+        // Each mesh file is loaded once (its warnings said once), however many objects use it.
+        let mut loaded: std::collections::HashMap<String, Mesh> = Default::default();
         for o in &f.object {
             let name = o.mesh.get_ref().clone();
-            let mut mesh = match name.strip_prefix("builtin:") {
-                Some(b) => match mesh::builtin(b) {
-                    Some(m) => m,
-                    None => {
-                        return cx.err(
-                            Some(o.mesh.span()),
-                            format!(
+            let mut mesh = if let Some(m) = loaded.get(&name) {
+                m.clone()
+            } else {
+                let mut m = match name.strip_prefix("builtin:") {
+                    Some(b) => match mesh::builtin(b) {
+                        Some(m) => m,
+                        None => {
+                            return cx.err(
+                                Some(o.mesh.span()),
+                                format!(
                             "unknown built-in mesh `{name}` (bunny, teapot, plane, cube, sphere)"
                         ),
-                        )
+                            )
+                        }
+                    },
+                    None => {
+                        let path: PathBuf = dir.join(&name);
+                        if !path.exists() {
+                            return cx.err(
+                                Some(o.mesh.span()),
+                                format!("mesh file `{}` not found", path.display()),
+                            );
+                        }
+                        // A file that cannot be read is blamed on the scene line naming it.
+                        mesh::load(&path).map_err(|e| {
+                            match e.message.strip_prefix("cannot read: ") {
+                                Some(why) if e.line.is_none() => SceneError {
+                                    file: file.to_string(),
+                                    line: Some(cx.lines.of(o.mesh.span().start)),
+                                    message: format!("mesh file `{}`: {why}", path.display()),
+                                },
+                                _ => SceneError::from(e),
+                            }
+                        })?
                     }
-                },
-                None => {
-                    let path: PathBuf = dir.join(&name);
-                    if !path.exists() {
-                        return cx.err(
-                            Some(o.mesh.span()),
-                            format!("mesh file `{}` not found", path.display()),
-                        );
-                    }
-                    mesh::load(&path)?
-                }
+                };
+                warnings.append(&mut m.warnings);
+                loaded.insert(name.clone(), m.clone());
+                m
             };
-            warnings.append(&mut mesh.warnings);
             // Model matrix T·Rz·Ry·Rx·S.
             let s = match o.scale.as_ref().map(|s| *s.get_ref()) {
                 None => [1.0; 3],
@@ -538,14 +659,36 @@ impl Scene {
             ]
             .iter()
             .fold(math::identity(), |acc, x| mul(&acc, x));
+            let scale_span = o.scale.as_ref().map(|s| s.span()).or(Some(o.mesh.span()));
+            if s.iter().any(|&x| x == 0.0) {
+                return cx.err(
+                    scale_span,
+                    format!(
+                        "object scale {s:?}: a zero scale flattens the mesh (singular transform)"
+                    ),
+                );
+            }
             let Some(nm) = normal_matrix(&m) else {
                 return cx.err(
-                    o.scale.as_ref().map(|s| s.span()).or(Some(o.mesh.span())),
-                    "object scale: a zero scale flattens the mesh (singular transform)",
+                    scale_span,
+                    format!("object scale {s:?}: the transform cannot be inverted in f64 (each scale within about 1e-100 to 1e100)"),
                 );
             };
             for p in &mut mesh.positions {
                 *p = mul_point(&m, *p);
+            }
+            let big = mesh.positions.iter().flatten().fold(0.0f64, |m, c| {
+                if c.is_nan() {
+                    f64::INFINITY
+                } else {
+                    m.max(c.abs())
+                }
+            });
+            if big > MAX_COORDINATE {
+                return cx.err(
+                    Some(o.mesh.span()),
+                    format!("mesh `{name}`: a coordinate reaches {big:e} after the object's transform; every coordinate must lie within ±{MAX_COORDINATE:e}"),
+                );
             }
             for n in &mut mesh.normals {
                 *n = math::normalize(mul3(&nm, *n)).unwrap_or([0.0, 0.0, 1.0]);
@@ -584,6 +727,7 @@ impl Scene {
                 mesh,
                 casts_shadows: o.casts_shadows,
             });
+            object_lines.push(Some(cx.lines.of(o.mesh.span().start)));
         }
         Ok(Scene {
             camera,
@@ -592,6 +736,12 @@ impl Scene {
             lights,
             objects,
             warnings,
+            origin: Origin {
+                file: file.to_string(),
+                lights: light_lines,
+                objects: object_lines,
+                profile: profile_line,
+            },
         })
     }
 }
@@ -615,6 +765,54 @@ mod tests {
         );
         let d = Scene::demo().unwrap();
         assert!(d.objects.len() >= 3);
+    }
+
+    #[test]
+    fn huge_numbers_are_named_for_what_they_are() {
+        // A direction of huge components is a direction (its length overflowed).
+        let s = parse(&format!(
+            "{MIN}[[light]]\ntype = \"directional\"\ndirection = [1e308, 1e308, 0]\nintensity = [1, 1, 1]\n"
+        ))
+        .unwrap();
+        match s.lights[0] {
+            WorldLight::Directional { direction, .. } => assert_eq!(direction, [1.0, 1.0, 0.0]),
+            _ => unreachable!(),
+        }
+        let e = parse(&format!("{MIN}scale = 1e300\n")).unwrap_err();
+        assert!(e.message.contains("cannot be inverted"), "{e}");
+        assert!(!e.message.contains("zero scale"), "{e}");
+        let e = parse(&format!("{MIN}scale = 1e31\n")).unwrap_err();
+        assert_eq!(e.line, Some(8), "{e}");
+        assert!(e.message.contains("within ±1e30"), "{e}");
+        let e = parse(&format!(
+            "{MIN}[[light]]\ntype = \"positional\"\nposition = [1e200, 0, 0]\nintensity = [1, 1, 1]\n"
+        ))
+        .unwrap_err();
+        assert_eq!(e.line, Some(11), "{e}");
+    }
+
+    #[test]
+    fn too_many_lights_names_the_light_and_the_limit() {
+        let mut t = MIN.to_string();
+        for _ in 0..=MAX_LIGHTS {
+            t +=
+                "[[light]]\ntype = \"directional\"\ndirection = [0, 1, 0]\nintensity = [0, 0, 0]\n";
+        }
+        let e = parse(&t).unwrap_err();
+        assert_eq!(e.line, Some(10 + 4 * MAX_LIGHTS), "{e}");
+        assert!(e.message.contains("light 65536: more than 65535"), "{e}");
+    }
+
+    #[test]
+    fn origin_locates_objects_lights_and_the_profile() {
+        let s = parse(&format!(
+            "{MIN}[shading]\nprofile = \"narrow\"\n[[light]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n[[light]]\ntype = \"positional\"\nposition = [0, 1, 0]\nintensity = [1, 1, 1]\n"
+        ))
+        .unwrap();
+        assert_eq!(s.origin.profile, Some(10));
+        assert_eq!(s.origin.locate(&s, "object 0: m"), "t.toml:8: ");
+        assert_eq!(s.origin.locate(&s, "light 1: type"), "t.toml:15: ");
+        assert_eq!(s.origin.locate(&s, "extent"), "t.toml: ");
     }
 
     #[test]

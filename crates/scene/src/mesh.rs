@@ -665,6 +665,43 @@ fn parse_numbers(rest: &[&str]) -> Option<Vec<f64>> {
         .collect()
 }
 
+/// The `element NAME COUNT` lines of a PLY header, before the parser sees them: a count must
+/// be a whole number no larger than the file's size (every entry takes at least a byte).
+fn check_ply_header(bytes: &[u8], file: &str) -> Option<MeshError> {
+    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+        let line = String::from_utf8_lossy(raw);
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words.as_slice() {
+            ["end_header", ..] => return None,
+            ["element", name, count, ..] => {
+                let ok = count
+                    .parse::<u64>()
+                    .ok()
+                    .filter(|&c| c <= bytes.len() as u64);
+                if ok.is_none() {
+                    return Some(mesh_err(
+                        file,
+                        Some(i + 1),
+                        format!("PLY header: element `{name}` count `{count}` is not a whole number of at most the file's {} bytes", bytes.len()),
+                    ));
+                }
+            }
+            ["element", ..] => {
+                return Some(mesh_err(
+                    file,
+                    Some(i + 1),
+                    "PLY header: `element` needs a name and a count",
+                ))
+            }
+            _ => {}
+        }
+        if i > 10_000 {
+            break;
+        }
+    }
+    None
+}
+
 fn prop_f64(e: &ply_rs_bw::ply::DefaultElement, key: &str) -> Option<f64> {
     use ply_rs_bw::ply::Property as P;
     Some(match e.get(key)? {
@@ -712,6 +749,11 @@ pub fn ply(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
         let text = text.split("; String:").next().unwrap_or(text);
         text.trim().to_string()
     };
+    // The header's element counts, checked before ply-rs reads them (it panics on a count
+    // past usize, and would allocate by any count).
+    if let Some(e) = check_ply_header(bytes, file) {
+        return Err(e);
+    }
     let header = parser
         .read_header(&mut reader)
         .map_err(|e| mesh_err(file, None, format!("PLY header: {}", clean(e))))?;
@@ -734,17 +776,33 @@ pub fn ply(bytes: &[u8], file: &str) -> Result<Mesh, MeshError> {
     }
     let mut vertices = Vec::new();
     let mut faces = Vec::new();
+    let ascii = header.encoding == Encoding::Ascii;
+    let mut first_line = header_lines + 1;
     for (name, el) in &header.elements {
         let items = parser
             .read_payload_for_element(&mut reader, el, &header)
-            .map_err(|e| mesh_err(file, None, format!("PLY element `{name}`: {}", clean(e))))?;
+            .map_err(|e| {
+                let why = clean(e);
+                // ply-rs counts lines from 0 within the element and says "Couln't read
+                // element line": name the element's lines of the file instead.
+                if ascii && why.contains("element line") {
+                    let last = first_line + el.count.saturating_sub(1);
+                    mesh_err(
+                        file,
+                        Some(first_line),
+                        format!("PLY element `{name}`: an entry among lines {first_line} to {last} does not match the element's {} properties (or the file ends early)", el.properties.len()),
+                    )
+                } else {
+                    mesh_err(file, None, format!("PLY element `{name}`: {why}"))
+                }
+            })?;
+        first_line += el.count;
         match name.as_str() {
             "vertex" => vertices = items,
             "face" => faces = items,
             _ => {}
         }
     }
-    let ascii = header.encoding == Encoding::Ascii;
     let mut b = Builder::default();
     let mut pos = Vec::with_capacity(vertices.len());
     let has_normals = vertices
@@ -1206,6 +1264,24 @@ mod tests {
         assert_eq!(e.line, Some(13), "{e}");
         let huge = String::from_utf8_lossy(good).replace("vertex 3", "vertex 4000000000");
         assert!(ply(huge.as_bytes(), "t.ply").is_err());
+    }
+
+    #[test]
+    fn ply_header_counts_and_body_errors_name_their_lines() {
+        let good = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+        // 2^64 panicked inside ply-rs (issue 11).
+        let e = ply(
+            good.replace("vertex 3", "vertex 18446744073709551616")
+                .as_bytes(),
+            "t.ply",
+        )
+        .unwrap_err();
+        assert_eq!(e.line, Some(3), "{e}");
+        assert!(e.message.contains("18446744073709551616"), "{e}");
+        let e = ply(good.replace("1 0 0\n", "1 0\n").as_bytes(), "t.ply").unwrap_err();
+        assert_eq!(e.line, Some(10), "{e}");
+        assert!(e.message.contains("lines 10 to 12"), "{e}");
+        assert!(!e.message.contains("Line 0"), "{e}");
     }
 
     #[test]
