@@ -1,13 +1,6 @@
 //! `proof`: the command-line face of the PROOF shading system.
 
-mod accuracy;
-mod cost;
-mod output;
-mod render;
-mod shade;
-mod simulate;
-mod stream_cmd;
-mod tables;
+use proof_cli::{accuracy, cost, render, shade, simulate, stream_cmd, tables};
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -357,7 +357,7 @@ struct MtlEntry {
 /// Parse an MTL file (`newmtl`, `Ka`, `Kd`, `Ks`, `Ns`; other statements ignored). A malformed
 /// line costs that value only (the material keeps its default), with a warning naming the file
 /// and line; so does a value outside its range (clamped, once per material).
-fn mtl(bytes: &[u8], file: &str, warnings: &mut Vec<String>) -> Vec<(String, Material)> {
+pub fn mtl(bytes: &[u8], file: &str, warnings: &mut Vec<String>) -> Vec<(String, Material)> {
     let mut entries: Vec<MtlEntry> = Vec::new();
     for (at, line) in logical_lines(bytes, file, warnings) {
         let words: Vec<&str> = line.split_whitespace().collect();
