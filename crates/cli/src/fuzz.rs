@@ -5,8 +5,11 @@
 
 use std::path::Path;
 
+/// A fuzz target's body.
+pub type Target = fn(&[u8]);
+
 /// The targets by name, as `fuzz/` and `scripts/fuzz` name them.
-pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+pub const TARGETS: &[(&str, Target)] = &[
     ("obj", obj),
     ("ply", ply),
     ("scene", scene),

@@ -150,13 +150,11 @@ fn output_through_a_symlink_a_device_or_stdout() {
     // A device is written through, not replaced.
     let (code, _, err) = proof(&["render", &small(), "-o", "/dev/null"]);
     assert_eq!(code, 0, "{err}");
-    assert!(
-        std::fs::metadata("/dev/null")
-            .unwrap()
-            .permissions()
-            .readonly()
-            || true
-    );
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
     // `-o -`: the PNG on standard output.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_proof"))
         .args(["render", &small(), "-o", "-"])

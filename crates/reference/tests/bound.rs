@@ -109,7 +109,7 @@ fn bound(s: &Sample, p: &Profile, processor: ProcessorVersion, highlight: Highli
     let mut worst = 0.0f64;
     for c in 0..3 {
         let mut b = 0.0;
-        for light in &s.lights {
+        for light in s.lights.iter() {
             // (intensity, error of the diffuse dot, highlight dot, error of the highlight dot)
             let (intensity, dd, dh, ddh) = match *light {
                 WorldLight::Ambient { intensity } => {

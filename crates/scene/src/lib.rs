@@ -660,7 +660,7 @@ impl Scene {
             .iter()
             .fold(math::identity(), |acc, x| mul(&acc, x));
             let scale_span = o.scale.as_ref().map(|s| s.span()).or(Some(o.mesh.span()));
-            if s.iter().any(|&x| x == 0.0) {
+            if s.contains(&0.0) {
                 return cx.err(
                     scale_span,
                     format!(

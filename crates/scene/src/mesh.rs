@@ -542,8 +542,10 @@ pub fn obj(bytes: &[u8], file: &str, dir: Option<&Path>) -> Result<Mesh, MeshErr
                         )),
                         Ok(bytes) => {
                             for (name, m) in mtl(&bytes, &shown, &mut warnings) {
-                                if !by_name.contains_key(&name) {
-                                    by_name.insert(name, materials.len() as u32);
+                                if let std::collections::hash_map::Entry::Vacant(e) =
+                                    by_name.entry(name)
+                                {
+                                    e.insert(materials.len() as u32);
                                     materials.push(m);
                                 }
                             }
