@@ -1,5 +1,5 @@
 # The two commands of the README. `make run` renders the main job; `make test` is every check
-# CI runs (.ci/run calls exactly `make test`).
+# CI runs (.ci/run calls exactly `make test`), the fuzz smoke run included (docs/fuzzing.md).
 CARGO ?= cargo
 PROOF := target/release/proof
 
@@ -16,7 +16,10 @@ run: build
 	$(PROOF) render -o demo.png
 	@echo "wrote demo.png"
 
+# The last step fuzzes every reader for a bounded time (scripts/fuzz --smoke: 15 s a target,
+# PROOF_FUZZ_SMOKE_SECONDS to change) and fails on any crash, panic, hang or abort.
 test: deps
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 	$(CARGO) test --workspace --release
+	bash scripts/fuzz --smoke

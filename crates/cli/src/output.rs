@@ -178,13 +178,6 @@ impl Outputs {
     }
 }
 
-/// Write the bytes produced by `fill` to `path` atomically (one output: staged, committed).
-pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
-    let mut o = Outputs::default();
-    o.stage(path, fill)?;
-    o.commit()
-}
-
 /// Read a whole input: a regular file of bounded size, or standard input for `None` or `-`.
 pub fn read_input(path: Option<&Path>) -> Result<(Vec<u8>, String)> {
     use proof_fixed::input::{read_regular, MAX_DATA_BYTES};

@@ -5,7 +5,7 @@
 //! objects per pixel, per-processor utilisation and the pipelines' finish times (SVG).
 
 use crate::cost::{num, rounding_note};
-use crate::output::write_atomic;
+use crate::output::Outputs;
 use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
 use proof_stream::{ProcessorVersion, Stream};
@@ -299,9 +299,12 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create the directory", dir.display()))?;
+        // Every picture of every frame is written before any is committed.
+        let mut o = Outputs::default();
         for r in &results {
-            pictures(dir, r, budget)?;
+            pictures(&mut o, dir, r, budget)?;
         }
+        o.commit()?;
     }
     if a.json {
         println!(
@@ -638,7 +641,7 @@ fn ramp(t: f64) -> [u8; 3] {
     c
 }
 
-fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
+fn pictures(o: &mut Outputs, dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
     let f = r.single;
     let n = f.frame;
     // The per-pixel cycle heat map, scaled to the slowest pixel.
@@ -648,7 +651,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
         for &c in &f.pixel_cycles {
             rgb.extend_from_slice(&ramp(c as f64 / max));
         }
-        write_atomic(&dir.join(format!("frame-{n}-cycles.png")), |w| {
+        o.stage(&dir.join(format!("frame-{n}-cycles.png")), |w| {
             use image::ImageEncoder;
             image::codecs::png::PngEncoder::new(w)
                 .write_image(&rgb, f.width, f.height, image::ExtendedColorType::Rgb8)
@@ -663,6 +666,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
         .map(|(i, &c)| (i.to_string(), c as f64))
         .collect();
     svg_bars(
+        o,
         &dir.join(format!("frame-{n}-objects.svg")),
         &format!(
             "frame {n}: pixels by objects (surfaces + shadow polygons); mean o = {}",
@@ -691,6 +695,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
             })
             .collect();
     svg_stacked(
+        o,
         &dir.join(format!("frame-{n}-utilisation.svg")),
         &format!(
             "frame {n}: each processor's cycles, summed over {} pipelines",
@@ -706,6 +711,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
         .map(|(i, p)| (i.to_string(), p.finish as f64))
         .collect();
     svg_bars(
+        o,
         &dir.join(format!("frame-{n}-pipelines.svg")),
         &format!("frame {n}: finish of each pipeline (dashed: the frame's due time)"),
         "pipeline",
@@ -737,6 +743,7 @@ fn svg_head(title: &str) -> String {
 
 /// A bar chart; `line` draws a horizontal reference.
 fn svg_bars(
+    o: &mut Outputs,
     path: &Path,
     title: &str,
     xlabel: &str,
@@ -782,11 +789,16 @@ fn svg_bars(
     }
     axes(&mut s, xlabel, ylabel, max, step, false);
     s += "</svg>\n";
-    write_atomic(path, |w| Ok(w.write_all(s.as_bytes())?))
+    o.stage(path, |w| Ok(w.write_all(s.as_bytes())?))
 }
 
 /// Stacked bars of busy / stalled / idle fractions per processor.
-fn svg_stacked(path: &Path, title: &str, stacks: &[(String, [f64; 3])]) -> Result<()> {
+fn svg_stacked(
+    o: &mut Outputs,
+    path: &Path,
+    title: &str,
+    stacks: &[(String, [f64; 3])],
+) -> Result<()> {
     const COLOURS: [(&str, &str); 3] = [
         ("#2e8b57", "busy"),
         ("#e67e22", "stalled"),
@@ -817,7 +829,7 @@ fn svg_stacked(path: &Path, title: &str, stacks: &[(String, [f64; 3])]) -> Resul
     }
     axes(&mut s, "processor", "share of the frame", 1.0, 0.25, true);
     s += "</svg>\n";
-    write_atomic(path, |w| Ok(w.write_all(s.as_bytes())?))
+    o.stage(path, |w| Ok(w.write_all(s.as_bytes())?))
 }
 
 /// An axis from 0 to a round maximum at least `max`, in 4 to 5 steps of 1, 2, 2.5 or 5 times a

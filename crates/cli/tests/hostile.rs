@@ -456,3 +456,42 @@ fn too_many_lights_in_a_shade_document_names_the_light() {
         "lights[65536]: more than 65535 lights that are not ambient",
     );
 }
+
+/// Debian's assimp test models (scripts/install-deps installs them), where present.
+fn assimp(name: &str) -> Option<PathBuf> {
+    let p = PathBuf::from("/usr/share/assimp/models/OBJ").join(name);
+    if !p.is_file() {
+        eprintln!("NOTICE: {} absent; skipped", p.display());
+    }
+    p.is_file().then_some(p)
+}
+
+#[test]
+fn assimp_lines_are_skipped_and_the_concave_polygon_is_ear_clipped() {
+    use proof_scene::mesh::load;
+    if let Some(p) = assimp("testline.obj") {
+        // Only `l` elements: no surface at all (it rendered as a solid cube).
+        let e = load(&p).unwrap_err();
+        assert!(e.message.contains("no triangles"), "{e}");
+    }
+    if let Some(p) = assimp("concave_polygon.obj") {
+        // One ring-shaped 66-gon: 64 triangles, all facing the polygon's way (a fan of it
+        // covers the hole, with triangles of both orientations).
+        let m = load(&p).unwrap();
+        assert_eq!(m.triangles.len(), 64);
+        let (mut sum, mut vector) = (0.0, [0.0f64; 3]);
+        for t in &m.triangles {
+            let [a, b, c] = t.p.map(|i| m.positions[i as usize]);
+            let (u, v) = ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| c[k] - a[k]));
+            let n = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            sum += (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            vector = [0, 1, 2].map(|k| vector[k] + n[k]);
+        }
+        let net = (vector[0] * vector[0] + vector[1] * vector[1] + vector[2] * vector[2]).sqrt();
+        assert!((sum - net).abs() <= 1e-9 * sum, "{sum} vs {net}: overlapping triangles");
+    }
+}
