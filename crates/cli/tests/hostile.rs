@@ -482,7 +482,10 @@ fn assimp_lines_are_skipped_and_the_concave_polygon_is_ear_clipped() {
         let (mut sum, mut vector) = (0.0, [0.0f64; 3]);
         for t in &m.triangles {
             let [a, b, c] = t.p.map(|i| m.positions[i as usize]);
-            let (u, v) = ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| c[k] - a[k]));
+            let (u, v) = (
+                [0, 1, 2].map(|k| b[k] - a[k]),
+                [0, 1, 2].map(|k| c[k] - a[k]),
+            );
             let n = [
                 u[1] * v[2] - u[2] * v[1],
                 u[2] * v[0] - u[0] * v[2],
@@ -492,6 +495,9 @@ fn assimp_lines_are_skipped_and_the_concave_polygon_is_ear_clipped() {
             vector = [0, 1, 2].map(|k| vector[k] + n[k]);
         }
         let net = (vector[0] * vector[0] + vector[1] * vector[1] + vector[2] * vector[2]).sqrt();
-        assert!((sum - net).abs() <= 1e-9 * sum, "{sum} vs {net}: overlapping triangles");
+        assert!(
+            (sum - net).abs() <= 1e-9 * sum,
+            "{sum} vs {net}: overlapping triangles"
+        );
     }
 }

@@ -673,6 +673,17 @@ fn check_ply_header(bytes: &[u8], file: &str) -> Option<MeshError> {
     for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
         let line = String::from_utf8_lossy(raw);
         let words: Vec<&str> = line.split_whitespace().collect();
+        // ply-rs parses every number of the header (the format's version too) as a u64 and
+        // panics past it.
+        if let Some(w) = words.iter().flat_map(|w| w.split('.')).find(|w| {
+            !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) && w.parse::<u64>().is_err()
+        }) {
+            return Some(mesh_err(
+                file,
+                Some(i + 1),
+                format!("PLY header: the number {w} is larger than {}", u64::MAX),
+            ));
+        }
         match words.as_slice() {
             ["end_header", ..] => return None,
             ["element", name, count, ..] => {
@@ -1271,7 +1282,14 @@ mod tests {
     #[test]
     fn ply_header_counts_and_body_errors_name_their_lines() {
         let good = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
-        // 2^64 panicked inside ply-rs (issue 11).
+        // 2^64 panicked inside ply-rs (issue 11), and so did a huge format version (fuzz).
+        let e = ply(
+            good.replace("ascii 1.0", "ascii 11111111111111111111111.0")
+                .as_bytes(),
+            "t.ply",
+        )
+        .unwrap_err();
+        assert_eq!(e.line, Some(2), "{e}");
         let e = ply(
             good.replace("vertex 3", "vertex 18446744073709551616")
                 .as_bytes(),
