@@ -675,9 +675,11 @@ fn check_ply_header(bytes: &[u8], file: &str) -> Option<MeshError> {
         let words: Vec<&str> = line.split_whitespace().collect();
         // ply-rs parses every number of the header (the format's version too) as a u64 and
         // panics past it.
-        if let Some(w) = words.iter().flat_map(|w| w.split('.')).find(|w| {
-            !w.is_empty() && w.bytes().all(|b| b.is_ascii_digit()) && w.parse::<u64>().is_err()
-        }) {
+        // (Any run of digits: its grammar takes a number's digits wherever they start.)
+        if let Some(w) = line
+            .split(|c: char| !c.is_ascii_digit())
+            .find(|w| !w.is_empty() && w.parse::<u64>().is_err())
+        {
             return Some(mesh_err(
                 file,
                 Some(i + 1),
