@@ -7,10 +7,13 @@ use proof_stream::ProcessorVersion;
 use proof_timing::cost::trim;
 use proof_timing::{table5, CostInput, CostModel};
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// M, pixels per frame: a count (1000000, 1e6, 1M = 10^6, 1Mi = 2^20) or WxH (1280x1024).
-    #[arg(long, short = 'M', default_value = "1M")]
+    #[arg(long, short = 'M', default_value = "1M", allow_hyphen_values = true)]
     pixels: String,
     /// Frames per second.
     #[arg(long, default_value_t = 30.0)]
@@ -47,7 +50,11 @@ pub fn parse_pixels(s: &str) -> Result<f64> {
     if let Some((w, h)) = s.split_once('x') {
         let w: u64 = w.trim().parse().with_context(bad)?;
         let h: u64 = h.trim().parse().with_context(bad)?;
-        return Ok((w * h) as f64);
+        let m = w
+            .checked_mul(h)
+            .filter(|&m| m >= 1)
+            .with_context(|| format!("pixels `{s}`: W × H must lie in [1, {}]", u64::MAX))?;
+        return Ok(m as f64);
     }
     let (num, scale) = if let Some(n) = s.strip_suffix("Mi") {
         (n, (1u64 << 20) as f64)

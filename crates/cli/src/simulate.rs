@@ -5,7 +5,7 @@
 //! objects per pixel, per-processor utilisation and the pipelines' finish times (SVG).
 
 use crate::cost::{num, rounding_note};
-use crate::output::write_atomic;
+use crate::output::Outputs;
 use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
 use proof_stream::{ProcessorVersion, Stream};
@@ -16,7 +16,10 @@ use proof_timing::{
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// A scene to render first (as `proof render` does); without one and without --stream, the
     /// built-in demo.
@@ -25,7 +28,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE", conflicts_with_all = ["scene", "size", "samples", "shading", "no_shadows"])]
     stream: Option<PathBuf>,
     /// Image size WIDTHxHEIGHT of the scene's render (as `proof render --size`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     size: Option<String>,
     /// Subsamples per pixel of the scene's render (as `proof render --samples`).
     #[arg(long)]
@@ -41,7 +44,7 @@ pub struct Args {
     #[arg(long)]
     profile: Option<String>,
     /// Parallel pipelines p: a number, or `auto` for the fewest that meet the frame rate.
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     pipelines: String,
     /// How pixels are dealt to the pipelines: pixels, scanlines, tiles (8x8) or tiles:WxH.
     #[arg(long, default_value = "pixels")]
@@ -88,6 +91,9 @@ fn parse_feed(s: &str) -> Result<Feed> {
 /// The most pipelines simulated (Table 5's p is about 60 for the paper's example; each pipeline
 /// keeps its own processors' state).
 const MAX_PIPELINES: usize = 100_000;
+/// The most processors simulated at once, all pipelines together (`p · (2·pairs + 1)`): each
+/// keeps about 70 bytes of state, so this is under a GB however the two are combined.
+const MAX_PROCESSORS: usize = 10_000_000;
 /// The deepest buffer between two processors simulated.
 const MAX_BUFFER: usize = 4096;
 
@@ -211,6 +217,19 @@ pub fn run(a: Args) -> Result<()> {
     };
     let path = Path::new(&label);
     let profile = cycle_profile.unwrap_or(stream_profile);
+    // Limits are checked together: pipelines times the processors of each.
+    let per_pipeline = stream.header.processors();
+    let most_pipelines = (MAX_PROCESSORS / per_pipeline).clamp(1, MAX_PIPELINES);
+    if let Some(p) = fixed {
+        if p > most_pipelines {
+            bail!(
+                "--pipelines {p}: {p} pipelines of {per_pipeline} processors ({} light pairs in {}) is {} processors, more than the {MAX_PROCESSORS} simulated at once (at most {most_pipelines} pipelines here)",
+                stream.header.light_pairs,
+                path.display(),
+                p as u64 * per_pipeline as u64
+            );
+        }
+    }
     let base = SimConfig {
         pipelines: 1,
         deal,
@@ -240,7 +259,8 @@ pub fn run(a: Args) -> Result<()> {
     let (p, met) = match fixed {
         Some(p) => (p, None),
         None => {
-            let (p, met) = fewest_pipelines(&stream, &profile, &base, &single, budget)?;
+            let (p, met) =
+                fewest_pipelines(&stream, &profile, &base, &single, budget, most_pipelines)?;
             (p, Some(met))
         }
     };
@@ -279,9 +299,12 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create the directory", dir.display()))?;
+        // Every picture of every frame is written before any is committed.
+        let mut o = Outputs::default();
         for r in &results {
-            pictures(dir, r, budget)?;
+            pictures(&mut o, dir, r, budget)?;
         }
+        o.commit()?;
     }
     if a.json {
         println!(
@@ -323,13 +346,14 @@ fn formula(f: &FrameReport, stream: &Stream, profile: &Profile, fps: f64) -> Opt
 /// The fewest pipelines for which every frame takes at most `budget` cycles, assuming that more
 /// pipelines never make a frame slower: from the perfectly balanced share of one pipeline's
 /// cycles, doubling until it fits, then bisecting. `false` when even one pipeline per pixel
-/// (at most [`MAX_PIPELINES`]) does not fit.
+/// (at most `most_pipelines`) does not fit.
 fn fewest_pipelines(
     stream: &Stream,
     profile: &Profile,
     base: &SimConfig,
     single: &Report,
     budget: f64,
+    most_pipelines: usize,
 ) -> Result<(usize, bool)> {
     let worst = single.frames.iter().map(|f| f.cycles).max().unwrap_or(0) as f64;
     let most = single
@@ -338,7 +362,7 @@ fn fewest_pipelines(
         .map(|f| f.pixels)
         .max()
         .unwrap_or(1)
-        .clamp(1, MAX_PIPELINES as u64) as usize;
+        .clamp(1, most_pipelines as u64) as usize;
     let fits = |p: usize| -> Result<bool> {
         let r = simulate(
             stream,
@@ -617,7 +641,7 @@ fn ramp(t: f64) -> [u8; 3] {
     c
 }
 
-fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
+fn pictures(o: &mut Outputs, dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
     let f = r.single;
     let n = f.frame;
     // The per-pixel cycle heat map, scaled to the slowest pixel.
@@ -627,7 +651,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
         for &c in &f.pixel_cycles {
             rgb.extend_from_slice(&ramp(c as f64 / max));
         }
-        write_atomic(&dir.join(format!("frame-{n}-cycles.png")), |w| {
+        o.stage(&dir.join(format!("frame-{n}-cycles.png")), |w| {
             use image::ImageEncoder;
             image::codecs::png::PngEncoder::new(w)
                 .write_image(&rgb, f.width, f.height, image::ExtendedColorType::Rgb8)
@@ -642,6 +666,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
         .map(|(i, &c)| (i.to_string(), c as f64))
         .collect();
     svg_bars(
+        o,
         &dir.join(format!("frame-{n}-objects.svg")),
         &format!(
             "frame {n}: pixels by objects (surfaces + shadow polygons); mean o = {}",
@@ -670,6 +695,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
             })
             .collect();
     svg_stacked(
+        o,
         &dir.join(format!("frame-{n}-utilisation.svg")),
         &format!(
             "frame {n}: each processor's cycles, summed over {} pipelines",
@@ -685,6 +711,7 @@ fn pictures(dir: &Path, r: &FrameResult, budget: f64) -> Result<()> {
         .map(|(i, p)| (i.to_string(), p.finish as f64))
         .collect();
     svg_bars(
+        o,
         &dir.join(format!("frame-{n}-pipelines.svg")),
         &format!("frame {n}: finish of each pipeline (dashed: the frame's due time)"),
         "pipeline",
@@ -716,6 +743,7 @@ fn svg_head(title: &str) -> String {
 
 /// A bar chart; `line` draws a horizontal reference.
 fn svg_bars(
+    o: &mut Outputs,
     path: &Path,
     title: &str,
     xlabel: &str,
@@ -761,11 +789,16 @@ fn svg_bars(
     }
     axes(&mut s, xlabel, ylabel, max, step, false);
     s += "</svg>\n";
-    write_atomic(path, |w| Ok(w.write_all(s.as_bytes())?))
+    o.stage(path, |w| Ok(w.write_all(s.as_bytes())?))
 }
 
 /// Stacked bars of busy / stalled / idle fractions per processor.
-fn svg_stacked(path: &Path, title: &str, stacks: &[(String, [f64; 3])]) -> Result<()> {
+fn svg_stacked(
+    o: &mut Outputs,
+    path: &Path,
+    title: &str,
+    stacks: &[(String, [f64; 3])],
+) -> Result<()> {
     const COLOURS: [(&str, &str); 3] = [
         ("#2e8b57", "busy"),
         ("#e67e22", "stalled"),
@@ -796,7 +829,7 @@ fn svg_stacked(path: &Path, title: &str, stacks: &[(String, [f64; 3])]) -> Resul
     }
     axes(&mut s, "processor", "share of the frame", 1.0, 0.25, true);
     s += "</svg>\n";
-    write_atomic(path, |w| Ok(w.write_all(s.as_bytes())?))
+    o.stage(path, |w| Ok(w.write_all(s.as_bytes())?))
 }
 
 /// An axis from 0 to a round maximum at least `max`, in 4 to 5 steps of 1, 2, 2.5 or 5 times a

@@ -5,7 +5,10 @@
 
 use std::path::PathBuf;
 
+/// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
+/// unknown argument).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Number-format profile (name or file).
     #[arg(long, default_value = proof_fixed::profile::DEFAULT)]
@@ -17,7 +20,15 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let p = proof_fixed::Profile::load(&a.profile)?;
-    for f in proof_rtl_cosim::tables::write(&p, &a.out)? {
+    let out = a.out.display();
+    if a.out.exists() && !a.out.is_dir() {
+        anyhow::bail!(
+            "{out}: not a directory (-o names the directory the tables are written into)"
+        );
+    }
+    let files = proof_rtl_cosim::tables::write(&p, &a.out)
+        .map_err(|e| anyhow::anyhow!("{out}: cannot write the tables there: {e}"))?;
+    for f in files {
         println!("{}", f.display());
     }
     Ok(())

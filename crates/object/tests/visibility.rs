@@ -219,7 +219,7 @@ fn check(name: &str, scene: &Scene) -> Tally {
         scene.image.samples, 1,
         "{name}: the check works at pixel centres"
     );
-    let stage = ObjectStage::new(scene, true);
+    let stage = ObjectStage::new(scene, true).unwrap();
     let lights = &stage.lights;
     let nl = lights.len();
     assert!(nl <= 64);
@@ -606,7 +606,7 @@ scale = [0.4, 1.0, 0.4]
         "roof",
         "v -3 3 -4\nv 3 3 -4\nv 3 3 7\nv -3 3 7\nf 1 2 3 4\n",
     ));
-    let stage = ObjectStage::new(&s, true);
+    let stage = ObjectStage::new(&s, true).unwrap();
     let eye = stage.casting.as_ref().unwrap().eye_total.clone();
     assert!(
         eye.iter().all(|&k| k > 0),
