@@ -429,7 +429,9 @@ mod tests {
 
     #[test]
     fn the_builtin_solids_are_closed_and_the_plane_open() {
-        for (name, components) in [("bunny", 1), ("teapot", 2), ("sphere", 1), ("cube", 1)] {
+        // The teapot: three closed components once the OBJ reader drops the triangles whose
+        // corners weld together (two before, when they were kept and joined two of them).
+        for (name, components) in [("bunny", 1), ("teapot", 3), ("sphere", 1), ("cube", 1)] {
             let c = Casters::new(&proof_scene::mesh::builtin(name).unwrap(), 0);
             assert_eq!((c.components, c.open_components), (components, 0), "{name}");
         }
