@@ -13,11 +13,15 @@ pub struct Args {
     /// Directory to write into (created).
     #[arg(short, long, default_value = "target/rtl/tables")]
     out: PathBuf,
+    /// Write the table paths in proof_profile.vh relative to this directory (the WebAssembly
+    /// synthesis tools see only their working directory); absolute by default.
+    #[arg(long)]
+    relative_to: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let p = proof_fixed::Profile::load(&a.profile)?;
-    for f in proof_rtl_cosim::tables::write(&p, &a.out)? {
+    for f in proof_rtl_cosim::tables::write_relative(&p, &a.out, a.relative_to.as_deref())? {
         println!("{}", f.display());
     }
     Ok(())

@@ -77,8 +77,15 @@ pub fn header(p: &Profile, files: &[(&str, PathBuf)]) -> String {
 /// Write `log.hex`, `exp.hex`, `rsqrt_even.hex`, `rsqrt_odd.hex` and `proof_profile.vh` into
 /// `dir` (created); returns the files written. Table paths in the header are absolute.
 pub fn write(p: &Profile, dir: &Path) -> io::Result<Vec<PathBuf>> {
+    write_relative(p, dir, None)
+}
+
+/// [`write`], with the header's table paths relative to `base` where given (the WebAssembly
+/// synthesis tools of rtl/synth/run.sh see only the directory they run in: docs/rtl.md).
+pub fn write_relative(p: &Profile, dir: &Path, base: Option<&Path>) -> io::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir)?;
     let dir = std::fs::canonicalize(dir)?;
+    let base = base.map(std::fs::canonicalize).transpose()?;
     let u = Units::new(p);
     let bits = entry_bits(p);
     let tables = [
@@ -92,7 +99,11 @@ pub fn write(p: &Profile, dir: &Path) -> io::Result<Vec<PathBuf>> {
     for (param, name, t) in tables {
         let path = dir.join(name);
         std::fs::write(&path, hex(t, bits))?;
-        files.push((param, path.clone()));
+        let named = match &base {
+            Some(b) => relative(&path, b),
+            None => path.clone(),
+        };
+        files.push((param, named));
         written.push(path);
     }
     let vh = dir.join("proof_profile.vh");
@@ -101,8 +112,36 @@ pub fn write(p: &Profile, dir: &Path) -> io::Result<Vec<PathBuf>> {
     Ok(written)
 }
 
+/// `path` relative to `base` (both absolute): `..` for each of `base`'s own components.
+fn relative(path: &Path, base: &Path) -> PathBuf {
+    let p: Vec<_> = path.components().collect();
+    let b: Vec<_> = base.components().collect();
+    let common = p.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut r = PathBuf::new();
+    for _ in common..b.len() {
+        r.push("..");
+    }
+    for c in &p[common..] {
+        r.push(c);
+    }
+    r
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn relative_paths_climb_out_of_the_base() {
+        use std::path::Path;
+        assert_eq!(
+            super::relative(Path::new("/a/b/t/log.hex"), Path::new("/a/b")),
+            Path::new("t/log.hex")
+        );
+        assert_eq!(
+            super::relative(Path::new("/a/t/log.hex"), Path::new("/a/b")),
+            Path::new("../t/log.hex")
+        );
+    }
+
     use super::*;
 
     #[test]

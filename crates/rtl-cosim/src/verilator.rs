@@ -23,22 +23,16 @@ pub fn available() -> bool {
         .unwrap_or(false)
 }
 
-/// The RTL sources of the design (not the test bench), in a fixed order.
+/// The RTL sources of the design (not the test bench), in the order of the one file list
+/// `rtl/proof.f` that every flow reads (`//` comments and blank lines skipped).
 pub fn design_sources(root: &Path) -> Vec<PathBuf> {
-    [
-        "proof_leading_one.sv",
-        "proof_table.sv",
-        "proof_rsqrt.sv",
-        "proof_exponent.sv",
-        "proof_dot.sv",
-        "proof_shadow_counter.sv",
-        "proof_processor.sv",
-        "proof_decoder.sv",
-        "proof_pipeline.sv",
-    ]
-    .iter()
-    .map(|f| root.join("rtl").join(f))
-    .collect()
+    let list = root.join("rtl/proof.f");
+    let text = std::fs::read_to_string(&list).expect("rtl/proof.f");
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("//"))
+        .map(|f| root.join("rtl").join(f))
+        .collect()
 }
 
 /// A built test bench.
