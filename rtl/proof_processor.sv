@@ -13,58 +13,45 @@
 //   PLOG, PMUL, PEXP  the exponent unit: (N.A)^m                         specular
 //   TERM  k I (N.A)^x rounded, added to I_in, saturated; offered on the output
 // The cycles left over after TERM is reached are waits, so that the cycle count is Table 4's.
-`include "proof_widths.vh"
+// The profile (widths, tables, Table 4 cycles) and the command bus layout come from the one
+// generated include proof_profile.vh (`proof tables`, crates/rtl-cosim tables.rs).
 module proof_processor #(
-  parameter integer Index          = 0,
-  parameter integer Normalize      = 0,
-  parameter integer SlotBits       = 8,
-  parameter integer CoefBits       = 8,
-  parameter integer LightBits      = 8,
-  parameter integer IntensityBits  = 12,
-  parameter integer VecIntBits     = 2,
-  parameter integer VecFracBits    = 13,
-  parameter integer DotBits        = 15,
-  parameter integer ExpBits        = 10,
-  parameter integer CounterBits    = 6,
-  parameter integer TagBits        = 64,
-  parameter integer TableFracBits  = 15,
-  parameter integer LogIndexBits   = 6,
-  parameter integer ExpIndexBits   = 6,
-  parameter integer RsqrtIndexBits = 5,
-  parameter integer Interpolation  = 1,
-  parameter         LogFile        = "log.hex",
-  parameter         ExpFile        = "exp.hex",
-  parameter         RsqrtEvenFile  = "rsqrt_even.hex",
-  parameter         RsqrtOddFile   = "rsqrt_odd.hex",
-  parameter integer CyclesAmbient          = 4,
-  parameter integer CyclesAmbientNormalize = 6,
-  parameter integer CyclesDirDiffuse       = 6,
-  parameter integer CyclesDirSpecular      = 7,
-  parameter integer CyclesPosDiffuse       = 12,
-  parameter integer CyclesPosSpecular      = 13,
-  parameter integer CyclesShadow           = 2,
-  parameter integer CyclesHandover         = 1,
-  parameter integer CyclesLoadWord         = 1,
-  parameter integer CyclesPass             = 1,
-  parameter integer BusBits = `PROOF_BUS_BITS
+  parameter integer Index     = 0,
+  parameter integer Normalize = 0,
+  `include "proof_profile.vh"
 ) (
-  input  wire               clk_i,
-  input  wire               rst_ni,
-  input  wire               in_valid_i,
-  output wire               in_ready_o,
-  input  wire [BusBits-1:0] in_bus_i,
-  output wire               out_valid_o,
-  input  wire               out_ready_i,
-  output wire [BusBits-1:0] out_bus_o
+  input  logic               clk_i,
+  input  logic               rst_ni,
+  input  logic               in_valid_i,
+  output logic               in_ready_o,
+  input  logic [BusBits-1:0] in_bus_i,
+  output logic               out_valid_o,
+  input  logic               out_ready_i,
+  output logic [BusBits-1:0] out_bus_o
 );
-  `include "proof_bus.vh"
-
   // ---- Role and slot of this processor (section 3.2).
   localparam [1:0] RoleAmbient = 2'd0, RoleDiffuse = 2'd1, RoleSpecular = 2'd2;
   localparam [1:0] Role = (Index == 0) ? RoleAmbient : ((Index % 2 == 1) ? RoleDiffuse : RoleSpecular);
   localparam integer SlotIndex = (Index + 1) / 2;
   localparam [SlotBits-1:0] Slot = SlotIndex[SlotBits-1:0];
+  // The cycle counter: 8 bits hold every cost of a valid profile (Profile::validate bounds
+  // [timing]; g_cost_check below checks it).
   localparam integer CountBits = 8;
+  function automatic integer max9(input integer a, input integer b, input integer c,
+                                  input integer d, input integer e, input integer f,
+                                  input integer g, input integer h, input integer i);
+    integer m;
+    m = a;
+    if (b > m) m = b;
+    if (c > m) m = c;
+    if (d > m) m = d;
+    if (e > m) m = e;
+    if (f > m) m = f;
+    if (g > m) m = g;
+    if (h > m) m = h;
+    if (i > m) m = i;
+    max9 = m;
+  endfunction
   // k I (N.A)^x has CoefBits + LightBits + DotBits fraction bits; the bus has IntensityBits.
   localparam integer TermShift = CoefBits + LightBits + DotBits - IntensityBits;
   localparam [DotBits:0] DotOne = {1'b1, {DotBits{1'b0}}};
@@ -93,43 +80,52 @@ module proof_processor #(
   // takes the lookup off the multiplier's timing path (docs/rtl.md, Synthesis).
   localparam integer LogStep = (Normalize == 0 && CyclesDirSpecular >= 7) ? 1 : 0;
 
-  localparam [3:0] StPrep = 4'd0, StNdot = 4'd1, StNlut = 4'd2, StNmul = 4'd3, StHadd = 4'd4,
-                   StDot = 4'd5, StPlog = 4'd6, StPmul = 4'd7, StPexp = 4'd8, StTerm = 4'd9,
-                   StDone = 4'd10, StPlut = 4'd11;
+  // The step of the command in hand (docs/rtl.md "The processor, cycle by cycle"); StDone: no
+  // step left, waiting for the last cycle or for the next processor to take the result.
+  typedef enum logic [3:0] {
+    StPrep, StNdot, StNlut, StNmul, StHadd, StDot, StPlog, StPmul, StPexp, StTerm, StDone, StPlut
+  } step_e;
 
   // ---- Input fields.
-  wire [2:0]          in_op    = in_bus_i[BOp +: 3];
-  wire                in_pixel = in_bus_i[BFlags];
-  wire [SlotBits-1:0] in_slot  = in_bus_i[BSlot +: SlotBits];
-  wire [1:0]          in_lkind = in_bus_i[BLKind +: 2];
-  wire                in_mine  = (in_slot == Slot);
-  wire                in_load  = (in_op == OpDefine) || (in_op == OpRedefine);
+  logic [2:0]          in_op;
+  logic                in_pixel, in_mine, in_load;
+  logic [SlotBits-1:0] in_slot;
+  logic [1:0]          in_lkind;
+  assign in_op    = in_bus_i[BOp +: 3];
+  assign in_pixel = in_bus_i[BFlags];
+  assign in_slot  = in_bus_i[BSlot +: SlotBits];
+  assign in_lkind = in_bus_i[BLKind +: 2];
+  assign in_mine  = (in_slot == Slot);
+  assign in_load  = (in_op == OpDefine) || (in_op == OpRedefine);
 
   // ---- Handshake and sequencing state.
-  reg                 busy_q;
-  reg [CountBits-1:0] count_q, cost_q;
-  reg [3:0]           step_q;
-  reg                 second_q;   // second normalization of the half vector
-  reg [BusBits-1:0]   bus_q;
-  wire waiting   = (step_q == StTerm) || (step_q == StDone);
+  logic                 busy_q, busy_d;
+  logic [CountBits-1:0] count_q, count_d;   // the cycle of the command in hand, 1..cost_q
+  logic [CountBits-1:0] cost_q, cost_d;     // its Table 4 cycles
+  step_e                step_q, step_d;
+  logic                 second_q, second_d; // second normalization of the half vector
+  logic                 loaded_q, loaded_d; // the slot holds a light (loading mode)
+  logic [BusBits-1:0]   bus_q;
+  logic waiting, out_fire, accept;
+  assign waiting     = (step_q == StTerm) || (step_q == StDone);
   assign out_valid_o = busy_q && (count_q == cost_q) && waiting;
-  wire out_fire  = out_valid_o && out_ready_i;
-  assign in_ready_o = !busy_q || out_fire;
-  wire accept    = in_valid_i && in_ready_o;
+  assign out_fire    = out_valid_o && out_ready_i;
+  assign in_ready_o  = !busy_q || out_fire;
+  assign accept      = in_valid_i && in_ready_o;
 
   // ---- Light registers (loading mode): constant during pixel mode.
-  reg                   loaded_q;
-  reg [1:0]             lkind_q;
-  reg                   lhalf_q;
-  reg [3*LightW-1:0]    lint_q;
-  reg [3*VecW-1:0]      lvec_a_q, lvec_b_q;
+  logic [1:0]           lkind_q;
+  logic                 lhalf_q;
+  logic [3*LightW-1:0]  lint_q;
+  logic [3*VecW-1:0]    lvec_a_q, lvec_b_q;
 
   // ---- Shadow counter (section 3.3): ambient has none (its lit is always 1).
-  wire lit;
+  logic lit;
   generate
     if (Role == RoleAmbient) begin : g_no_counter
       assign lit = 1'b1;
-      wire unused_pixel = in_pixel;  // new pixel resets counters; processor 0 has none
+      logic unused_pixel;
+      assign unused_pixel = in_pixel;  // new pixel resets counters; processor 0 has none
     end else begin : g_counter
       proof_shadow_counter #(.Bits(CounterBits)) u_counter (
         .clk_i, .rst_ni,
@@ -142,7 +138,8 @@ module proof_processor #(
   endgenerate
 
   // ---- Table 4: the cycles of the accepted command in this processor.
-  wire works = (Role == RoleAmbient && Normalize != 0) || loaded_q;
+  logic works;
+  assign works = (Role == RoleAmbient && Normalize != 0) || loaded_q;
   // The data words this processor takes from a load (Table 2; crates/timing cycles.rs):
   // ambient I_a (3); diffuse I, L or I, P_p (6); specular I, H (6) or I, P_p, E (9); each
   // timing.load_word cycles.
@@ -162,41 +159,51 @@ module proof_processor #(
   // timing.handover cycles more: Table 5's one extra cycle per light (docs/timing.md).
   localparam integer HandoverInt = (Role == RoleDiffuse) ? CyclesHandover : 0;
   localparam [CountBits-1:0] CostHandover = HandoverInt[CountBits-1:0];
-  reg [CountBits-1:0] cost_d, work_d;
-  always @* begin
-    cost_d = CostHandover + work_d;
+  // Every cost fits the cycle counter (Profile::validate bounds [timing] so that it does; this
+  // checks the RTL's side at elaboration): the largest is the hand-over plus the largest work.
+  localparam integer MaxWork = max9(CyclesPass, CyclesShadow, Load9, CyclesAmbient,
+      CyclesAmbientNormalize, CyclesDirDiffuse, CyclesDirSpecular, CyclesPosDiffuse,
+      CyclesPosSpecular);
+  localparam integer MaxCost = HandoverInt + MaxWork;
+  if (MaxCost >= (1 << CountBits) || CyclesPass < 1 || CyclesShadow < 1 || CyclesLoadWord < 1)
+  begin : g_cost_check
+    $fatal(1, "processor %0d: Table 4 cost %0d does not fit CountBits = %0d (or a cost is 0)",
+           Index, MaxCost, CountBits);
   end
-  always @* begin
-    work_d = CostPass;
-    case (in_op)
+  logic [CountBits-1:0] in_cost, work;   // the accepted command's cycles
+  assign in_cost = CostHandover + work;
+  always_comb begin
+    work = CostPass;
+    unique case (in_op)
       OpDefine, OpRedefine:
-        if (in_mine) work_d = (Role == RoleAmbient) ? CostLoad3 :
+        if (in_mine) work = (Role == RoleAmbient) ? CostLoad3 :
                               (Role == RoleSpecular && in_lkind == LKindPositional) ? CostLoad9 :
                               CostLoad6;
       OpDelete:
-        if (in_mine) work_d = CostDelete;
+        if (in_mine) work = CostDelete;
       OpShadow:
-        work_d = CostShadow;
+        work = CostShadow;
       OpSurface:
         // Processor 0 costs its Table 4 cycles whether or not slot 0 holds a light; a light
         // processor of an empty slot passes I_in on.
         if (Role == RoleAmbient)
-          work_d = (Normalize != 0) ? CostAmbientNormalize : CostAmbient;
+          work = (Normalize != 0) ? CostAmbientNormalize : CostAmbient;
         else if (loaded_q && lkind_q == LKindDirectional)
-          work_d = (Role == RoleDiffuse) ? CostDirDiffuse : CostDirSpecular;
+          work = (Role == RoleDiffuse) ? CostDirDiffuse : CostDirSpecular;
         else if (loaded_q)
-          work_d = (Role == RoleDiffuse) ? CostPosDiffuse : CostPosSpecular;
+          work = (Role == RoleDiffuse) ? CostPosDiffuse : CostPosSpecular;
       default: ;
     endcase
   end
 
   // ---- The step after step_q for a surface.
   // Table 3: only the version including normalization has positional lights (and a 1/sqrt unit).
-  wire positional = (Normalize != 0) && (lkind_q == LKindPositional);
-  reg [3:0] step_next;
-  always @* begin
+  logic positional;
+  assign positional = (Normalize != 0) && (lkind_q == LKindPositional);
+  step_e step_next;
+  always_comb begin
     step_next = step_q;
-    case (step_q)
+    unique case (step_q)
       StPrep: step_next = (SerialKi != 0 && count_q != KiLast) ? StPrep :
                           ((Role == RoleAmbient) ? (Normalize != 0) : positional) ? StNdot :
                           (Role == RoleAmbient) ? StTerm : StDot;
@@ -214,7 +221,32 @@ module proof_processor #(
     endcase
   end
 
-  always @(posedge clk_i or negedge rst_ni) begin
+  // ---- The sequencer: next state, defaults first; a command is taken in the cycle the last
+  // one's result is (the systolic hand-over).
+  always_comb begin
+    busy_d   = busy_q;
+    count_d  = count_q;
+    cost_d   = cost_q;
+    step_d   = step_q;
+    second_d = second_q;
+    loaded_d = loaded_q;
+    if (accept) begin
+      busy_d   = 1'b1;
+      count_d  = {{(CountBits-1){1'b0}}, 1'b1};
+      cost_d   = in_cost;
+      second_d = 1'b0;
+      step_d   = ((in_op == OpSurface) && works) ? StPrep : StDone;
+      if (in_mine && in_load)           loaded_d = 1'b1;
+      if (in_mine && in_op == OpDelete) loaded_d = 1'b0;
+    end else begin
+      if (out_fire) busy_d = 1'b0;
+      if (busy_q && count_q != cost_q) count_d = count_q + 1'b1;
+      if (busy_q) step_d = step_next;
+      if (step_q == StHadd) second_d = 1'b1;
+    end
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       busy_q   <= 1'b0;
       count_q  <= {CountBits{1'b0}};
@@ -223,25 +255,17 @@ module proof_processor #(
       second_q <= 1'b0;
       loaded_q <= 1'b0;
     end else begin
-      if (accept) begin
-        busy_q   <= 1'b1;
-        count_q  <= {{(CountBits-1){1'b0}}, 1'b1};
-        cost_q   <= cost_d;
-        second_q <= 1'b0;
-        step_q   <= ((in_op == OpSurface) && works) ? StPrep : StDone;
-        if (in_mine && in_load)           loaded_q <= 1'b1;
-        if (in_mine && in_op == OpDelete) loaded_q <= 1'b0;
-      end else begin
-        if (out_fire) busy_q <= 1'b0;
-        if (busy_q && count_q != cost_q) count_q <= count_q + 1'b1;
-        if (busy_q) step_q <= step_next;
-        if (step_q == StHadd) second_q <= 1'b1;
-      end
+      busy_q   <= busy_d;
+      count_q  <= count_d;
+      cost_q   <= cost_d;
+      step_q   <= step_d;
+      second_q <= second_d;
+      loaded_q <= loaded_d;
     end
   end
 
   // Loaded data and the accepted command: no reset needed (guarded by loaded_q / busy_q).
-  always @(posedge clk_i) begin
+  always_ff @(posedge clk_i) begin
     if (accept) bus_q <= in_bus_i;
     if (accept && in_mine && in_load) begin
       lkind_q  <= in_lkind;
@@ -257,7 +281,7 @@ module proof_processor #(
   wire [3*VecW-1:0] point  = bus_q[BVecB +: 3*VecW];
   wire [3*CoefW-1:0] coef  = bus_q[BCoef + 3 * CoefW * Role +: 3*CoefW];
 
-  reg  [3*MulBits-1:0]     mul_a, mul_b;
+  logic  [3*MulBits-1:0]     mul_a, mul_b;
   wire [3*MulProdBits-1:0] mul_p;
   genvar g;
   generate
@@ -278,18 +302,17 @@ module proof_processor #(
   function automatic [VecW-1:0] sat_vec(input signed [VecW:0] x);
     sat_vec = (x > VecMax) ? VecMax[VecW-1:0] : (x < VecMin) ? VecMin[VecW-1:0] : x[VecW-1:0];
   endfunction
-  reg [3*(KiLow+1)-1:0] ki_q;   // k I per channel, exact (<= 2^KiLow)
-  reg [3*VecW-1:0]  xvec_q;   // the vector the 1/sqrt unit normalizes
-  reg [3*VecW-1:0]  nvec_q;   // its normalized result
-  reg [DotBits:0]   dot_q;    // N.A
-  reg [DotBits:0]   pow_q;    // (N.A)^m
+  logic [3*(KiLow+1)-1:0] ki_q;   // k I per channel, exact (<= 2^KiLow)
+  logic [3*VecW-1:0]  xvec_q;   // the vector the 1/sqrt unit normalizes
+  logic [3*VecW-1:0]  nvec_q;   // its normalized result
+  logic [DotBits:0]   dot_q;    // N.A
+  logic [DotBits:0]   pow_q;    // (N.A)^m
   wire [DotBits:0]  dot_d, pow_d;
   wire [3*VecW-1:0] normalized;  // the 1/sqrt unit's result, during NMUL
-  reg [3*VecW-1:0] to_light, eye_plus;   // P_p - P, E + (P_p - P)
-  reg [3*VecW-1:0] half_sum;             // E + normalized (P_p - P)
-  integer c;
-  always @* begin
-    for (c = 0; c < 3; c = c + 1) begin
+  logic [3*VecW-1:0] to_light, eye_plus;   // P_p - P, E + (P_p - P)
+  logic [3*VecW-1:0] half_sum;             // E + normalized (P_p - P)
+  always_comb begin
+    for (int c = 0; c < 3; c++) begin
       to_light[c*VecW +: VecW] = sat_vec($signed(lvec_a_q[c*VecW +: VecW]) - $signed(point[c*VecW +: VecW]));
       eye_plus[c*VecW +: VecW] = sat_vec($signed(lvec_b_q[c*VecW +: VecW]) + $signed(to_light[c*VecW +: VecW]));
       half_sum[c*VecW +: VecW] = sat_vec($signed(lvec_b_q[c*VecW +: VecW]) + $signed(nvec_q[c*VecW +: VecW]));
@@ -349,18 +372,18 @@ module proof_processor #(
   function automatic [MulBits-1:0] sext_vec(input [VecW-1:0] x);
     sext_vec = {{(MulBits-VecW){x[VecW-1]}}, x};
   endfunction
-  always @* begin
-    for (c = 0; c < 3; c = c + 1) begin
+  always_comb begin
+    for (int c = 0; c < 3; c++) begin
       mul_a[c*MulBits +: MulBits] = {{(MulBits-KiLow){1'b0}}, ki_q[c*(KiLow+1) +: KiLow]};
       mul_b[c*MulBits +: MulBits] = {{(MulBits-DotBits-1){1'b0}}, dx};
     end
-    case (step_q)
+    unique case (step_q)
       StPrep:
         if (SerialKi != 0) begin
           mul_a[0 +: MulBits] = {{(MulBits-CoefW){1'b0}}, coef[ki_channel*CoefW +: CoefW]};
           mul_b[0 +: MulBits] = {{(MulBits-LightW){1'b0}}, lint_q[ki_channel*LightW +: LightW]};
         end else begin
-          for (c = 0; c < 3; c = c + 1) begin
+          for (int c = 0; c < 3; c++) begin
             mul_a[c*MulBits +: MulBits] = {{(MulBits-CoefW){1'b0}}, coef[c*CoefW +: CoefW]};
             mul_b[c*MulBits +: MulBits] = {{(MulBits-LightW){1'b0}}, lint_q[c*LightW +: LightW]};
           end
@@ -370,7 +393,7 @@ module proof_processor #(
       StNmul: if (Normalize != 0) begin mul_a = ndot_a; mul_b = nmul_b; end
       StDot:
         if (Role != RoleAmbient) begin
-          for (c = 0; c < 3; c = c + 1) begin
+          for (int c = 0; c < 3; c++) begin
             mul_a[c*MulBits +: MulBits] = sext_vec(normal[c*VecW +: VecW]);
             mul_b[c*MulBits +: MulBits] = sext_vec(light_vec[c*VecW +: VecW]);
           end
@@ -382,13 +405,13 @@ module proof_processor #(
     endcase
   end
 
-  always @(posedge clk_i) begin
-    case (step_q)
+  always_ff @(posedge clk_i) begin
+    unique case (step_q)
       StPrep: begin
         if (SerialKi != 0)
           ki_q[ki_channel*(KiLow+1) +: KiLow+1] <= mul_p[0 +: KiLow+1];
         else
-          for (c = 0; c < 3; c = c + 1)
+          for (int c = 0; c < 3; c++)
             ki_q[c*(KiLow+1) +: KiLow+1] <= mul_p[c*MulProdBits +: KiLow+1];
         xvec_q <= (Role == RoleAmbient) ? normal :
                   (Role == RoleDiffuse || lhalf_q) ? to_light : eye_plus;
@@ -407,11 +430,11 @@ module proof_processor #(
   localparam integer ProdBits = KiLow + DotBits + 2;   // k I (N.A)^x <= 2^(KiLow + DotBits)
   localparam [ProdBits-1:0] TermHalf = {{(ProdBits-1){1'b0}}, 1'b1} << (TermShift - 1);
   localparam [IntW:0] IntOne = {2'b01, {IntensityBits{1'b0}}};
-  reg [3*IntW-1:0] i_out;
-  reg [ProdBits-1:0] product, term;
-  reg [IntW:0]       sum;
-  always @* begin
-    for (c = 0; c < 3; c = c + 1) begin
+  logic [3*IntW-1:0] i_out;
+  logic [ProdBits-1:0] product, term;
+  logic [IntW:0]       sum;
+  always_comb begin
+    for (int c = 0; c < 3; c++) begin
       if (Role == RoleAmbient)
         product = {{(ProdBits-KiLow-1){1'b0}}, ki_q[c*(KiLow+1) +: KiLow+1]} << DotBits;
       else if (ki_q[c*(KiLow+1) + KiLow])
@@ -432,16 +455,34 @@ module proof_processor #(
                       bus_q[BVecA-1:0]};
 
 `ifndef SYNTHESIS
-  // ---- Assertions.
-  always @(posedge clk_i) begin
+  // ---- Assertions (simulation; Verilator --assert).
+  logic               held_q;   // a result was offered and not taken last cycle
+  logic [BusBits-1:0] held_bus_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) held_q <= 1'b0;
+    else         held_q <= out_valid_o && !out_ready_i;
+  end
+  always_ff @(posedge clk_i) held_bus_q <= out_bus_o;
+  always_ff @(posedge clk_i) begin
     if (rst_ni) begin
+      // The step register holds a step (no encoding outside step_e).
+      StateValid: assert (step_q <= StPlut)
+        else $error("processor %0d: step %0d", Index, step_q);
+      // Valid is held until ready, with the same result (the valid/ready contract).
+      ValidHeldUntilReady: assert (!held_q || (out_valid_o && out_bus_o == held_bus_q))
+        else $error("processor %0d: result withdrawn or changed while not taken", Index);
       // Every step fits Table 4's cycles: TERM is reached by the last cycle.
-      if (busy_q && count_q == cost_q) assert (waiting) else $error("processor %0d: step %0d at cycle %0d of %0d", Index, step_q, count_q, cost_q);
+      StepFitsCycles: assert (!(busy_q && count_q == cost_q) || waiting)
+        else $error("processor %0d: step %0d at cycle %0d of %0d", Index, step_q, count_q, cost_q);
+      // Every cost fits its counter and is at least one cycle (g_cost_check at elaboration).
+      CostFitsCounter: assert (!accept || (in_cost != 0 && {1'b0, in_cost} == {1'b0, CostHandover} + {1'b0, work}))
+        else $error("processor %0d: cost %0d", Index, in_cost);
       // Table 3: no positional light in the version without normalization.
-      if (accept && in_mine && in_load && Normalize == 0) assert (in_lkind != LKindPositional);
+      NoPositionalWithoutNormalization: assert (!(accept && in_mine && in_load && Normalize == 0)
+                                                || in_lkind != LKindPositional);
       // Slot 0 is the ambient light, the other slots are not.
-      if (accept && in_mine && in_load) assert ((Role == RoleAmbient) == (in_lkind == LKindAmbient));
-      if (accept) assert (cost_d != 0);
+      AmbientInSlotZero: assert (!(accept && in_mine && in_load)
+                                 || ((Role == RoleAmbient) == (in_lkind == LKindAmbient)));
     end
   end
 `endif

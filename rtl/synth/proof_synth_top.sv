@@ -3,19 +3,12 @@
 // arrives 8 bits at a time into a shift register and the result leaves 8 bits at a time through
 // a multiplexer (out_sel_i). The wrapper's registers and multiplexer are counted in the figures
 // of docs/rtl.md (a few hundred logic cells); the paths it adds are register to register.
-`include "proof_widths.vh"
 module proof_synth_top #(
   parameter integer Unit       = 0,
   parameter integer Normalize  = 0,
   parameter integer Index      = 2,
   parameter integer LightPairs = 1,
   `include "proof_profile.vh"
-  parameter integer TagBits  = 64,
-  parameter integer SlotBits = 8,
-  parameter integer CmdBits_ = `PROOF_CMD_BITS,
-  parameter integer BusBits  = `PROOF_BUS_BITS,
-  parameter integer InBits   = (Unit == 0) ? BusBits : CmdBits_,
-  parameter integer OutBits  = (Unit == 0) ? BusBits : 3 * (IntensityBits + 1) + TagBits
 ) (
   input  wire       clk_i,
   input  wire       rst_ni,
@@ -28,6 +21,8 @@ module proof_synth_top #(
   input  wire [6:0] out_sel_i,
   output wire [7:0] out_byte_o
 );
+  localparam integer InBits  = (Unit == 0) ? BusBits : CmdBits;
+  localparam integer OutBits = (Unit == 0) ? BusBits : 3 * IntW + TagBits;
   reg [InBits-1:0]  in_q;
   reg [OutBits+7:0] out_q;
   always @(posedge clk_i) if (in_shift_i) in_q <= {in_q[InBits-9:0], in_byte_i};
@@ -35,38 +30,14 @@ module proof_synth_top #(
   wire [OutBits-1:0] result;
   generate
     if (Unit == 0) begin : g_processor
-      proof_processor #(
-        .Index(Index), .Normalize(Normalize), .SlotBits(SlotBits), .CoefBits(CoefBits),
-        .LightBits(LightBits), .IntensityBits(IntensityBits), .VecIntBits(VecIntBits),
-        .VecFracBits(VecFracBits), .DotBits(DotBits), .ExpBits(ExpBits),
-        .CounterBits(CounterBits), .TagBits(TagBits), .TableFracBits(TableFracBits),
-        .LogIndexBits(LogIndexBits), .ExpIndexBits(ExpIndexBits),
-        .RsqrtIndexBits(RsqrtIndexBits), .Interpolation(Interpolation), .LogFile(LogFile),
-        .ExpFile(ExpFile), .RsqrtEvenFile(RsqrtEvenFile), .RsqrtOddFile(RsqrtOddFile),
-        .CyclesAmbient(CyclesAmbient), .CyclesAmbientNormalize(CyclesAmbientNormalize),
-        .CyclesDirDiffuse(CyclesDirDiffuse), .CyclesDirSpecular(CyclesDirSpecular),
-        .CyclesPosDiffuse(CyclesPosDiffuse), .CyclesPosSpecular(CyclesPosSpecular),
-        .CyclesShadow(CyclesShadow), .CyclesHandover(CyclesHandover),
-        .CyclesLoadWord(CyclesLoadWord), .CyclesPass(CyclesPass)) u_unit (
+      proof_processor #(.Index(Index), .Normalize(Normalize)) u_unit (
         .clk_i, .rst_ni, .in_valid_i, .in_ready_o, .in_bus_i(in_q),
         .out_valid_o(valid), .out_ready_i, .out_bus_o(result));
     end else begin : g_pipeline
-      proof_pipeline #(
-        .LightPairs(LightPairs), .Normalize(Normalize), .SlotBits(SlotBits), .CoefBits(CoefBits),
-        .LightBits(LightBits), .IntensityBits(IntensityBits), .VecIntBits(VecIntBits),
-        .VecFracBits(VecFracBits), .DotBits(DotBits), .ExpBits(ExpBits),
-        .CounterBits(CounterBits), .TagBits(TagBits), .TableFracBits(TableFracBits),
-        .LogIndexBits(LogIndexBits), .ExpIndexBits(ExpIndexBits),
-        .RsqrtIndexBits(RsqrtIndexBits), .Interpolation(Interpolation), .LogFile(LogFile),
-        .ExpFile(ExpFile), .RsqrtEvenFile(RsqrtEvenFile), .RsqrtOddFile(RsqrtOddFile),
-        .CyclesAmbient(CyclesAmbient), .CyclesAmbientNormalize(CyclesAmbientNormalize),
-        .CyclesDirDiffuse(CyclesDirDiffuse), .CyclesDirSpecular(CyclesDirSpecular),
-        .CyclesPosDiffuse(CyclesPosDiffuse), .CyclesPosSpecular(CyclesPosSpecular),
-        .CyclesShadow(CyclesShadow), .CyclesHandover(CyclesHandover),
-        .CyclesLoadWord(CyclesLoadWord), .CyclesPass(CyclesPass)) u_unit (
+      proof_pipeline #(.LightPairs(LightPairs), .Normalize(Normalize)) u_unit (
         .clk_i, .rst_ni, .cmd_valid_i(in_valid_i), .cmd_ready_o(in_ready_o), .cmd_i(in_q),
-        .out_valid_o(valid), .out_ready_i, .out_intensity_o(result[3*(IntensityBits+1)-1:0]),
-        .out_tag_o(result[OutBits-1:3*(IntensityBits+1)]), .tap_valid_o(), .tap_intensity_o());
+        .out_valid_o(valid), .out_ready_i, .out_intensity_o(result[3*IntW-1:0]),
+        .out_tag_o(result[OutBits-1:3*IntW]), .tap_valid_o(), .tap_intensity_o());
     end
   endgenerate
   always @(posedge clk_i) if (valid && out_ready_i) out_q <= {8'd0, result};

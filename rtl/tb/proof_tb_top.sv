@@ -1,28 +1,24 @@
 // proof_tb_top: the co-simulation top. Both processor versions of one profile in one Verilator
 // model (one build): sel_i picks the pipeline a stream drives. The profile's widths, table files
-// and Table 4 cycles come from proof_profile.vh, written by `proof tables` (the generator the
-// golden model shares); SimplePairs / NormalizingPairs (-G) give each pipeline's P + R.
-`include "proof_widths.vh"
+// and Table 4 cycles and the bus layout come from proof_profile.vh, written by `proof tables` (the
+// generator the golden model shares); SimplePairs / NormalizingPairs (-G) give each pipeline's P + R.
 module proof_tb_top #(
   parameter integer SimplePairs      = 2,
   parameter integer NormalizingPairs = 3,
+  localparam integer MaxProcessors = 2 * ((SimplePairs > NormalizingPairs) ? SimplePairs : NormalizingPairs) + 1,
   `include "proof_profile.vh"
-  parameter integer TagBits  = 64,
-  parameter integer SlotBits = 8,
-  parameter integer CmdBits_ = `PROOF_CMD_BITS,
-  parameter integer MaxProcessors = 2 * ((SimplePairs > NormalizingPairs) ? SimplePairs : NormalizingPairs) + 1
 ) (
   input  wire                            clk_i,
   input  wire                            rst_ni,
   input  wire                            sel_i,          // 0: without, 1: including normalization
   input  wire                            cmd_valid_i,
   output wire                            cmd_ready_o,
-  input  wire [CmdBits_-1:0]             cmd_i,
+  input  wire [CmdBits-1:0]              cmd_i,
   output wire                            out_valid_o,
-  output wire [3*(IntensityBits+1)-1:0]  out_intensity_o,
+  output wire [3*IntW-1:0]               out_intensity_o,
   output wire [TagBits-1:0]              out_tag_o,
   output wire [MaxProcessors-1:0]        tap_valid_o,
-  output wire [MaxProcessors*3*(IntensityBits+1)-1:0] tap_intensity_o
+  output wire [MaxProcessors*3*IntW-1:0] tap_intensity_o
 );
   localparam integer IW3 = 3 * (IntensityBits + 1);
   localparam integer NS = 2 * SimplePairs + 1, NN = 2 * NormalizingPairs + 1;
@@ -35,18 +31,7 @@ module proof_tb_top #(
   wire [NN*IW3-1:0] tap_int_n;
 
 `define PROOF_TB_PIPELINE(NAME, PAIRS, NORM, IDX, TV, TI) \
-  proof_pipeline #(.LightPairs(PAIRS), .Normalize(NORM), .SlotBits(SlotBits), \
-    .CoefBits(CoefBits), .LightBits(LightBits), .IntensityBits(IntensityBits), \
-    .VecIntBits(VecIntBits), .VecFracBits(VecFracBits), .DotBits(DotBits), .ExpBits(ExpBits), \
-    .CounterBits(CounterBits), .TagBits(TagBits), .TableFracBits(TableFracBits), \
-    .LogIndexBits(LogIndexBits), .ExpIndexBits(ExpIndexBits), .RsqrtIndexBits(RsqrtIndexBits), \
-    .Interpolation(Interpolation), .LogFile(LogFile), .ExpFile(ExpFile), \
-    .RsqrtEvenFile(RsqrtEvenFile), .RsqrtOddFile(RsqrtOddFile), \
-    .CyclesAmbient(CyclesAmbient), .CyclesAmbientNormalize(CyclesAmbientNormalize), \
-    .CyclesDirDiffuse(CyclesDirDiffuse), .CyclesDirSpecular(CyclesDirSpecular), \
-    .CyclesPosDiffuse(CyclesPosDiffuse), .CyclesPosSpecular(CyclesPosSpecular), \
-    .CyclesShadow(CyclesShadow), .CyclesHandover(CyclesHandover), \
-    .CyclesLoadWord(CyclesLoadWord), .CyclesPass(CyclesPass)) NAME ( \
+  proof_pipeline #(.LightPairs(PAIRS), .Normalize(NORM)) NAME ( \
     .clk_i, .rst_ni, .cmd_valid_i(cmd_valid_i && (sel_i == IDX)), .cmd_ready_o(ready[IDX]), \
     .cmd_i, .out_valid_o(valid[IDX]), .out_ready_i(1'b1), .out_intensity_o(intensity[IDX]), \
     .out_tag_o(tag[IDX]), .tap_valid_o(TV), .tap_intensity_o(TI));

@@ -77,6 +77,10 @@ pub struct Tables {
     pub interpolation: bool,
 }
 
+/// The most cycles any one `[timing]` cost may have (`Profile::validate`): the RTL counts a
+/// command's cycles, at most `handover + 9 * load_word`, in 8 bits.
+pub const MAX_CYCLES: u32 = 25;
+
 /// Table 4's cycle counts and the assumed clock (section 4), as data for the timing model.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -200,6 +204,25 @@ impl Profile {
         ] {
             range(key, v, 0, 12.min(t.frac_bits))?;
         }
+        // [timing]: every cost in 1..=MAX_CYCLES (the hand-over and the markers may be 0), so
+        // that the RTL's 8-bit cycle counter holds the largest cost, a hand-over plus a 9-word
+        // load: 25 + 9 * 25 = 250 < 256 (rtl/proof_processor.sv g_cost_check).
+        let c = &self.timing;
+        for (key, v, lo) in [
+            ("timing.ambient", c.ambient, 1),
+            ("timing.ambient_normalize", c.ambient_normalize, 1),
+            ("timing.directional_diffuse", c.directional_diffuse, 1),
+            ("timing.directional_specular", c.directional_specular, 1),
+            ("timing.positional_diffuse", c.positional_diffuse, 1),
+            ("timing.positional_specular", c.positional_specular, 1),
+            ("timing.shadow", c.shadow, 1),
+            ("timing.handover", c.handover, 0),
+            ("timing.load_word", c.load_word, 1),
+            ("timing.pass", c.pass, 1),
+            ("timing.marker", c.marker, 0),
+        ] {
+            range(key, v, lo, MAX_CYCLES)?;
+        }
         if !(self.timing.clock_mhz > 0.0 && self.timing.clock_mhz.is_finite()) {
             return Err(ProfileError::Invalid {
                 path: path.to_string(),
@@ -256,6 +279,17 @@ mod tests {
         let text = BUILTIN[0].1.replace("dot_bits = 15", "dot_bits = 40");
         let e = Profile::parse(&text, "x.toml").unwrap_err().to_string();
         assert!(e.contains("formats.dot_bits = 40"), "{e}");
+    }
+
+    #[test]
+    fn timing_beyond_the_rtl_counter_is_refused() {
+        // 26 cycles: a hand-over plus a 9-word load could pass the RTL's 8-bit counter.
+        let text = BUILTIN[0].1.replace("load_word = 1", "load_word = 30");
+        let e = Profile::parse(&text, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("timing.load_word = 30"), "{e}");
+        let text = BUILTIN[0].1.replace("shadow = 2", "shadow = 0");
+        let e = Profile::parse(&text, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("timing.shadow = 0"), "{e}");
     }
 
     #[test]

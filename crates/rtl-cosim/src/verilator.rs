@@ -67,6 +67,8 @@ pub fn build(
         "-Wno-fatal",
         "-Wno-lint",
         "-Wno-style",
+        // The elaboration checks ($fatal in a generate block) stop the build.
+        "-Werror-USERFATAL",
     ])
     .args(["--top-module", "proof_tb_top", "-o", "proof_tb"])
     .arg(format!("-GSimplePairs={simple_pairs}"))
@@ -128,11 +130,13 @@ pub fn run(b: &Build, cmd: &Path, exp: &Path, normalizing: bool) -> Result<Run> 
     })
 }
 
-/// `verilator --lint-only -Wall` of the design with its waiver file; the messages, empty if clean.
-pub fn lint(root: &Path) -> Result<String> {
+/// `verilator --lint-only -Wall` of the design with its waiver file, with the generated profile
+/// include of `tables` (a [`Build`]'s); the messages, empty if clean.
+pub fn lint(root: &Path, tables: &Path) -> Result<String> {
     let out = Command::new("verilator")
         .args(["--lint-only", "-Wall", "--top-module", "proof_pipeline"])
         .arg(format!("+incdir+{}", root.join("rtl").display()))
+        .arg(format!("+incdir+{}", tables.display()))
         .arg(root.join("rtl/lint.vlt"))
         .args(design_sources(root))
         .output()

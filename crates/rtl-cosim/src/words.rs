@@ -1,5 +1,5 @@
 //! The test bench's command words (docs/rtl.md "Command word"): one command per line, the
-//! packed bits of the RTL's command bus (rtl/proof_bus.vh) in hex, most significant digit first.
+//! packed bits of the RTL's command bus ([`Layout`], generated into proof_profile.vh) in hex, most significant digit first.
 //! *new frame*, *new scanline* and *new pixel* become flags on the next command (profile
 //! `timing.marker = 0`: they cost no cycles); markers after the last command are dropped.
 
@@ -18,12 +18,22 @@ pub mod op {
     pub const SHADOW: u64 = 5;
 }
 
+/// Light kinds of the `BLKind` field.
+pub mod kind {
+    pub const AMBIENT: u64 = 0;
+    pub const DIRECTIONAL: u64 = 1;
+    pub const POSITIONAL: u64 = 2;
+}
+
 /// Marker flags carried by a command: bit 0 new pixel, 1 new scanline, 2 new frame.
 pub const FLAG_PIXEL: u64 = 1;
 pub const FLAG_SCANLINE: u64 = 2;
 pub const FLAG_FRAME: u64 = 4;
 
-/// The field widths of the bus for a profile (the same formulas as proof_bus.vh).
+/// The command bus of the RTL for a profile: field widths and, in [`Layout::fields`], the one
+/// table of its fields in order (LSB first). This is the bus layout's one home: `proof tables`
+/// writes it into the generated `proof_profile.vh` (localparams `BOp` .. `BusBits`) that every
+/// RTL module includes, and [`pack`] fills the fields in the same order (a test checks both).
 #[derive(Debug, Clone, Copy)]
 pub struct Layout {
     pub coef: u32,
@@ -44,18 +54,44 @@ impl Layout {
             intensity: f.intensity_bits + 1,
         }
     }
-    /// Bits of a command word (`CmdBits`).
+    /// The bus fields in order, LSB first: the Verilog name of each field's offset and its
+    /// width. The decoder receives the fields up to `BTag` (`CmdBits`); the processors' bus adds
+    /// `BInt` (`I_in` / `I_out`).
+    pub fn fields(&self) -> [(&'static str, u32); 13] {
+        [
+            ("BOp", 3),                // Op* below
+            ("BFlags", 3),             // new pixel, new scanline, new frame
+            ("BSlot", SLOT_BITS),      // light slot (0: ambient)
+            ("BLKind", 2),             // LKind* below
+            ("BHalf", 1),              // positional: true half vector (DESIGN §3)
+            ("BOpens", 1),             // shadow polygon opens (+1) / closes (-1)
+            ("BLInt", 3 * self.light), // I_a / I_d / I_p, 3 channels
+            ("BCoef", 9 * self.coef),  // k_a, k_d, k_s, 3 channels each
+            ("BVecA", 3 * self.vec),   // surface N; light L or P_p
+            ("BVecB", 3 * self.vec),   // surface P; light H or E
+            ("BM", self.exp),          // highlight exponent m
+            ("BTag", TAG_BITS),
+            ("BInt", 3 * self.intensity), // I_in / I_out, 3 channels
+        ]
+    }
+    /// The offset of field `name` (one of [`Layout::fields`]).
+    pub fn offset(&self, name: &str) -> u32 {
+        let mut at = 0;
+        for (n, w) in self.fields() {
+            if n == name {
+                return at;
+            }
+            at += w;
+        }
+        panic!("no bus field {name}")
+    }
+    /// Bits of a command word (`CmdBits`): every field before `BInt`.
     pub fn cmd_bits(&self) -> u32 {
-        3 + 3
-            + SLOT_BITS
-            + 2
-            + 1
-            + 1
-            + 3 * self.light
-            + 9 * self.coef
-            + 6 * self.vec
-            + self.exp
-            + TAG_BITS
+        self.offset("BInt")
+    }
+    /// Bits of the processors' bus (`BusBits`).
+    pub fn bus_bits(&self) -> u32 {
+        self.fields().iter().map(|f| f.1).sum()
     }
 }
 
@@ -126,10 +162,10 @@ pub fn pack(c: &Command, flags: u64, l: &Layout) -> Option<String> {
     match *c {
         Command::Define { light, .. } | Command::Redefine { light, .. } => {
             let (kind, half) = match light {
-                LightData::Ambient { .. } => (0, 0),
-                LightData::Directional { .. } => (1, 0),
+                LightData::Ambient { .. } => (kind::AMBIENT, 0),
+                LightData::Directional { .. } => (kind::DIRECTIONAL, 0),
                 LightData::Positional { highlight, .. } => {
-                    (2, (highlight == Highlight::Half) as u64)
+                    (kind::POSITIONAL, (highlight == Highlight::Half) as u64)
                 }
             };
             b.put(kind, 2);
@@ -189,5 +225,73 @@ pub fn marker_flag(c: &Command) -> u64 {
         Command::NewScanline => FLAG_SCANLINE,
         Command::NewPixel => FLAG_PIXEL,
         _ => 0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proof_fixed::{Coefficient, Vector};
+    use proof_stream::{Material, ShadowPolygon, Surface};
+
+    /// Bits [lo, lo + w) of a hex word, most significant digit first.
+    fn field(hex: &str, lo: u32, w: u32) -> u64 {
+        let bits: Vec<u8> = hex
+            .chars()
+            .rev()
+            .flat_map(|c| {
+                let n = c.to_digit(16).unwrap();
+                (0..4).map(move |b| ((n >> b) & 1) as u8)
+            })
+            .collect();
+        (0..w).fold(0, |v, b| v | ((bits[(lo + b) as usize] as u64) << b))
+    }
+
+    /// The Rust packing and the generated Verilog layout agree: every field `pack` writes lies
+    /// at the offset of its name in [`Layout::fields`] (the offsets proof_profile.vh gives the
+    /// RTL), and the word is `CmdBits` long.
+    #[test]
+    fn pack_puts_every_field_at_its_layout_offset() {
+        let p = Profile::default_profile();
+        let l = Layout::new(&p);
+        let at = |n| l.offset(n);
+        let material = Material {
+            ka: [Coefficient(1), Coefficient(2), Coefficient(3)],
+            kd: [Coefficient(4), Coefficient(5), Coefficient(6)],
+            ks: [Coefficient(7), Coefficient(8), Coefficient(9)],
+            m: 0x155,
+        };
+        let s = Surface {
+            normal: Vector::from_raw([11, -12, 13]),
+            point: Vector::from_raw([-21, 22, -23]),
+            material,
+            tag: 0xDEAD_BEEF_0123_4567,
+        };
+        let w = pack(&Command::Object(Object::Surface(s)), FLAG_PIXEL, &l).unwrap();
+        assert_eq!(w.len() as u32, l.cmd_bits().div_ceil(4));
+        assert_eq!(field(&w, at("BOp"), 3), op::SURFACE);
+        assert_eq!(field(&w, at("BFlags"), 3), FLAG_PIXEL);
+        assert_eq!(field(&w, at("BCoef"), l.coef), 1);
+        assert_eq!(field(&w, at("BCoef") + 6 * l.coef, l.coef), 7);
+        assert_eq!(field(&w, at("BCoef") + 8 * l.coef, l.coef), 9);
+        let m = (1u64 << l.vec) - 1;
+        assert_eq!(field(&w, at("BVecA") + l.vec, l.vec), (-12i64 as u64) & m);
+        assert_eq!(
+            field(&w, at("BVecB") + 2 * l.vec, l.vec),
+            (-23i64 as u64) & m
+        );
+        assert_eq!(field(&w, at("BM"), l.exp), 0x155);
+        assert_eq!(field(&w, at("BTag"), TAG_BITS), 0xDEAD_BEEF_0123_4567);
+        let sh = ShadowPolygon {
+            light: 3,
+            opens: true,
+            tag: 0x42,
+        };
+        let w = pack(&Command::Object(Object::Shadow(sh)), 0, &l).unwrap();
+        assert_eq!(field(&w, at("BOp"), 3), op::SHADOW);
+        assert_eq!(field(&w, at("BSlot"), SLOT_BITS), 3);
+        assert_eq!(field(&w, at("BOpens"), 1), 1);
+        assert_eq!(field(&w, at("BTag"), TAG_BITS), 0x42);
+        assert_eq!(l.bus_bits(), l.cmd_bits() + 3 * l.intensity);
     }
 }

@@ -64,14 +64,28 @@ fn rtl_matches_golden_and_timing_models() {
         return;
     }
     let root = verilator::repo_root();
-    let lint = verilator::lint(&root).unwrap();
+    let p = Profile::default_profile();
+    let b = verilator::build(&p, &dir(), SIMPLE_PAIRS, NORMALIZING_PAIRS).unwrap();
+    let lint = verilator::lint(&root, &b.tables).unwrap();
     assert!(
         lint.is_empty(),
         "verilator --lint-only -Wall is not clean:\n{lint}"
     );
-
-    let p = Profile::default_profile();
-    let b = verilator::build(&p, &dir(), SIMPLE_PAIRS, NORMALIZING_PAIRS).unwrap();
+    // The elaboration check: a cost past the 8-bit cycle counter stops the build (a profile
+    // that Profile::validate refuses, written by hand into a copy of the generated include).
+    let bad = dir().join("bad-tables");
+    std::fs::create_dir_all(&bad).unwrap();
+    let vh = std::fs::read_to_string(b.tables.join("proof_profile.vh")).unwrap();
+    let vh = vh.replace(
+        "CyclesPosSpecular        = 13,",
+        "CyclesPosSpecular        = 300,",
+    );
+    std::fs::write(bad.join("proof_profile.vh"), vh).unwrap();
+    let lint = verilator::lint(&root, &bad).unwrap();
+    assert!(
+        lint.contains("does not fit CountBits"),
+        "an oversized cost must fail elaboration:\n{lint}"
+    );
 
     // Seeded random streams, >= 10^5 surfaces per version.
     for (v, seed) in [
