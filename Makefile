@@ -1,5 +1,6 @@
 # The two commands of the README. `make run` renders the main job; `make test` is every check
-# CI runs (.ci/run calls exactly `make test`).
+# CI runs (.ci/run calls exactly `make test`), including the smoke synthesis of one processor
+# (rtl/synth/run.sh smoke, Yosys only, about a minute).
 CARGO ?= cargo
 PROOF := target/release/proof
 
@@ -20,3 +21,4 @@ test: deps
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 	$(CARGO) test --workspace --release
+	bash rtl/synth/run.sh smoke

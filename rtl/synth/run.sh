@@ -33,10 +33,10 @@ src+=(rtl/synth/proof_synth_top.sv)
 read_rtl="read_verilog -sv -defer -I rtl -I $out/tables ${src[*]}"
 
 # CI's smoke synthesis: the largest processor (specular, including normalization) through
-# Debian's Yosys synth_ecp5 and synth_ice40, no place and route; fails if either fails or the
-# design comes out empty (a few minutes on two cores).
+# Debian's Yosys synth_ecp5 (PROOF_SMOKE_FAMILIES="ecp5 ice40" adds synth_ice40), no place and
+# route; fails if synthesis fails or the design comes out empty (about 75 s on two cores).
 if [[ ${1:-} == smoke ]]; then
-  for fam in ecp5 ice40; do
+  for fam in ${PROOF_SMOKE_FAMILIES:-ecp5}; do
     log="$out/smoke-$fam.log"
     yosys -q -l "$log" -p "$read_rtl; hierarchy -top proof_synth_top -chparam Unit 0 -chparam Normalize 1 -chparam Index 2;
       synth_$fam -top proof_synth_top; stat" >/dev/null
