@@ -4,7 +4,12 @@
 // processor -- against NAME.exp (golden model + timing model). It stops at the first mismatch
 // and prints cycle, pixel, processor, field, expected and actual.
 //
-//   proof_tb --cmd NAME.cmd --exp NAME.exp --sel 0|1
+//   proof_tb --cmd NAME.cmd --exp NAME.exp --sel 0|1 [--out NAME.out]
+//
+// A line "D CYCLE" of NAME.cmd holds the next command back until CYCLE (the pipeline has
+// drained: a frame starting on an empty pipeline, as crates/timing frame.rs times it). With
+// --out, every surface leaving the pipeline is written as "cycle tag r g b" (hex), the RTL's
+// own outputs for the filter stage (`proof render --rtl`).
 #include "Vproof_tb_top.h"
 #include "verilated.h"
 #include <cstdint>
@@ -64,24 +69,38 @@ int main(int argc, char** argv) {
   Verilated::commandArgs(argc, argv);
   const char* cmd_path = nullptr;
   const char* exp_path = nullptr;
+  const char* out_path = nullptr;
   int sel = -1;
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--cmd")) cmd_path = argv[++i];
     else if (!std::strcmp(argv[i], "--exp")) exp_path = argv[++i];
     else if (!std::strcmp(argv[i], "--sel")) sel = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--out")) out_path = argv[++i];
   }
   if (!cmd_path || !exp_path || (sel != 0 && sel != 1)) Fail("usage: proof_tb --cmd F --exp F --sel 0|1");
 
   // ---- Read the command words and the expectations.
   std::vector<std::string> words;
+  std::vector<uint64_t> hold;  // the cycle before which each word is not offered
+  uint64_t hold_next = 0;
   char line[1024];
   FILE* f = std::fopen(cmd_path, "r");
   if (!f) Fail("cannot open the command file");
   while (std::fgets(line, sizeof line, f)) {
     if (line[0] == '#') continue;
+    if (line[0] == 'D') {
+      unsigned long long t;
+      if (std::sscanf(line, "D %llu", &t) != 1) Fail("bad D line");
+      hold_next = t;
+      continue;
+    }
     std::string s(line);
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    if (!s.empty()) words.push_back(s);
+    if (!s.empty()) {
+      words.push_back(s);
+      hold.push_back(hold_next);
+      hold_next = 0;
+    }
   }
   std::fclose(f);
 
@@ -116,6 +135,8 @@ int main(int argc, char** argv) {
   std::fclose(f);
 
   // ---- Reset, then one command offered per cycle while the pipeline takes them.
+  FILE* out = nullptr;
+  if (out_path && !(out = std::fopen(out_path, "w"))) Fail("cannot open the output file");
   auto* top = new Vproof_tb_top;
   top->sel_i = sel;
   top->clk_i = 0;
@@ -147,7 +168,7 @@ int main(int argc, char** argv) {
   while (left > 0) {
     // Offer the next command.
     top->clk_i = 0;
-    top->cmd_valid_i = next < words.size();
+    top->cmd_valid_i = next < words.size() && cycle >= hold[next];
     if (next < words.size()) SetHex(top->cmd_i, words[next]);
     top->eval();
     // Sample the transfers of this cycle's rising edge.
@@ -172,6 +193,12 @@ int main(int argc, char** argv) {
             if (got != e.rgb[c]) mismatch(p, &e, "out_intensity", e.rgb[c], got, true);
           }
           ++outputs;
+          if (out)
+            std::fprintf(out, "%llu %llx %llx %llx %llx\n", static_cast<unsigned long long>(cycle),
+                         static_cast<unsigned long long>(top->out_tag_o),
+                         static_cast<unsigned long long>(Bits(top->out_intensity_o, 0, ch)),
+                         static_cast<unsigned long long>(Bits(top->out_intensity_o, ch, ch)),
+                         static_cast<unsigned long long>(Bits(top->out_intensity_o, 2 * ch, ch)));
         }
         q.pop_front();
         --left;
@@ -187,6 +214,7 @@ int main(int argc, char** argv) {
   }
   std::printf("PASS surfaces=%zu processor_outputs=%zu commands=%zu cycles=%llu\n", outputs,
               outputs * static_cast<size_t>(processors), next, static_cast<unsigned long long>(cycle));
+  if (out) std::fclose(out);
   top->final();
   delete top;
   return 0;

@@ -4,6 +4,7 @@ mod accuracy;
 mod cost;
 mod output;
 mod render;
+mod rtl;
 mod shade;
 mod simulate;
 mod stream_cmd;

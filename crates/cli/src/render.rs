@@ -67,6 +67,16 @@ pub struct Args {
     /// Print pixel X,Y's object list and each processor's I_in -> I_out.
     #[arg(long, value_name = "X,Y")]
     pub pixel: Option<String>,
+    /// Shade on the RTL: the frame's stream through Verilator models of the pipeline (every
+    /// processor checked against the golden and timing models), its cycles reported.
+    #[arg(long)]
+    pub rtl: bool,
+    /// With --rtl: the parallel pipelines p.
+    #[arg(long, default_value_t = 1, requires = "rtl")]
+    pub pipelines: usize,
+    /// With --rtl: how pixels are dealt to the pipelines (pixels, scanlines, tiles, tiles:WxH).
+    #[arg(long, default_value = "pixels", requires = "rtl")]
+    pub deal: String,
 }
 
 fn parse_pair(s: &str, sep: char, what: &str) -> Result<(u32, u32)> {
@@ -183,15 +193,36 @@ pub fn run(a: Args) -> Result<()> {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_message("rendering");
+    let deal = proof_timing::Deal::parse(&a.deal).map_err(|e| anyhow::anyhow!("--deal: {e}"))?;
+    if a.rtl && !matches!(choice, ShadingChoice::Exact | ShadingChoice::Simple) {
+        bail!(
+            "--rtl shades exact or simple (the processors' fixed point), not {}",
+            choice.name()
+        );
+    }
     let options = Options {
         golden: a.stats,
-        record: a.stream.is_some(),
+        record: a.stream.is_some() || a.rtl,
     };
     // 4. Filter stage (with the box filter, band by band as the bands are shaded), and the PNG.
     let shaded = frame.render(options, &|| bar.inc(1))?;
     bar.finish_and_clear();
     phase("object, shading and filter stages");
-    let pixels = &shaded.image;
+    let rtl_image = if a.rtl {
+        let image = crate::rtl::render(&frame, &profile, &shaded.commands, a.pipelines, deal)?;
+        println!(
+            "rtl: the image is {} the shading path's",
+            if image == shaded.image {
+                "identical to"
+            } else {
+                "DIFFERENT from"
+            }
+        );
+        Some(image)
+    } else {
+        None
+    };
+    let pixels = rtl_image.as_ref().unwrap_or(&shaded.image);
     let encoding = match scene.image.encoding {
         Encoding::Srgb8 => proof_filter::Encoding::Srgb8,
         Encoding::Linear16 => proof_filter::Encoding::Linear16,

@@ -31,6 +31,24 @@ pub struct Prepared {
     pub processors: usize,
     /// The cycle at which the last surface leaves the pipeline.
     pub last_cycle: u64,
+    /// With a drain ([`prepare_drained`]): the cycle the frame starts at, on an empty pipeline.
+    pub frame_start: u64,
+    /// The cycle at which the last command of any kind leaves the last processor.
+    pub last_leave: u64,
+}
+
+/// [`prepare`], with the pipeline drained before command `drain` (a *new frame*): the test
+/// bench holds that command back until every earlier one has left the last processor, and the
+/// timing model starts the frame from empty pipelines at that cycle (`Prepared::frame_start`),
+/// as crates/timing frame.rs times a frame.
+pub fn prepare_drained(
+    stream: &Stream,
+    profile: &Profile,
+    dir: &Path,
+    name: &str,
+    drain: usize,
+) -> Result<Prepared> {
+    prepare_inner(stream, profile, dir, name, Mutation::None, Some(drain))
 }
 
 /// Write `dir/NAME.cmd` and `dir/NAME.exp` for `stream`.
@@ -40,6 +58,17 @@ pub fn prepare(
     dir: &Path,
     name: &str,
     mutation: Mutation,
+) -> Result<Prepared> {
+    prepare_inner(stream, profile, dir, name, mutation, None)
+}
+
+fn prepare_inner(
+    stream: &Stream,
+    profile: &Profile,
+    dir: &Path,
+    name: &str,
+    mutation: Mutation,
+    drain: Option<usize>,
 ) -> Result<Prepared> {
     if profile.timing.marker != 0 {
         bail!("the RTL carries new frame / scanline / pixel as flags: profile timing.marker must be 0");
@@ -78,7 +107,18 @@ pub fn prepare(
         profile.name, header.light_pairs, n
     );
     let (mut flags, mut commands, mut surfaces, mut last) = (0u64, 0usize, 0usize, 0u64);
+    // The cycle the stream waits from (0, or the frame's start after a drain).
+    let (mut base, mut frame_start, mut last_leave) = (0u64, 0u64, 0u64);
     for (index, c) in stream.commands.iter().enumerate() {
+        if drain == Some(index) {
+            // Every earlier command has left the last processor: the frame starts one cycle
+            // later on an empty pipeline, the stream waiting from then on.
+            base = leave[n - 1] + 1;
+            frame_start = base;
+            leave.iter_mut().for_each(|l| *l = base);
+            check = Timing::new(cycles.handover(), 0);
+            let _ = writeln!(cmd, "D {base}");
+        }
         // The golden model: every command, in order.
         steps.clear();
         let shaded = golden.command_traced(c, Some(&mut steps));
@@ -98,7 +138,7 @@ pub fn prepare(
             .map_err(|m| anyhow::anyhow!("command {index} ({}): {m}", c.name()))?
             .with_context(|| format!("command {index} costs no cycles"))?
             .to_vec();
-        let mut arrive = 0u64;
+        let mut arrive = base;
         for i in 0..n {
             let start = arrive.max(leave[i]);
             let finish = start + cost[i] as u64;
@@ -112,8 +152,9 @@ pub fn prepare(
             }
         }
         let (_, out) = check.push(&cost, 0);
+        last_leave = leave[n - 1];
         assert_eq!(
-            out,
+            out + base,
             leave[n - 1],
             "the leave times agree with proof_timing::Pipeline"
         );
@@ -146,5 +187,7 @@ pub fn prepare(
         surfaces,
         processors: n,
         last_cycle: last,
+        frame_start,
+        last_leave,
     })
 }

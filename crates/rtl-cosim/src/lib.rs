@@ -5,6 +5,7 @@
 //! Verilator build and run ([`verilator`]).
 
 pub mod expect;
+pub mod frame;
 pub mod tables;
 pub mod verilator;
 pub mod words;

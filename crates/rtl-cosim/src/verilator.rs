@@ -101,6 +101,50 @@ pub fn build(
     })
 }
 
+/// [`build`], reused where `dir` holds a build of the same profile, pipeline sizes and
+/// sources (a stamp of their text beside it).
+pub fn build_cached(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+) -> Result<Build> {
+    use std::hash::{Hash, Hasher};
+    let root = repo_root();
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    format!("{profile:?} {simple_pairs} {normalizing_pairs}").hash(&mut h);
+    let mut files = design_sources(&root);
+    files.extend(
+        [
+            "rtl/tb/proof_tb_top.sv",
+            "rtl/tb/tb_main.cpp",
+            "rtl/proof.f",
+        ]
+        .map(|f| root.join(f)),
+    );
+    for f in files {
+        std::fs::read(&f)
+            .with_context(|| f.display().to_string())?
+            .hash(&mut h);
+    }
+    let stamp = format!("{:016x}\n", h.finish());
+    let stamp_path = dir.join("stamp");
+    let tables = dir.join("tables");
+    let binary = dir.join("obj/proof_tb");
+    if binary.exists() && std::fs::read_to_string(&stamp_path).ok().as_deref() == Some(&stamp) {
+        crate::tables::write(profile, &tables).context("writing the RTL tables")?;
+        return Ok(Build {
+            binary,
+            tables,
+            simple_pairs,
+            normalizing_pairs,
+        });
+    }
+    let b = build(profile, dir, simple_pairs, normalizing_pairs)?;
+    std::fs::write(&stamp_path, stamp)?;
+    Ok(b)
+}
+
 /// The outcome of one test bench run: whether it passed and what it printed.
 #[derive(Debug, Clone)]
 pub struct Run {
@@ -110,7 +154,22 @@ pub struct Run {
 
 /// Run the test bench on `NAME.cmd` / `NAME.exp`; `normalizing` selects the pipeline.
 pub fn run(b: &Build, cmd: &Path, exp: &Path, normalizing: bool) -> Result<Run> {
-    let out = Command::new(&b.binary)
+    run_to(b, cmd, exp, normalizing, None)
+}
+
+/// [`run`], writing the surfaces the pipeline puts out to `out` ("cycle tag r g b" in hex).
+pub fn run_to(
+    b: &Build,
+    cmd: &Path,
+    exp: &Path,
+    normalizing: bool,
+    out: Option<&Path>,
+) -> Result<Run> {
+    let mut c = Command::new(&b.binary);
+    if let Some(o) = out {
+        c.arg("--out").arg(o);
+    }
+    let out = c
         .arg("--cmd")
         .arg(cmd)
         .arg("--exp")

@@ -70,7 +70,8 @@ impl Deal {
         }
     }
 
-    fn pipeline(&self, x: u32, y: u32, width: u32, p: usize) -> usize {
+    /// The pipeline of pixel (x, y) of a frame `width` pixels wide, of `p`.
+    pub fn pipeline(&self, x: u32, y: u32, width: u32, p: usize) -> usize {
         let index = match *self {
             Deal::Pixels => y as u64 * width as u64 + x as u64,
             Deal::Scanlines => y as u64,
