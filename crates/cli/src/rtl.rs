@@ -4,8 +4,7 @@
 //! the filter stage in place of the shading path's.
 
 use anyhow::{bail, Context, Result};
-use proof_filter::{Entry, Resolved};
-use proof_fixed::{Intensity, Profile};
+use proof_fixed::Profile;
 use proof_render::Frame;
 use proof_rtl_cosim::verilator;
 use proof_stream::{Command, ProcessorVersion, Stream};
@@ -71,16 +70,5 @@ pub fn render(
         run.model_cycles() as f64 / (mhz * 1e3)
     );
     // Step 3: the RTL's surfaces, pixel by pixel, into the filter stage.
-    let (counts, outs) = run.by_pixel();
-    let entries: Vec<Entry> = outs
-        .iter()
-        .map(|o| {
-            (
-                o.rgb.map(|v| Intensity(v).to_f64(&profile.formats) as f32),
-                o.tag,
-            )
-        })
-        .collect();
-    let resolved = Resolved::from_bands(run.width, run.height, &[(&counts, &entries)]);
-    Ok(frame.filter(&resolved))
+    Ok(run.image(frame, profile))
 }

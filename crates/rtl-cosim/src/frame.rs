@@ -11,7 +11,9 @@
 use crate::expect::prepare_drained;
 use crate::verilator::{self, Build};
 use anyhow::{bail, Context, Result};
-use proof_fixed::Profile;
+use proof_filter::{Entry, Resolved};
+use proof_fixed::{Intensity, Profile};
+use proof_render::Frame;
 use proof_stream::{Command, Object, Stream};
 use proof_timing::{simulate, Deal, SimConfig};
 use std::path::Path;
@@ -66,6 +68,21 @@ impl FrameRun {
             .max()
             .unwrap_or(0)
     }
+    /// The frame's image (linear RGB, row-major) from the RTL's surfaces: the filter stage of
+    /// `frame` (the frame whose stream ran) over them, pixel by pixel.
+    pub fn image(&self, frame: &Frame, profile: &Profile) -> Vec<[f32; 3]> {
+        let (counts, outs) = self.by_pixel();
+        let entries: Vec<Entry> = outs
+            .iter()
+            .map(|o| {
+                let rgb = o.rgb.map(|v| Intensity(v).to_f64(&profile.formats) as f32);
+                (rgb, o.tag)
+            })
+            .collect();
+        let resolved = Resolved::from_bands(self.width, self.height, &[(&counts, &entries)]);
+        frame.filter(&resolved)
+    }
+
     /// Every surface, row-major by pixel and in stream order within a pixel: `counts[k]` of
     /// pixel `k`, then the surfaces.
     pub fn by_pixel(&self) -> (Vec<u32>, Vec<Output>) {

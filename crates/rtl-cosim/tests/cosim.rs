@@ -104,6 +104,51 @@ fn rtl_matches_golden_and_timing_models() {
     assert_eq!(scene.header.light_pairs, NORMALIZING_PAIRS);
     check(&b, "scene-demo", &scene, &sp, 1000);
 
+    // A frame rendered by the RTL (docs/rtl.md): the demo scene (R = P = 5, shadows) at 48x48
+    // with 16 subsamples on 3 pipelines dealt by pixels; every processor checked, the PNG
+    // byte-identical to the shading path's, the RTL's frame cycles the timing model's.
+    let mut scene = proof_scene::Scene::demo().unwrap();
+    (scene.image.width, scene.image.height, scene.image.samples) = (48, 48, 16);
+    let sp = Profile::load(&scene.shading.profile).unwrap();
+    let frame = proof_render::Frame::new(&scene, &sp, true).unwrap();
+    let opts = proof_render::Options {
+        golden: false,
+        record: true,
+    };
+    let shaded = frame.render(opts, &|| {}).unwrap();
+    let stream = proof_stream::Stream {
+        header: frame.enc.header.clone(),
+        commands: shaded.commands.clone(),
+    };
+    let run = proof_rtl_cosim::frame::run(
+        &b,
+        &stream,
+        &sp,
+        3,
+        proof_timing::Deal::Pixels,
+        &dir().join("frame"),
+    )
+    .unwrap();
+    for (j, q) in run.pipelines.iter().enumerate() {
+        println!(
+            "rtl frame: pipeline {j}: {} surfaces, RTL {} cycles, timing model {}",
+            q.outputs.len(),
+            q.rtl_cycles,
+            q.model_cycles
+        );
+        assert_eq!(q.rtl_cycles, q.model_cycles, "pipeline {j}");
+    }
+    let png = |image: &[[f32; 3]]| {
+        let mut v = Vec::new();
+        proof_filter::encode_png(image, 48, 48, proof_filter::Encoding::Srgb8, &mut v).unwrap();
+        v
+    };
+    let rtl = run.image(&frame, &sp);
+    assert!(
+        png(&rtl) == png(&shaded.image),
+        "the RTL's frame differs from the shading path's"
+    );
+
     // The checker can fail: a wrong cycle count (the model expects 8 cycles of a directional
     // specular term, the RTL has Table 4's 7) ...
     let small = random_stream(7, &config(ProcessorVersion::Simple, 8));
