@@ -5,6 +5,7 @@ use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
 use proof_stream::ProcessorVersion;
 use proof_timing::cost::trim;
+use proof_timing::device::{Design, Device};
 use proof_timing::{table5, CostInput, CostModel};
 
 #[derive(clap::Args)]
@@ -39,6 +40,24 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// An FPGA (ecp5-85f, ecp5-45f, ecp5-25f): print the chips the configuration takes with
+    /// --design (docs/rtl.md "Chips for real time").
+    #[arg(long, requires = "design")]
+    device: Option<String>,
+    /// A measured design (multicycle-normalizing, ...): its resources and fmax; the clock is
+    /// its fmax unless --clock-mhz or --cycle-ns says otherwise.
+    #[arg(long, requires = "device")]
+    design: Option<String>,
+    /// Pipelines per chip, instead of what the design's resources give.
+    #[arg(long, requires = "device")]
+    per_chip: Option<u32>,
+    /// The share of a chip's LUT4s a design may use.
+    #[arg(long, default_value_t = 0.9)]
+    fill: f64,
+    /// Write an SVG plot of chips for real time against light count, every measured design on
+    /// the --device.
+    #[arg(long, requires = "device")]
+    plot: Option<std::path::PathBuf>,
 }
 
 /// `1000000`, `1e6`, `1M`, `1.5k`, `1Mi`, `1280x1024`.
@@ -87,11 +106,31 @@ pub fn run(a: Args) -> Result<()> {
     // Step 1: the parameters, defaults from the paper and the profile.
     let profile = Profile::load(&a.profile)?;
     let version = parse_version(&a.version)?;
+    let device = match &a.device {
+        Some(n) => Some(proof_timing::device::device(n).with_context(|| {
+            let names: Vec<_> = proof_timing::device::DEVICES
+                .iter()
+                .map(|d| d.name)
+                .collect();
+            format!("unknown device `{n}`: use one of {}", names.join(", "))
+        })?),
+        None => None,
+    };
+    let design = match &a.design {
+        Some(n) => Some(proof_timing::device::design(n).with_context(|| {
+            let names: Vec<_> = proof_timing::device::DESIGNS
+                .iter()
+                .map(|d| d.name)
+                .collect();
+            format!("unknown design `{n}`: use one of {}", names.join(", "))
+        })?),
+        None => None,
+    };
     let clock_mhz = match (a.clock_mhz, a.cycle_ns) {
         (Some(c), _) => c,
         (None, Some(ns)) if ns > 0.0 && ns.is_finite() => 1e3 / ns,
         (None, Some(ns)) => bail!("cycle time {ns} ns: must be positive"),
-        (None, None) => profile.timing.clock_mhz,
+        (None, None) => design.map_or(profile.timing.clock_mhz, |d| d.fmax_mhz),
     };
     let positional = a.positional.unwrap_or(match version {
         ProcessorVersion::Simple => 0,
@@ -109,13 +148,41 @@ pub fn run(a: Args) -> Result<()> {
 
     // Step 2: Table 5.
     let m = table5(&input, &profile.timing)?;
+    // Step 3: with a device and a design, the chips.
+    let chips = match (device, design) {
+        (Some(dev), Some(d)) => Some(proof_timing::device::chips(
+            &input,
+            &profile.timing,
+            dev,
+            d,
+            a.per_chip,
+            a.fill,
+        )?),
+        _ => None,
+    };
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json(&m, &profile.name))?
-        );
+        let mut v = json(&m, &profile.name);
+        if let (Some(c), Some(dev), Some(d)) = (&chips, device, design) {
+            v["chips"] = serde_json::json!({
+                "device": dev.name,
+                "design": d.name,
+                "fmax_mhz": d.fmax_mhz,
+                "pipeline": { "lut4": c.pipeline.lut4, "ff": c.pipeline.ff, "multipliers": c.pipeline.multipliers },
+                "pipelines_per_chip": c.per_chip,
+                "chips_per_pipeline": c.chips_per_pipeline,
+                "chips": c.chips,
+            });
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!("{}", table(&m, &profile.name));
+        if let (Some(c), Some(dev), Some(d)) = (&chips, device, design) {
+            print!("{}", chips_text(c, dev, d, a.fill));
+        }
+    }
+    if let (Some(path), Some(dev)) = (&a.plot, device) {
+        plot(path, &input, &profile.timing, dev, a.fill)?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }
@@ -251,4 +318,140 @@ pub fn json(m: &CostModel, profile: &str) -> serde_json::Value {
         },
         "rounding": rounding_note(m),
     })
+}
+
+/// `--device` / `--design`: the chips of the configuration (crates/timing device.rs).
+pub fn chips_text(c: &proof_timing::device::Chips, dev: &Device, d: &Design, fill: f64) -> String {
+    let m = &c.model;
+    let fit = if c.per_chip >= 1 {
+        format!("{} pipelines per chip", c.per_chip)
+    } else {
+        format!("a pipeline over {} chips", c.chips_per_pipeline)
+    };
+    format!(
+        "\nChips: {} pipelines of design {} ({}; measured: {})\n\
+         on {} ({}: {} LUT4, {} multipliers; at most {} % of the LUT4s used)\n\
+         a pipeline of {} light pairs: {} LUT4, {} FF, {} multipliers → {fit}\n\
+         clock {} MHz: p = {} pipelines → {} chips\n",
+        m.pipelines_min,
+        d.name,
+        d.description,
+        d.measured,
+        dev.name,
+        dev.description,
+        dev.lut4,
+        dev.multipliers,
+        num(fill * 100.0, 1),
+        m.input.directional + m.input.positional,
+        num(c.pipeline.lut4, 0),
+        num(c.pipeline.ff, 0),
+        num(c.pipeline.multipliers, 0),
+        num(m.input.clock_mhz, 3),
+        m.pipelines_min,
+        c.chips
+    )
+}
+
+/// `--plot FILE.svg`: chips for real time against light count for every measured design on
+/// `dev` (the configuration's M, frame rate and o; a normalizing design's lights half
+/// positional, half directional, a simple design's all directional).
+pub fn plot(
+    path: &std::path::Path,
+    base: &CostInput,
+    timing: &proof_fixed::profile::Timing,
+    dev: &Device,
+    fill: f64,
+) -> Result<()> {
+    use std::fmt::Write as _;
+    let lights: Vec<u32> = (1..=20).collect();
+    let mut series = Vec::new();
+    for d in proof_timing::device::DESIGNS {
+        let mut pts = Vec::new();
+        for &n in &lights {
+            let (r, p) = match d.version {
+                ProcessorVersion::Simple => (n, 0),
+                ProcessorVersion::Normalizing => (n.div_ceil(2), n / 2),
+            };
+            let input = CostInput {
+                directional: r,
+                positional: p,
+                clock_mhz: d.fmax_mhz,
+                version: d.version,
+                ..*base
+            };
+            let c = proof_timing::device::chips(&input, timing, dev, d, None, fill)?;
+            pts.push((n, c.chips));
+        }
+        series.push((d, pts));
+    }
+    let (w, h, left, bottom, top, right) = (720.0, 400.0, 60.0, 50.0, 40.0, 20.0);
+    let ymax = series
+        .iter()
+        .flat_map(|s| s.1.iter().map(|p| p.1))
+        .max()
+        .unwrap_or(1)
+        .max(1) as f64;
+    let step = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0]
+        .into_iter()
+        .find(|s| ymax / s <= 10.0)
+        .unwrap_or(1000.0);
+    let ytop = (ymax / step).ceil() * step;
+    let (pw, ph) = (w - left - right, h - top - bottom);
+    let xf = |n: u32| left + pw * (n as f64 - 1.0) / 19.0;
+    let yf = |v: f64| top + ph - ph * v / ytop;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"11\">\n\
+         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
+         <text x=\"{left}\" y=\"20\" font-size=\"13\">{} chips for real time ({} pixels, {} frames/s, o = {}) against lights R + P</text>\n",
+        dev.name,
+        trim(base.pixels),
+        trim(base.fps),
+        trim(base.objects)
+    );
+    let mut y = 0.0;
+    while y <= ytop + 1e-9 {
+        let _ = writeln!(s, "<line x1=\"{left}\" x2=\"{}\" y1=\"{:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>", left + pw, yf(y), yf(y), left - 6.0, yf(y) + 4.0, y);
+        y += step;
+    }
+    for &n in &lights {
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{n}</text>",
+            xf(n),
+            h - bottom + 16.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">lights R + P</text>",
+        left + pw / 2.0,
+        h - 10.0
+    );
+    let colours = ["#3b6ea8", "#c0392b", "#27ae60", "#8e44ad"];
+    for (k, (d, pts)) in series.iter().enumerate() {
+        let c = colours[k % colours.len()];
+        let path: Vec<String> = pts
+            .iter()
+            .map(|&(n, v)| format!("{:.1},{:.1}", xf(n), yf(v as f64)))
+            .collect();
+        let _ = writeln!(
+            s,
+            "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>",
+            path.join(" ")
+        );
+        for &(n, v) in pts {
+            let _ = writeln!(s, "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"2.5\" fill=\"{c}\"><title>{} lights: {v} chips</title></circle>", xf(n), yf(v as f64), n);
+        }
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{}\" fill=\"{c}\">{} ({} MHz)</text>",
+            left + 10.0,
+            top + 14.0 + 14.0 * k as f64,
+            d.name,
+            num(d.fmax_mhz, 1)
+        );
+    }
+    s += "</svg>\n";
+    std::fs::write(path, s).with_context(|| path.display().to_string())?;
+    Ok(())
 }

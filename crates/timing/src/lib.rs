@@ -6,6 +6,7 @@
 
 pub mod cost;
 pub mod cycles;
+pub mod device;
 pub mod frame;
 pub mod pipeline;
 

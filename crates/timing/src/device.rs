@@ -1,0 +1,231 @@
+//! Chips for a configuration (`proof cost --device --design`, docs/rtl.md "Chips for real
+//! time"): Table 5's `p` pipelines at a design's measured clock, packed onto FPGAs by the
+//! design's measured resources.
+//!
+//! A design's resources are measured by `rtl/synth/run.sh` (Yosys, nextpnr) for two pipeline
+//! sizes, one and ten light pairs; a pipeline of `n = R + P` pairs is taken as the straight line
+//! through them, `base + n · pair` (every light pair is the same two processors; the base is
+//! the decoder, processor 0 and the synthesis wrapper). A chip holds
+//! `⌊min(fill · LUT4s / LUT4s per pipeline, multipliers / multipliers per pipeline)⌋` pipelines;
+//! where a pipeline does not fit one chip it is split at processor boundaries over
+//! `⌈max(LUT4s / (fill · chip LUT4s), multipliers / chip multipliers)⌉` chips (the bus between
+//! two processors crosses between chips). The clock is the design's measured fmax for the
+//! full R = P = 5 pipeline at every pipeline size (the critical path lies inside a processor).
+
+use crate::cost::{table5, CostInput, CostModel};
+use crate::TimingError;
+use proof_fixed::profile::Timing;
+use proof_stream::ProcessorVersion;
+
+/// An FPGA's resources.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Device {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub lut4: u32,
+    pub ff: u32,
+    /// 18 × 18 multipliers (ECP5 MULT18X18D).
+    pub multipliers: u32,
+}
+
+/// The devices with figures: the ECP5 family that `rtl/synth/run.sh` places and routes on.
+pub const DEVICES: [Device; 3] = [
+    Device {
+        name: "ecp5-85f",
+        description: "Lattice LFE5U-85F (CABGA381)",
+        lut4: 83_640,
+        ff: 83_640,
+        multipliers: 156,
+    },
+    Device {
+        name: "ecp5-45f",
+        description: "Lattice LFE5U-45F",
+        lut4: 43_848,
+        ff: 43_848,
+        multipliers: 72,
+    },
+    Device {
+        name: "ecp5-25f",
+        description: "Lattice LFE5U-25F",
+        lut4: 24_288,
+        ff: 24_288,
+        multipliers: 28,
+    },
+];
+
+/// A device by name.
+pub fn device(name: &str) -> Option<&'static Device> {
+    DEVICES.iter().find(|d| d.name == name)
+}
+
+/// Resources of a pipeline (or a part of one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resources {
+    pub lut4: f64,
+    pub ff: f64,
+    pub multipliers: f64,
+}
+
+/// A synthesized design with its measured figures on the ECP5 (docs/rtl.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Design {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub version: ProcessorVersion,
+    /// Pipelines of one and of ten light pairs, as measured (LUT4, FF, MULT18X18D).
+    pub one_pair: Resources,
+    pub ten_pairs: Resources,
+    /// fmax of the ten-pair pipeline (MHz).
+    pub fmax_mhz: f64,
+    /// Where the figures come from.
+    pub measured: &'static str,
+}
+
+impl Design {
+    /// The resources of a pipeline of `pairs` light pairs (the line through the two measured).
+    pub fn pipeline(&self, pairs: u32) -> Resources {
+        let line = |one: f64, ten: f64| {
+            let per = (ten - one) / 9.0;
+            (one - per) + per * pairs as f64
+        };
+        Resources {
+            lut4: line(self.one_pair.lut4, self.ten_pairs.lut4),
+            ff: line(self.one_pair.ff, self.ten_pairs.ff),
+            multipliers: line(self.one_pair.multipliers, self.ten_pairs.multipliers),
+        }
+    }
+}
+
+/// The measured designs (rtl/synth/run.sh on the LFE5U-85F, paper profile, seed 1).
+pub const DESIGNS: &[Design] = &[
+    Design {
+        name: "multicycle-normalizing",
+        description: "the paper's multi-cycle processor including normalization (Table 4 cycles, one shared bank of 3 multipliers)",
+        version: ProcessorVersion::Normalizing,
+        one_pair: Resources {
+            lut4: 8_439.0,
+            ff: 2_267.0,
+            multipliers: 9.0,
+        },
+        ten_pairs: Resources {
+            lut4: 59_652.0,
+            ff: 14_813.0,
+            multipliers: 63.0,
+        },
+        fmax_mhz: 26.4,
+        measured: "rtl/synth/run.sh, designs pipe-norm-r1 and pipe-norm-r10, 85k",
+    },
+];
+
+/// A design by name.
+pub fn design(name: &str) -> Option<&'static Design> {
+    DESIGNS.iter().find(|d| d.name == name)
+}
+
+/// The chips of one configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chips {
+    pub model: CostModel,
+    pub pipeline: Resources,
+    /// Pipelines per chip (0: a pipeline needs several chips).
+    pub per_chip: u32,
+    /// Chips per pipeline where one does not fit (1 otherwise).
+    pub chips_per_pipeline: u32,
+    /// Chips for `model.pipelines_min` pipelines.
+    pub chips: u64,
+}
+
+/// Table 5 for `input` at the design's clock (or `input.clock_mhz` where `fmax` is given as
+/// `Some`), and the chips of `device` that its pipelines take; `per_chip` overrides the
+/// pipelines per chip the resources give; `fill` is the share of the LUT4s a design may use.
+pub fn chips(
+    input: &CostInput,
+    timing: &Timing,
+    device: &Device,
+    design: &Design,
+    per_chip: Option<u32>,
+    fill: f64,
+) -> Result<Chips, TimingError> {
+    if input.version != design.version {
+        return Err(TimingError::Input(format!(
+            "design {} is the processor {}, the configuration asks for {}",
+            design.name,
+            design.version.name(),
+            input.version.name()
+        )));
+    }
+    if !(fill > 0.0 && fill <= 1.0) {
+        return Err(TimingError::Input(format!(
+            "fill {fill}: must lie in (0, 1]"
+        )));
+    }
+    let model = table5(input, timing)?;
+    let pipe = design.pipeline(input.directional + input.positional);
+    let luts = fill * device.lut4 as f64;
+    let fits = (luts / pipe.lut4).min(device.multipliers as f64 / pipe.multipliers);
+    let per = per_chip.unwrap_or(fits.floor() as u32);
+    let (per, split) = if per >= 1 {
+        (per, 1)
+    } else {
+        let n = (pipe.lut4 / luts)
+            .max(pipe.multipliers / device.multipliers as f64)
+            .ceil() as u32;
+        (0, n.max(1))
+    };
+    let chips = if per >= 1 {
+        model.pipelines_min.div_ceil(per as u64)
+    } else {
+        model.pipelines_min * split as u64
+    };
+    Ok(Chips {
+        model,
+        pipeline: pipe,
+        per_chip: per,
+        chips_per_pipeline: split,
+        chips,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper() -> Timing {
+        proof_fixed::Profile::default_profile().timing
+    }
+
+    #[test]
+    fn the_paper_machine_on_ecp5_85f() {
+        // R = P = 5, o = 3, 10^6 pixels at 30 frames/s, 13 cycles per object at 26.4 MHz:
+        // p = 39 · 30 · 10^6 / 26.4 · 10^6 = 44.3, 45 pipelines, one per chip (71 % of LUT4s).
+        let d = design("multicycle-normalizing").unwrap();
+        let input = CostInput {
+            clock_mhz: d.fmax_mhz,
+            ..CostInput::paper_example()
+        };
+        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        assert_eq!(c.model.pipelines_min, 45);
+        assert_eq!((c.per_chip, c.chips), (1, 45));
+        // The measured ten-pair pipeline is the line's end.
+        assert!((c.pipeline.lut4 - 59_652.0).abs() < 1e-6);
+        // On the 25F a pipeline needs several chips (63 multipliers of its 28).
+        let c = chips(&input, &paper(), device("ecp5-25f").unwrap(), d, None, 0.9).unwrap();
+        assert_eq!((c.per_chip, c.chips_per_pipeline), (0, 3));
+        assert_eq!(c.chips, 45 * 3);
+    }
+
+    #[test]
+    fn small_pipelines_share_a_chip() {
+        let d = design("multicycle-normalizing").unwrap();
+        let input = CostInput {
+            directional: 1,
+            positional: 0,
+            clock_mhz: d.fmax_mhz,
+            ..CostInput::paper_example()
+        };
+        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        // 8,439 LUT4s and 9 multipliers a pipeline: 8 fit the 75,276 LUT4s of 90 %.
+        assert_eq!(c.per_chip, 8);
+        assert_eq!(c.chips, c.model.pipelines_min.div_ceil(8));
+    }
+}
