@@ -32,4 +32,9 @@ module proof_dot #(
   localparam signed [ExactBits-1:0] OneExt = 1 <<< DotBits;
   assign dot_o = (exact <= 0)        ? {(DotBits+1){1'b0}} :
                  (rounded > OneExt)  ? OneExt[DotBits:0] : rounded[DotBits:0];
+
+`ifndef SYNTHESIS
+  // ---- Assertions (simulation): N.A lies in [0, 1.0].
+  always_comb DotInUnitRange: assert ({1'b0, dot_o} <= {1'b0, OneExt[DotBits:0]});
+`endif
 endmodule

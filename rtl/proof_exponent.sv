@@ -131,6 +131,7 @@ module proof_exponent #(
   wire unused_products = ^{p0[ProdBits-1:YBits], p1[ProdBits-1:YBits]};
 
 `ifndef SYNTHESIS
-  initial assert (HighBits >= 1 && HighBits <= LowBits && YBits <= ProdBits);
+  // lambda splits over two bank channels and m * lambda fits a product.
+  initial LambdaFitsTwoChannels: assert (HighBits >= 1 && HighBits <= LowBits && YBits <= ProdBits);
 `endif
 endmodule

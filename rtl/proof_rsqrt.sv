@@ -120,7 +120,8 @@ module proof_rsqrt #(
   endgenerate
 
 `ifndef SYNTHESIS
-  // T fits the bank's signed operand (true of every shipped profile: T <= 1.0 + one LSB).
-  always @(posedge clk_i) if (nmul_i) assert (rsqrt_q >= 0 && rsqrt_q < (1 <<< (MulBits - 1)));
+  // T = 1/sqrt fits the bank's signed operand (true of every shipped profile: T <= 1.0 + one
+  // LSB; docs/rtl.md, the multiplier bank).
+  always @(posedge clk_i) if (nmul_i) RsqrtFitsBank: assert (rsqrt_q >= 0 && rsqrt_q < (1 <<< (MulBits - 1)));
 `endif
 endmodule
