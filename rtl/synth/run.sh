@@ -127,7 +127,7 @@ done
 
 # The tables of docs/rtl.md, from the rows of every design of each family (if all exist).
 for fam in ice40 ecp5; do
-  rows=() paths=() complete=1
+  rows=() paths=() missing=() complete=1
   for d in "${designs[@]}"; do
     IFS='|' read -r name _ _ <<<"$d"
     for dev in "${devices[@]}"; do
@@ -136,15 +136,20 @@ for fam in ice40 ecp5; do
       if [[ -f $out/rows/$name-$dname.row ]]; then
         rows+=("$(cat "$out/rows/$name-$dname.row")")
         [[ -s $out/rows/$name-$dname.path ]] && paths+=("$(cat "$out/rows/$name-$dname.path")")
-      else complete=0; fi
+      else complete=0; missing+=("$name-$dname"); fi
     done
   done
-  ((complete)) || { echo "run.sh: $fam table not rewritten (not every design has run)"; continue; }
+  # PROOF_SYNTH_PARTIAL=1 writes the rows there are (and names the missing ones).
+  if ((!complete)) && [[ -z ${PROOF_SYNTH_PARTIAL:-} || ${#rows[@]} -eq 0 ]]; then
+    echo "run.sh: $fam table not rewritten (not run: ${missing[*]})"; continue
+  fi
   if [[ $fam == ice40 ]]; then head="| design | device | logic cells | DSPs | RAM bits | fmax (MHz) |
 |---|---|---|---|---|---|"
   else head="| design | device | LUT4 | FF | MULT18X18D | DP16KD | fmax (MHz) |
 |---|---|---|---|---|---|---|"; fi
-  table=$(printf '%s\n' "$head" "${rows[@]}" "" "Critical paths (nextpnr, condensed: register or unit, ns at its output):" "" "${paths[@]}")
+  note=""
+  ((complete)) || note="Not measured in this run: ${missing[*]}."
+  table=$(printf '%s\n' "$head" "${rows[@]}" "" "$note" "" "Critical paths (nextpnr, condensed: register or unit, ns at its output):" "" "${paths[@]}")
   python3 - docs/rtl.md "$fam" "$table" <<'PY'
 import sys, re
 path, fam, table = sys.argv[1:4]
