@@ -555,3 +555,35 @@ fn assimp_test_models_render_or_are_refused() {
         files.len()
     );
 }
+
+/// `--rtl`'s options are refused without it, and it shades only the processors' fixed point
+/// (the frame on the RTL itself is checked in crates/rtl-cosim's co-simulation test).
+#[test]
+fn rtl_options_are_checked() {
+    let out = tmp("rtl.png");
+    let o = proof(&["render", "--pipelines", "2", "-o", out.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rtl"));
+    let o = proof(&[
+        "render",
+        "--rtl",
+        "--shading",
+        "float",
+        "--size",
+        "8x8",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("exact or simple"));
+    let o = proof(&[
+        "render",
+        "--rtl",
+        "--deal",
+        "diagonal",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--deal"));
+}

@@ -39,6 +39,51 @@ fn cost_as_json() {
 }
 
 #[test]
+fn cost_in_chips_of_a_device() {
+    // The paper's machine on LFE5U-85F chips with the measured multi-cycle pipeline: the
+    // clock is the design's fmax, one pipeline a chip.
+    let svg = tmp("chips.svg");
+    let (code, out, err) = proof(&[
+        "cost",
+        "--device",
+        "ecp5-85f",
+        "--design",
+        "multicycle-normalizing",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("1 pipelines per chip"), "{out}");
+    assert!(out.contains("pipelines →"), "{out}");
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert!(plot.starts_with("<svg") && plot.contains("multicycle-normalizing"));
+    let (code, out, err) = proof(&[
+        "cost",
+        "--device",
+        "ecp5-85f",
+        "--design",
+        "multicycle-normalizing",
+        "--per-chip",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let p = v["pipelines"]["min"].as_u64().unwrap();
+    assert_eq!(v["chips"]["chips"].as_u64().unwrap(), p.div_ceil(3));
+    // An unknown device is refused with the known ones.
+    let (code, _, err) = proof(&[
+        "cost",
+        "--device",
+        "xc7",
+        "--design",
+        "multicycle-normalizing",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("ecp5-85f"), "{err}");
+}
+
+#[test]
 fn cost_of_other_configurations() {
     // Simple, R = 2, o = 1, 1280x1024 at 60 fps, Δt = 25 ns: Δt_pixel = 7·25 = 175 ns;
     // Δt_tp = (28 + 4)·25 = 800 ns; p = 7·60·1310720 / 40e6 = 13.76256; L = 14·5 = 70.
