@@ -41,7 +41,9 @@ module proof_exponent #(
   output wire [2*MulBits-1:0]  pmul_b_o,
   output wire [MulBits-1:0]    pexp_a_o,
   output wire [MulBits-1:0]    pexp_b_o,
-  input  wire [2*ProdBits-1:0] product_i,   // channels 0 and 1
+  input  wire [2*ProdBits-1:0] product_i,   // channels 0 and 1 (PMUL)
+  input  wire [ProdBits-1:0]   plog_product_i,  // PLOG's slope * rest (channel 1, or its own multiplier)
+  input  wire [ProdBits-1:0]   pexp_product_i,  // PEXP's slope * rest (channel 0, or its own multiplier)
   output wire [DotBits:0]      pow_o
 );
   localparam integer TableBits   = TableFracBits + 3;
@@ -71,7 +73,7 @@ module proof_exponent #(
   wire signed [LogRest:0]     log_rest;
   proof_table #(.IndexBits(LogIndexBits), .FracBits(TableFracBits), .Interpolation(Interpolation),
                 .Registered(LogStep), .File(LogFile)) u_log (.clk_i, .load_i(plut_i), .mant_i(mant), .slope_o(log_slope), .rest_o(log_rest),
-                                       .product_i(p1[EntryBits+LogRest:0]), .value_o(log_value));
+                                       .product_i(plog_product_i[EntryBits+LogRest:0]), .value_o(log_value));
   assign plog_a_o = {{(MulBits-EntryBits){log_slope[EntryBits-1]}}, log_slope};
   assign plog_b_o = {{(MulBits-LogRest-1){1'b0}}, log_rest};
   localparam [IntBits:0] DotBitsInt = DotBits[IntBits:0];
@@ -108,7 +110,7 @@ module proof_exponent #(
   wire signed [ExpRest:0]     exp_rest;
   proof_table #(.IndexBits(ExpIndexBits), .FracBits(TableFracBits), .Interpolation(Interpolation),
                 .Registered(1), .File(ExpFile)) u_exp (.clk_i, .load_i(pmul_i), .mant_i(g), .slope_o(exp_slope), .rest_o(exp_rest),
-                                       .product_i(p0[EntryBits+ExpRest:0]), .value_o(exp_value));
+                                       .product_i(pexp_product_i[EntryBits+ExpRest:0]), .value_o(exp_value));
   assign pexp_a_o = {{(MulBits-EntryBits){exp_slope[EntryBits-1]}}, exp_slope};
   assign pexp_b_o = {{(MulBits-ExpRest-1){1'b0}}, exp_rest};
   // shift = n + TableFracBits - DotBits in [0, TableFracBits + 1]; round half up as
@@ -128,7 +130,9 @@ module proof_exponent #(
   assign pow_o = zero      ? {(DotBits+1){1'b0}} :
                  one       ? One :
                  underflow ? {(DotBits+1){1'b0}} : clipped;
-  wire unused_products = ^{p0[ProdBits-1:YBits], p1[ProdBits-1:YBits]};
+  wire unused_products = ^{p0[ProdBits-1:YBits], p1[ProdBits-1:YBits],
+                           plog_product_i[ProdBits-1:EntryBits+LogRest+1],
+                           pexp_product_i[ProdBits-1:EntryBits+ExpRest+1]};
 
 `ifndef SYNTHESIS
   // lambda splits over two bank channels and m * lambda fits a product.

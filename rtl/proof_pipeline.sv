@@ -8,6 +8,7 @@
 module proof_pipeline #(
   parameter integer LightPairs = 2,
   parameter integer Normalize  = 0,
+  parameter integer LookupMuls = 0,   // proof_processor.sv
   localparam integer Processors = 2 * LightPairs + 1,
   `include "proof_profile.vh"
 ) (
@@ -41,7 +42,7 @@ module proof_pipeline #(
       assign out_ready[i-1] = in_ready[i];
       assign in_bus[i]      = out_bus[i-1];
     end
-    proof_processor #(.Index(i), .Normalize(Normalize)) u_processor (
+    proof_processor #(.Index(i), .Normalize(Normalize), .LookupMuls(LookupMuls)) u_processor (
       .clk_i, .rst_ni,
       .in_valid_i(in_valid[i]), .in_ready_o(in_ready[i]), .in_bus_i(in_bus[i]),
       .out_valid_o(out_valid[i]), .out_ready_i(out_ready[i]), .out_bus_o(out_bus[i])

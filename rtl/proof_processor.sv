@@ -16,8 +16,13 @@
 // The profile (widths, tables, Table 4 cycles) and the command bus layout come from the one
 // generated include proof_profile.vh (`proof tables`, crates/rtl-cosim tables.rs).
 module proof_processor #(
-  parameter integer Index     = 0,
-  parameter integer Normalize = 0,
+  parameter integer Index      = 0,
+  parameter integer Normalize  = 0,
+  // 0: the three table interpolations (NLUT, PLOG, PEXP) use the shared bank, as the paper's
+  // multi-cycle processor; 1: each has a multiplier of its own, which takes the paths from a
+  // lookup through a shared multiplier into another step's consumer (paths no step takes) off
+  // the timing (docs/rtl.md, "Chips for real time"). Same products, same steps, same cycles.
+  parameter integer LookupMuls = 0,
   `include "proof_profile.vh"
 ) (
   input  logic               clk_i,
@@ -322,6 +327,18 @@ module proof_processor #(
   // The 1/sqrt unit (NDOT, NLUT, NMUL) and its bank operands.
   wire [3*MulBits-1:0] ndot_a, nmul_b;
   wire [MulBits-1:0]   nlut_a, nlut_b;
+  // The table interpolations' products: the bank's channel (LookupMuls = 0) or their own.
+  wire [MulBits-1:0]     plog_a, plog_b, pexp_a, pexp_b;
+  wire [MulProdBits-1:0] nlut_p, plog_p, pexp_p;
+  if (LookupMuls != 0) begin : g_lookup_muls
+    assign nlut_p = $signed(nlut_a) * $signed(nlut_b);
+    assign plog_p = $signed(plog_a) * $signed(plog_b);
+    assign pexp_p = $signed(pexp_a) * $signed(pexp_b);
+  end else begin : g_shared_lookups
+    assign nlut_p = mul_p[2*MulProdBits +: MulProdBits];
+    assign plog_p = mul_p[1*MulProdBits +: MulProdBits];
+    assign pexp_p = mul_p[0 +: MulProdBits];
+  end
   generate
     if (Normalize != 0) begin : g_rsqrt
       proof_rsqrt #(.VecBits(VecW), .VecFracBits(VecFracBits), .IndexBits(RsqrtIndexBits),
@@ -329,7 +346,7 @@ module proof_processor #(
                     .MulBits(MulBits), .EvenFile(RsqrtEvenFile), .OddFile(RsqrtOddFile)) u_rsqrt (
         .clk_i, .ndot_i(step_q == StNdot), .nlut_i(step_q == StNlut), .nmul_i(step_q == StNmul),
         .vec_i(xvec_q), .ndot_a_o(ndot_a), .nlut_a_o(nlut_a), .nlut_b_o(nlut_b),
-        .nmul_b_o(nmul_b), .product_i(mul_p), .vec_o(normalized)
+        .nmul_b_o(nmul_b), .product_i(mul_p), .interp_i(nlut_p), .vec_o(normalized)
       );
     end else begin : g_no_rsqrt
       assign normalized = {(3*VecW){1'b0}};
@@ -337,7 +354,7 @@ module proof_processor #(
       assign nmul_b = {(3*MulBits){1'b0}};
       assign nlut_a = {MulBits{1'b0}};
       assign nlut_b = {MulBits{1'b0}};
-      wire unused_xvec = ^xvec_q;  // kept for one datapath text; removed by synthesis
+      wire unused_xvec = ^{xvec_q, nlut_p};  // kept for one datapath text; removed by synthesis
     end
   endgenerate
 
@@ -350,7 +367,6 @@ module proof_processor #(
   );
 
   // The exponent unit (PLOG, PMUL, PEXP) and its bank operands.
-  wire [MulBits-1:0]   plog_a, plog_b, pexp_a, pexp_b;
   wire [2*MulBits-1:0] pmul_a, pmul_b;
   proof_exponent #(.DotBits(DotBits), .ExpBits(ExpBits), .LogIndexBits(LogIndexBits),
                    .ExpIndexBits(ExpIndexBits), .TableFracBits(TableFracBits),
@@ -359,7 +375,8 @@ module proof_processor #(
     .clk_i, .plut_i(step_q == StPlut), .plog_i(step_q == StPlog), .pmul_i(step_q == StPmul), .dot_i(dot_q),
     .m_i(bus_q[BM +: ExpBits]), .plog_a_o(plog_a), .plog_b_o(plog_b), .pmul_a_o(pmul_a),
     .pmul_b_o(pmul_b), .pexp_a_o(pexp_a), .pexp_b_o(pexp_b),
-    .product_i(mul_p[0 +: 2*MulProdBits]), .pow_o(pow_d)
+    .product_i(mul_p[0 +: 2*MulProdBits]), .plog_product_i(plog_p), .pexp_product_i(pexp_p),
+    .pow_o(pow_d)
   );
 
   // TERM's factor (N.A)^x: 1 (ambient), N.A (diffuse), (N.A)^m (specular).
@@ -389,7 +406,7 @@ module proof_processor #(
           end
         end
       StNdot: if (Normalize != 0) begin mul_a = ndot_a; mul_b = ndot_a; end
-      StNlut: if (Normalize != 0) begin mul_a[2*MulBits +: MulBits] = nlut_a; mul_b[2*MulBits +: MulBits] = nlut_b; end
+      StNlut: if (Normalize != 0 && LookupMuls == 0) begin mul_a[2*MulBits +: MulBits] = nlut_a; mul_b[2*MulBits +: MulBits] = nlut_b; end
       StNmul: if (Normalize != 0) begin mul_a = ndot_a; mul_b = nmul_b; end
       StDot:
         if (Role != RoleAmbient) begin
@@ -398,9 +415,9 @@ module proof_processor #(
             mul_b[c*MulBits +: MulBits] = sext_vec(light_vec[c*VecW +: VecW]);
           end
         end
-      StPlog: if (Role == RoleSpecular) begin mul_a[MulBits +: MulBits] = plog_a; mul_b[MulBits +: MulBits] = plog_b; end
+      StPlog: if (Role == RoleSpecular && LookupMuls == 0) begin mul_a[MulBits +: MulBits] = plog_a; mul_b[MulBits +: MulBits] = plog_b; end
       StPmul: if (Role == RoleSpecular) begin mul_a[0 +: 2*MulBits] = pmul_a; mul_b[0 +: 2*MulBits] = pmul_b; end
-      StPexp: if (Role == RoleSpecular) begin mul_a[0 +: MulBits] = pexp_a; mul_b[0 +: MulBits] = pexp_b; end
+      StPexp: if (Role == RoleSpecular && LookupMuls == 0) begin mul_a[0 +: MulBits] = pexp_a; mul_b[0 +: MulBits] = pexp_b; end
       default: ;
     endcase
   end

@@ -31,6 +31,7 @@ module proof_rsqrt #(
   output wire [MulBits-1:0]     nlut_b_o,
   output wire [3*MulBits-1:0]   nmul_b_o,
   input  wire [3*ProdBits-1:0]  product_i,
+  input  wire [ProdBits-1:0]    interp_i,   // NLUT's slope * rest (bank channel 2, or its own multiplier)
   output wire [3*VecBits-1:0]   vec_o
 );
   // s <= 3 * 2^(2 VecBits - 2) < 2^(2 VecBits).
@@ -68,7 +69,8 @@ module proof_rsqrt #(
   wire signed [TableBits-1:0] even_value, odd_value;
   wire signed [EntryBits-1:0] even_slope, odd_slope;
   wire signed [RestW:0]       even_rest, odd_rest;
-  wire signed [EntryBits+RestW:0] interp = p[2][EntryBits+RestW:0];
+  wire signed [EntryBits+RestW:0] interp = interp_i[EntryBits+RestW:0];
+  wire unused_interp_high = ^interp_i[ProdBits-1:EntryBits+RestW+1];
   proof_table #(.IndexBits(IndexBits), .FracBits(TableFracBits), .Interpolation(Interpolation),
                 .File(EvenFile)) u_even (.clk_i, .load_i(1'b0), .mant_i(mant), .slope_o(even_slope), .rest_o(even_rest),
                                         .product_i(interp), .value_o(even_value));

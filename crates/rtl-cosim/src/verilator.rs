@@ -42,6 +42,9 @@ pub struct Build {
     pub tables: PathBuf,
     pub simple_pairs: u16,
     pub normalizing_pairs: u16,
+    /// The processors' `LookupMuls` (rtl/proof_processor.sv): the table interpolations on
+    /// multipliers of their own instead of the shared bank.
+    pub lookup_muls: bool,
 }
 
 /// Generate the tables of `profile` into `dir/tables` and build the test bench into `dir/obj`
@@ -51,6 +54,17 @@ pub fn build(
     dir: &Path,
     simple_pairs: u16,
     normalizing_pairs: u16,
+) -> Result<Build> {
+    build_variant(profile, dir, simple_pairs, normalizing_pairs, false)
+}
+
+/// [`build`] of the processors with `LookupMuls` = `lookup_muls`.
+pub fn build_variant(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+    lookup_muls: bool,
 ) -> Result<Build> {
     let root = repo_root();
     let tables = dir.join("tables");
@@ -73,6 +87,7 @@ pub fn build(
     .args(["--top-module", "proof_tb_top", "-o", "proof_tb"])
     .arg(format!("-GSimplePairs={simple_pairs}"))
     .arg(format!("-GNormalizingPairs={normalizing_pairs}"))
+    .arg(format!("-GLookupMuls={}", lookup_muls as u8))
     .arg(format!("+incdir+{}", root.join("rtl").display()))
     .arg(format!("+incdir+{}", tables.display()))
     .arg("-CFLAGS")
@@ -98,6 +113,7 @@ pub fn build(
         tables,
         simple_pairs,
         normalizing_pairs,
+        lookup_muls,
     })
 }
 
@@ -138,6 +154,7 @@ pub fn build_cached(
             tables,
             simple_pairs,
             normalizing_pairs,
+            lookup_muls: false,
         });
     }
     let b = build(profile, dir, simple_pairs, normalizing_pairs)?;

@@ -104,13 +104,32 @@ fn rtl_matches_golden_and_timing_models() {
     assert_eq!(scene.header.light_pairs, NORMALIZING_PAIRS);
     check(&b, "scene-demo", &scene, &sp, 1000);
 
+    // The variant with the table interpolations on multipliers of their own (LookupMuls = 1):
+    // the same products in the same steps, so the same outputs in the same cycles.
+    let bv = verilator::build_variant(
+        &p,
+        &dir().join("lookup-muls"),
+        SIMPLE_PAIRS,
+        NORMALIZING_PAIRS,
+        true,
+    )
+    .unwrap();
+    for (v, seed) in [
+        (ProcessorVersion::Simple, SEED_SIMPLE),
+        (ProcessorVersion::Normalizing, SEED_NORMALIZING),
+    ] {
+        let s = random_stream(seed, &config(v, 128));
+        check(&bv, &format!("lookup-muls-{}", v.name()), &s, &p, 20_000);
+    }
+    check(&bv, "lookup-muls-scene-demo", &scene, &sp, 1000);
+
     // A frame rendered by the RTL (docs/rtl.md): the demo scene (R = P = 5, shadows) at 48x48
     // with 16 subsamples on 3 pipelines dealt by pixels; every processor checked, the PNG
     // byte-identical to the shading path's, the RTL's frame cycles the timing model's.
-    let mut scene = proof_scene::Scene::demo().unwrap();
-    (scene.image.width, scene.image.height, scene.image.samples) = (48, 48, 16);
-    let sp = Profile::load(&scene.shading.profile).unwrap();
-    let frame = proof_render::Frame::new(&scene, &sp, true).unwrap();
+    let mut demo = proof_scene::Scene::demo().unwrap();
+    (demo.image.width, demo.image.height, demo.image.samples) = (48, 48, 16);
+    let sp = Profile::load(&demo.shading.profile).unwrap();
+    let frame = proof_render::Frame::new(&demo, &sp, true).unwrap();
     let opts = proof_render::Options {
         golden: false,
         record: true,
