@@ -32,7 +32,10 @@ module proof_processor #(
   input  logic [BusBits-1:0] in_bus_i,
   output logic               out_valid_o,
   input  logic               out_ready_i,
-  output logic [BusBits-1:0] out_bus_o
+  output logic [BusBits-1:0] out_bus_o,
+  // in_ready_o = idle_o || (out_valid_o && out_ready_i): idle_o and out_valid_o are registered
+  // state, so a pipeline can compute every processor's ready at once (proof_pipeline.sv).
+  output logic               idle_o
 );
   // ---- Role and slot of this processor (section 3.2).
   localparam [1:0] RoleAmbient = 2'd0, RoleDiffuse = 2'd1, RoleSpecular = 2'd2;
@@ -116,6 +119,7 @@ module proof_processor #(
   assign out_valid_o = busy_q && (count_q == cost_q) && waiting;
   assign out_fire    = out_valid_o && out_ready_i;
   assign in_ready_o  = !busy_q || out_fire;
+  assign idle_o      = !busy_q;
   assign accept      = in_valid_i && in_ready_o;
 
   // ---- Light registers (loading mode): constant during pixel mode.

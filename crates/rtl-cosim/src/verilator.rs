@@ -45,6 +45,9 @@ pub struct Build {
     /// The processors' `LookupMuls` (rtl/proof_processor.sv): the table interpolations on
     /// multipliers of their own instead of the shared bank.
     pub lookup_muls: bool,
+    /// The pipelines' `ReadyLookahead` (rtl/proof_pipeline.sv): every processor's ready from a
+    /// parallel-prefix network instead of a chain.
+    pub ready_lookahead: bool,
 }
 
 /// Generate the tables of `profile` into `dir/tables` and build the test bench into `dir/obj`
@@ -55,16 +58,18 @@ pub fn build(
     simple_pairs: u16,
     normalizing_pairs: u16,
 ) -> Result<Build> {
-    build_variant(profile, dir, simple_pairs, normalizing_pairs, false)
+    build_variant(profile, dir, simple_pairs, normalizing_pairs, false, false)
 }
 
-/// [`build`] of the processors with `LookupMuls` = `lookup_muls`.
+/// [`build`] of the processors with `LookupMuls` = `lookup_muls` and the pipelines with
+/// `ReadyLookahead` = `ready_lookahead`.
 pub fn build_variant(
     profile: &Profile,
     dir: &Path,
     simple_pairs: u16,
     normalizing_pairs: u16,
     lookup_muls: bool,
+    ready_lookahead: bool,
 ) -> Result<Build> {
     let root = repo_root();
     let tables = dir.join("tables");
@@ -88,6 +93,7 @@ pub fn build_variant(
     .arg(format!("-GSimplePairs={simple_pairs}"))
     .arg(format!("-GNormalizingPairs={normalizing_pairs}"))
     .arg(format!("-GLookupMuls={}", lookup_muls as u8))
+    .arg(format!("-GReadyLookahead={}", ready_lookahead as u8))
     .arg(format!("+incdir+{}", root.join("rtl").display()))
     .arg(format!("+incdir+{}", tables.display()))
     .arg("-CFLAGS")
@@ -114,6 +120,7 @@ pub fn build_variant(
         simple_pairs,
         normalizing_pairs,
         lookup_muls,
+        ready_lookahead,
     })
 }
 
@@ -155,6 +162,7 @@ pub fn build_cached(
             simple_pairs,
             normalizing_pairs,
             lookup_muls: false,
+            ready_lookahead: false,
         });
     }
     let b = build(profile, dir, simple_pairs, normalizing_pairs)?;

@@ -104,13 +104,15 @@ fn rtl_matches_golden_and_timing_models() {
     assert_eq!(scene.header.light_pairs, NORMALIZING_PAIRS);
     check(&b, "scene-demo", &scene, &sp, 1000);
 
-    // The variant with the table interpolations on multipliers of their own (LookupMuls = 1):
-    // the same products in the same steps, so the same outputs in the same cycles.
+    // The variants: the table interpolations on multipliers of their own (LookupMuls = 1) and
+    // the ready network (ReadyLookahead = 1): the same products in the same steps and the same
+    // ready function, so the same outputs in the same cycles.
     let bv = verilator::build_variant(
         &p,
-        &dir().join("lookup-muls"),
+        &dir().join("variants"),
         SIMPLE_PAIRS,
         NORMALIZING_PAIRS,
+        true,
         true,
     )
     .unwrap();
@@ -119,9 +121,9 @@ fn rtl_matches_golden_and_timing_models() {
         (ProcessorVersion::Normalizing, SEED_NORMALIZING),
     ] {
         let s = random_stream(seed, &config(v, 128));
-        check(&bv, &format!("lookup-muls-{}", v.name()), &s, &p, 20_000);
+        check(&bv, &format!("variants-{}", v.name()), &s, &p, 20_000);
     }
-    check(&bv, "lookup-muls-scene-demo", &scene, &sp, 1000);
+    check(&bv, "variants-scene-demo", &scene, &sp, 1000);
 
     // A frame rendered by the RTL (docs/rtl.md): the demo scene (R = P = 5, shadows) at 48x48
     // with 16 subsamples on 3 pipelines dealt by pixels; every processor checked, the PNG
