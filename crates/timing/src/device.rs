@@ -96,7 +96,8 @@ impl Design {
     }
 }
 
-/// The measured designs (rtl/synth/run.sh on the LFE5U-85F, paper profile, seed 1).
+/// The measured designs (Yosys 0.71 and nextpnr-ecp5 0.11 on the LFE5U-85F, paper profile;
+/// docs/rtl.md gives which run each figure comes from).
 pub const DESIGNS: &[Design] = &[
     Design {
         name: "multicycle-normalizing",
@@ -113,7 +114,7 @@ pub const DESIGNS: &[Design] = &[
             multipliers: 63.0,
         },
         fmax_mhz: 26.4,
-        measured: "rtl/synth/run.sh, designs pipe-norm-r1 and pipe-norm-r10, 85k",
+        measured: "issue 12's run of Yosys 0.71 / nextpnr-ecp5 0.11 on the LFE5U-85F, the flow of rtl/synth/run.sh (designs pipe-norm-r1, pipe-norm-r10)",
     },
 ];
 
