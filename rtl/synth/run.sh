@@ -14,6 +14,7 @@
 #   PROOF_SYNTH_FAMILY=ecp5 rtl/synth/run.sh           # one family
 #   PROOF_SYNTH_ONLY=spec-norm,pipe-norm-r10 rtl/synth/run.sh   # some designs (rows kept)
 #   rtl/synth/run.sh smoke                             # CI: one processor, Yosys only (Debian's)
+#   PROOF_SYNTH_PARTIAL=1 PROOF_SYNTH_ONLY=none rtl/synth/run.sh   # tables from the rows there are
 # Needs cargo (for the tables; or PROOF_CLI=path/to/proof); yosys, nextpnr-ice40, fpga-icestorm (scripts/install-deps);
 # python3 with venv and pip for the ECP5 tools.
 set -euo pipefail
