@@ -167,6 +167,7 @@ pub fn run(a: Args) -> Result<()> {
                 "device": dev.name,
                 "design": d.name,
                 "fmax_mhz": d.fmax_mhz,
+                "estimated": d.estimated,
                 "pipeline": { "lut4": c.pipeline.lut4, "ff": c.pipeline.ff, "multipliers": c.pipeline.multipliers },
                 "pipelines_per_chip": c.per_chip,
                 "chips_per_pipeline": c.chips_per_pipeline,
@@ -329,12 +330,13 @@ pub fn chips_text(c: &proof_timing::device::Chips, dev: &Device, d: &Design, fil
         format!("a pipeline over {} chips", c.chips_per_pipeline)
     };
     format!(
-        "\nChips: {} pipelines of design {} ({}; measured: {})\n\
+        "\nChips: {} pipelines of design {}{} ({}; figures: {})\n\
          on {} ({}: {} LUT4, {} multipliers; at most {} % of the LUT4s used)\n\
          a pipeline of {} light pairs: {} LUT4, {} FF, {} multipliers → {fit}\n\
          clock {} MHz: p = {} pipelines → {} chips\n",
         m.pipelines_min,
         d.name,
+        if d.estimated { " (ESTIMATE)" } else { "" },
         d.description,
         d.measured,
         dev.name,

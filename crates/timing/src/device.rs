@@ -79,6 +79,9 @@ pub struct Design {
     pub fmax_mhz: f64,
     /// Where the figures come from.
     pub measured: &'static str,
+    /// Whether the ten-pair figures (and so the fmax used) are an estimate, not a place and
+    /// route of that pipeline.
+    pub estimated: bool,
 }
 
 impl Design {
@@ -115,6 +118,31 @@ pub const DESIGNS: &[Design] = &[
         },
         fmax_mhz: 26.4,
         measured: "issue 12's run of Yosys 0.71 / nextpnr-ecp5 0.11 on the LFE5U-85F, the flow of rtl/synth/run.sh (designs pipe-norm-r1, pipe-norm-r10)",
+        estimated: false,
+    },
+    Design {
+        name: "multicycle-normalizing-lm",
+        description: "the multi-cycle processor including normalization with LookupMuls (the table interpolations on multipliers of their own) and ReadyLookahead; same Table 4 cycles",
+        version: ProcessorVersion::Normalizing,
+        // Measured: rtl/synth/run.sh pipe-norm-r1-lm (commit e754cbd), 37.3 MHz.
+        one_pair: Resources {
+            lut4: 8_365.0,
+            ff: 2_267.0,
+            multipliers: 14.0,
+        },
+        // Estimated: multicycle-normalizing's ten pairs plus what LookupMuls added to one pair
+        // (+64 LUT4 over 3 processors, so 7 times that over 21) and its multipliers exactly
+        // (one each for the ambient and every diffuse processor, three for every specular one:
+        // +41); fmax the one-pair pipeline's, which the ten-pair one reaches only if its
+        // ready chain is no longer critical (ReadyLookahead, not measured).
+        ten_pairs: Resources {
+            lut4: 60_100.0,
+            ff: 14_813.0,
+            multipliers: 104.0,
+        },
+        fmax_mhz: 37.3,
+        measured: "one pair measured (rtl/synth/run.sh pipe-norm-r1-lm); ten pairs ESTIMATED from it and multicycle-normalizing",
+        estimated: true,
     },
 ];
 
