@@ -130,18 +130,18 @@ pub const DESIGNS: &[Design] = &[
             ff: 2_267.0,
             multipliers: 14.0,
         },
-        // Estimated: multicycle-normalizing's ten pairs plus what LookupMuls added to one pair
-        // (+64 LUT4 over 3 processors, so 7 times that over 21) and its multipliers exactly
-        // (one each for the ambient and every diffuse processor, three for every specular one:
-        // +41); fmax the one-pair pipeline's, which the ten-pair one reaches only if its
-        // ready chain is no longer critical (ReadyLookahead, not measured).
+        // Synthesized (Yosys 0.71, pipe-norm-r10-fast, not placed and routed): 40,231 LUT4 +
+        // 7,734 CCU2C, 14,813 FF, 104 MULT18X18D, against 40,806 + 7,802, 14,813, 63 of the
+        // shared-bank pipeline; LUT4 after packing estimated as multicycle-normalizing's 59,652
+        // times the ratio of LUT4 + 2 CCU2C (55,699 / 56,410). fmax the one-pair pipeline's,
+        // which the ten-pair one keeps only if its ready chain is not critical (ReadyLookahead).
         ten_pairs: Resources {
-            lut4: 60_100.0,
+            lut4: 58_900.0,
             ff: 14_813.0,
             multipliers: 104.0,
         },
         fmax_mhz: 37.3,
-        measured: "one pair measured (rtl/synth/run.sh pipe-norm-r1-lm); ten pairs ESTIMATED from it and multicycle-normalizing",
+        measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-lm); ten pairs synthesized only (pipe-norm-r10-fast): LUT4 and fmax ESTIMATED",
         estimated: true,
     },
 ];
