@@ -1,5 +1,6 @@
 # The two commands of the README. `make run` renders the main job; `make test` is every check
-# CI runs (.ci/run calls exactly `make test`), the fuzz smoke run included (docs/fuzzing.md).
+# CI runs (.ci/run calls exactly `make test`), the fuzz smoke run included (docs/fuzzing.md)
+# and the smoke synthesis of one processor (rtl/synth/run.sh smoke, Yosys only, about a minute).
 CARGO ?= cargo
 PROOF := target/release/proof
 
@@ -24,3 +25,4 @@ test: deps
 	$(CARGO) test --workspace --release
 	bash scripts/test-aarch64
 	bash scripts/fuzz --smoke
+	bash rtl/synth/run.sh smoke

@@ -6,6 +6,7 @@ pub mod cost;
 pub mod fuzz;
 pub mod output;
 pub mod render;
+pub mod rtl;
 pub mod shade;
 pub mod simulate;
 pub mod stream_cmd;

@@ -16,6 +16,10 @@ pub struct Args {
     /// Directory to write into (created).
     #[arg(short, long, default_value = "target/rtl/tables")]
     out: PathBuf,
+    /// Write the table paths in proof_profile.vh relative to this directory (the WebAssembly
+    /// synthesis tools see only their working directory); absolute by default.
+    #[arg(long)]
+    relative_to: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -26,7 +30,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "{out}: not a directory (-o names the directory the tables are written into)"
         );
     }
-    let files = proof_rtl_cosim::tables::write(&p, &a.out)
+    let files = proof_rtl_cosim::tables::write_relative(&p, &a.out, a.relative_to.as_deref())
         .map_err(|e| anyhow::anyhow!("{out}: cannot write the tables there: {e}"))?;
     for f in files {
         println!("{}", f.display());

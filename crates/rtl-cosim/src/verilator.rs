@@ -23,22 +23,16 @@ pub fn available() -> bool {
         .unwrap_or(false)
 }
 
-/// The RTL sources of the design (not the test bench), in a fixed order.
+/// The RTL sources of the design (not the test bench), in the order of the one file list
+/// `rtl/proof.f` that every flow reads (`//` comments and blank lines skipped).
 pub fn design_sources(root: &Path) -> Vec<PathBuf> {
-    [
-        "proof_leading_one.sv",
-        "proof_table.sv",
-        "proof_rsqrt.sv",
-        "proof_exponent.sv",
-        "proof_dot.sv",
-        "proof_shadow_counter.sv",
-        "proof_processor.sv",
-        "proof_decoder.sv",
-        "proof_pipeline.sv",
-    ]
-    .iter()
-    .map(|f| root.join("rtl").join(f))
-    .collect()
+    let list = root.join("rtl/proof.f");
+    let text = std::fs::read_to_string(&list).expect("rtl/proof.f");
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("//"))
+        .map(|f| root.join("rtl").join(f))
+        .collect()
 }
 
 /// A built test bench.
@@ -48,6 +42,12 @@ pub struct Build {
     pub tables: PathBuf,
     pub simple_pairs: u16,
     pub normalizing_pairs: u16,
+    /// The processors' `LookupMuls` (rtl/proof_processor.sv): the table interpolations on
+    /// multipliers of their own instead of the shared bank.
+    pub lookup_muls: bool,
+    /// The pipelines' `ReadyLookahead` (rtl/proof_pipeline.sv): every processor's ready from a
+    /// parallel-prefix network instead of a chain.
+    pub ready_lookahead: bool,
 }
 
 /// Generate the tables of `profile` into `dir/tables` and build the test bench into `dir/obj`
@@ -57,6 +57,19 @@ pub fn build(
     dir: &Path,
     simple_pairs: u16,
     normalizing_pairs: u16,
+) -> Result<Build> {
+    build_variant(profile, dir, simple_pairs, normalizing_pairs, false, false)
+}
+
+/// [`build`] of the processors with `LookupMuls` = `lookup_muls` and the pipelines with
+/// `ReadyLookahead` = `ready_lookahead`.
+pub fn build_variant(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+    lookup_muls: bool,
+    ready_lookahead: bool,
 ) -> Result<Build> {
     let root = repo_root();
     let tables = dir.join("tables");
@@ -73,10 +86,14 @@ pub fn build(
         "-Wno-fatal",
         "-Wno-lint",
         "-Wno-style",
+        // The elaboration checks ($fatal in a generate block) stop the build.
+        "-Werror-USERFATAL",
     ])
     .args(["--top-module", "proof_tb_top", "-o", "proof_tb"])
     .arg(format!("-GSimplePairs={simple_pairs}"))
     .arg(format!("-GNormalizingPairs={normalizing_pairs}"))
+    .arg(format!("-GLookupMuls={}", lookup_muls as u8))
+    .arg(format!("-GReadyLookahead={}", ready_lookahead as u8))
     .arg(format!("+incdir+{}", root.join("rtl").display()))
     .arg(format!("+incdir+{}", tables.display()))
     .arg("-CFLAGS")
@@ -102,7 +119,55 @@ pub fn build(
         tables,
         simple_pairs,
         normalizing_pairs,
+        lookup_muls,
+        ready_lookahead,
     })
+}
+
+/// [`build`], reused where `dir` holds a build of the same profile, pipeline sizes and
+/// sources (a stamp of their text beside it).
+pub fn build_cached(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+) -> Result<Build> {
+    use std::hash::{Hash, Hasher};
+    let root = repo_root();
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    format!("{profile:?} {simple_pairs} {normalizing_pairs}").hash(&mut h);
+    let mut files = design_sources(&root);
+    files.extend(
+        [
+            "rtl/tb/proof_tb_top.sv",
+            "rtl/tb/tb_main.cpp",
+            "rtl/proof.f",
+        ]
+        .map(|f| root.join(f)),
+    );
+    for f in files {
+        std::fs::read(&f)
+            .with_context(|| f.display().to_string())?
+            .hash(&mut h);
+    }
+    let stamp = format!("{:016x}\n", h.finish());
+    let stamp_path = dir.join("stamp");
+    let tables = dir.join("tables");
+    let binary = dir.join("obj/proof_tb");
+    if binary.exists() && std::fs::read_to_string(&stamp_path).ok().as_deref() == Some(&stamp) {
+        crate::tables::write(profile, &tables).context("writing the RTL tables")?;
+        return Ok(Build {
+            binary,
+            tables,
+            simple_pairs,
+            normalizing_pairs,
+            lookup_muls: false,
+            ready_lookahead: false,
+        });
+    }
+    let b = build(profile, dir, simple_pairs, normalizing_pairs)?;
+    std::fs::write(&stamp_path, stamp)?;
+    Ok(b)
 }
 
 /// The outcome of one test bench run: whether it passed and what it printed.
@@ -114,7 +179,22 @@ pub struct Run {
 
 /// Run the test bench on `NAME.cmd` / `NAME.exp`; `normalizing` selects the pipeline.
 pub fn run(b: &Build, cmd: &Path, exp: &Path, normalizing: bool) -> Result<Run> {
-    let out = Command::new(&b.binary)
+    run_to(b, cmd, exp, normalizing, None)
+}
+
+/// [`run`], writing the surfaces the pipeline puts out to `out` ("cycle tag r g b" in hex).
+pub fn run_to(
+    b: &Build,
+    cmd: &Path,
+    exp: &Path,
+    normalizing: bool,
+    out: Option<&Path>,
+) -> Result<Run> {
+    let mut c = Command::new(&b.binary);
+    if let Some(o) = out {
+        c.arg("--out").arg(o);
+    }
+    let out = c
         .arg("--cmd")
         .arg(cmd)
         .arg("--exp")
@@ -134,11 +214,13 @@ pub fn run(b: &Build, cmd: &Path, exp: &Path, normalizing: bool) -> Result<Run> 
     })
 }
 
-/// `verilator --lint-only -Wall` of the design with its waiver file; the messages, empty if clean.
-pub fn lint(root: &Path) -> Result<String> {
+/// `verilator --lint-only -Wall` of the design with its waiver file, with the generated profile
+/// include of `tables` (a [`Build`]'s); the messages, empty if clean.
+pub fn lint(root: &Path, tables: &Path) -> Result<String> {
     let out = Command::new("verilator")
         .args(["--lint-only", "-Wall", "--top-module", "proof_pipeline"])
         .arg(format!("+incdir+{}", root.join("rtl").display()))
+        .arg(format!("+incdir+{}", tables.display()))
         .arg(root.join("rtl/lint.vlt"))
         .args(design_sources(root))
         .output()

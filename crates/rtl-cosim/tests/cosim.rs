@@ -64,14 +64,28 @@ fn rtl_matches_golden_and_timing_models() {
         return;
     }
     let root = verilator::repo_root();
-    let lint = verilator::lint(&root).unwrap();
+    let p = Profile::default_profile();
+    let b = verilator::build(&p, &dir(), SIMPLE_PAIRS, NORMALIZING_PAIRS).unwrap();
+    let lint = verilator::lint(&root, &b.tables).unwrap();
     assert!(
         lint.is_empty(),
         "verilator --lint-only -Wall is not clean:\n{lint}"
     );
-
-    let p = Profile::default_profile();
-    let b = verilator::build(&p, &dir(), SIMPLE_PAIRS, NORMALIZING_PAIRS).unwrap();
+    // The elaboration check: a cost past the 8-bit cycle counter stops the build (a profile
+    // that Profile::validate refuses, written by hand into a copy of the generated include).
+    let bad = dir().join("bad-tables");
+    std::fs::create_dir_all(&bad).unwrap();
+    let vh = std::fs::read_to_string(b.tables.join("proof_profile.vh")).unwrap();
+    let vh = vh.replace(
+        "CyclesPosSpecular        = 13,",
+        "CyclesPosSpecular        = 300,",
+    );
+    std::fs::write(bad.join("proof_profile.vh"), vh).unwrap();
+    let lint = verilator::lint(&root, &bad).unwrap();
+    assert!(
+        lint.contains("does not fit CountBits"),
+        "an oversized cost must fail elaboration:\n{lint}"
+    );
 
     // Seeded random streams, >= 10^5 surfaces per version.
     for (v, seed) in [
@@ -89,6 +103,72 @@ fn rtl_matches_golden_and_timing_models() {
     let (scene, sp) = proof_stream::read_file(&path).unwrap();
     assert_eq!(scene.header.light_pairs, NORMALIZING_PAIRS);
     check(&b, "scene-demo", &scene, &sp, 1000);
+
+    // The variants: the table interpolations on multipliers of their own (LookupMuls = 1) and
+    // the ready network (ReadyLookahead = 1): the same products in the same steps and the same
+    // ready function, so the same outputs in the same cycles.
+    let bv = verilator::build_variant(
+        &p,
+        &dir().join("variants"),
+        SIMPLE_PAIRS,
+        NORMALIZING_PAIRS,
+        true,
+        true,
+    )
+    .unwrap();
+    for (v, seed) in [
+        (ProcessorVersion::Simple, SEED_SIMPLE),
+        (ProcessorVersion::Normalizing, SEED_NORMALIZING),
+    ] {
+        let s = random_stream(seed, &config(v, 128));
+        check(&bv, &format!("variants-{}", v.name()), &s, &p, 20_000);
+    }
+    check(&bv, "variants-scene-demo", &scene, &sp, 1000);
+
+    // A frame rendered by the RTL (docs/rtl.md): the demo scene (R = P = 5, shadows) at 48x48
+    // with 16 subsamples on 3 pipelines dealt by pixels; every processor checked, the PNG
+    // byte-identical to the shading path's, the RTL's frame cycles the timing model's.
+    let mut demo = proof_scene::Scene::demo().unwrap();
+    (demo.image.width, demo.image.height, demo.image.samples) = (48, 48, 16);
+    let sp = Profile::load(&demo.shading.profile).unwrap();
+    let frame = proof_render::Frame::new(&demo, &sp, true).unwrap();
+    let opts = proof_render::Options {
+        golden: false,
+        record: true,
+    };
+    let shaded = frame.render(opts, &|| {}).unwrap();
+    let stream = proof_stream::Stream {
+        header: frame.enc.header.clone(),
+        commands: shaded.commands.clone(),
+    };
+    let run = proof_rtl_cosim::frame::run(
+        &b,
+        &stream,
+        &sp,
+        3,
+        proof_timing::Deal::Pixels,
+        &dir().join("frame"),
+    )
+    .unwrap();
+    for (j, q) in run.pipelines.iter().enumerate() {
+        println!(
+            "rtl frame: pipeline {j}: {} surfaces, RTL {} cycles, timing model {}",
+            q.outputs.len(),
+            q.rtl_cycles,
+            q.model_cycles
+        );
+        assert_eq!(q.rtl_cycles, q.model_cycles, "pipeline {j}");
+    }
+    let png = |image: &[[f32; 3]]| {
+        let mut v = Vec::new();
+        proof_filter::encode_png(image, 48, 48, proof_filter::Encoding::Srgb8, &mut v).unwrap();
+        v
+    };
+    let rtl = run.image(&frame, &sp);
+    assert!(
+        png(&rtl) == png(&shaded.image),
+        "the RTL's frame differs from the shading path's"
+    );
 
     // The checker can fail: a wrong cycle count (the model expects 8 cycles of a directional
     // specular term, the RTL has Table 4's 7) ...
