@@ -5,7 +5,6 @@ use crate::output::write_atomic;
 use anyhow::{bail, Context, Result};
 use proof_filter::encode_png;
 use proof_fixed::Profile;
-use proof_object::{Band, Fragment, BAND_ROWS};
 use proof_render::{Frame, Options, Stats};
 use proof_scene::{Encoding, Filter, Interpolation, Scene, ShadingChoice};
 use std::io::IsTerminal;
@@ -274,58 +273,10 @@ pub fn run(a: Args) -> Result<()> {
         println!("time: {elapsed:.3} s");
     }
     if let Some((x, y)) = pixel {
-        let band: Band = stage.band(y / BAND_ROWS);
-        let list = band.pixel(x, y);
-        let mut cmds = Vec::new();
-        enc.pixel(stage, list, &mut cmds)
-            .map_err(|e| anyhow::anyhow!("pixel {x},{y}: {e}"))?;
-        println!("pixel {x},{y}: {} objects, front to back", list.len());
-        let mut pipe = frame.golden_pipeline();
-        let one = profile.formats.intensity_bits;
-        for (f, c) in list.iter().zip(cmds.iter().skip(1)) {
-            match f {
-                Fragment::Surface(s) => {
-                    let (n, p, m) = stage.surface(s);
-                    println!(
-                        "  surface  depth {:.6}  mask {:#018x} ({} of {})  object {}  N {:.4?}  P {:.4?}  k_d {:.3?} m {}",
-                        s.depth,
-                        s.mask,
-                        s.mask.count_ones(),
-                        stage.samples,
-                        stage.sources[s.tri as usize].object,
-                        n,
-                        p,
-                        m.kd,
-                        m.m
-                    );
-                    let mut steps = Vec::new();
-                    pipe.command_traced(c, Some(&mut steps));
-                    for st in &steps {
-                        let f = |i: [proof_fixed::Intensity; 3]| i.map(|v| v.0);
-                        println!(
-                            "    processor {:2} {:<9} slot {} {} counter {}: I_in {:?} -> I_out {:?} (1.0 = {})",
-                            st.processor,
-                            format!("{:?}", st.role),
-                            st.slot,
-                            if st.loaded { "loaded  " } else { "unloaded" },
-                            st.counter,
-                            f(st.i_in),
-                            f(st.i_out),
-                            1u32 << one
-                        );
-                    }
-                }
-                Fragment::Shadow(s) => {
-                    pipe.command(c);
-                    println!(
-                        "  shadow   depth {:.6}  light {}  {}",
-                        s.depth,
-                        s.light,
-                        if s.opens { "opens" } else { "closes" }
-                    );
-                }
-            }
-        }
+        let trace = frame
+            .trace(x, y)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        print!("{trace}");
     }
     Ok(())
 }

@@ -11,6 +11,11 @@
 //!   lanes do not serve the profile or the lights;
 //! - `float` on the fast float path, `gouraud` from the terms at the vertices.
 
+mod maps;
+mod trace;
+pub use maps::Maps;
+pub use trace::{PixelTrace, TracedObject};
+
 use proof_fast::encode::WorldSurfaces;
 use proof_fast::exact::Surfaces;
 use proof_fast::float::{FloatLights, FloatSurfaces};
