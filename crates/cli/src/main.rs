@@ -2,6 +2,7 @@
 
 mod accuracy;
 mod cost;
+mod explore;
 mod output;
 mod render;
 mod shade;
@@ -39,6 +40,8 @@ enum Command {
     Tables(tables::Args),
     /// Run the cycle-accurate timing model of the shading pipeline on a recorded stream.
     Simulate(simulate::Args),
+    /// Explore a scene in the browser: a local server for the view, the pixel inspector, maps and costs.
+    Explore(explore::Args),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
         Command::Accuracy(a) => accuracy::run(a),
         Command::Cost(a) => cost::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Explore(a) => explore::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -273,9 +273,7 @@ pub fn run(a: Args) -> Result<()> {
         println!("time: {elapsed:.3} s");
     }
     if let Some((x, y)) = pixel {
-        let trace = frame
-            .trace(x, y)
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let trace = frame.trace(x, y).map_err(|e| anyhow::anyhow!("{e}"))?;
         print!("{trace}");
     }
     Ok(())
