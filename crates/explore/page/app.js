@@ -119,6 +119,7 @@ function setupPointer() {
     start = null; state.dragging = false;
     if (wasDrag) { render(); return; }
     const rect = img.getBoundingClientRect();
+    state.last = { clientX: e.clientX, clientY: e.clientY, rect: [rect.left, rect.top, rect.width, rect.height] };
     const x = Math.floor((e.clientX - rect.left) * state.view.width / rect.width);
     const y = Math.floor((e.clientY - rect.top) * state.view.height / rect.height);
     if (x >= 0 && y >= 0 && x < state.view.width && y < state.view.height) inspect(x, y);
