@@ -302,7 +302,7 @@ impl Chromium {
                 "--no-first-run",
                 "--disable-dev-shm-usage",
                 "--remote-debugging-port=0",
-                "--window-size=1400,1300",
+                "--window-size=1500,1100",
                 &format!("--user-data-dir={}", dir.display()),
                 "about:blank",
             ])
@@ -351,7 +351,7 @@ impl Chromium {
         }
         c.call(
             "Emulation.setDeviceMetricsOverride",
-            json!({"width": 1400, "height": 1300, "deviceScaleFactor": 1, "mobile": false}),
+            json!({"width": 1500, "height": 1100, "deviceScaleFactor": 1, "mobile": false}),
         );
         c
     }
@@ -433,7 +433,10 @@ impl Chromium {
     }
 
     fn screenshot(&mut self, path: &std::path::Path) {
-        let r = self.call("Page.captureScreenshot", json!({"format": "png"}));
+        let r = self.call(
+            "Page.captureScreenshot",
+            json!({"format": "png", "captureBeyondViewport": true}),
+        );
         std::fs::write(path, base64_decode(r["data"].as_str().unwrap())).unwrap();
     }
 

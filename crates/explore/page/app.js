@@ -90,7 +90,7 @@ async function send() {
   } finally {
     state.inflight--;
     if (state.queued) send();
-    else if (!state.dragging && state.mapKind) refreshMap();
+    else if (!state.dragging && state.mapKind && state.shown === v) refreshMap();
   }
 }
 state.idle = () => state.inflight === 0 && !state.queued && !state.pendingAux;
