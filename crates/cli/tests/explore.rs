@@ -539,7 +539,11 @@ fn the_page_in_headless_chromium() {
         std::thread::sleep(Duration::from_millis(30));
     }
     c.mouse("mouseReleased", cx + 96.0, cy + 32.0, 0);
-    c.settle("proof.shown.samples === proof.view.samples");
+    c.settle("JSON.stringify(proof.shown) === JSON.stringify(proof.view)");
+    assert!(
+        c.eval("proof.previews").as_u64().unwrap() > 0,
+        "no preview frame (1 subsample) was shown while dragging"
+    );
     assert_ne!(
         c.eval("proof.view.eye"),
         eye0,

@@ -4,7 +4,7 @@
 
 const $ = (id) => document.getElementById(id);
 const state = { view: null, scene: null, seq: 0, inflight: 0, queued: null, dragging: false,
-  lastPixel: null, frames: 0, errors: 0 };
+  lastPixel: null, frames: 0, previews: 0, errors: 0 };
 window.proof = state; // for the end-to-end test and the curious
 
 async function post(path, body, opts = {}) {
@@ -54,7 +54,12 @@ function zoom(k) {
 // ---- frames: one in flight, the newest queued; 1 subsample while dragging ----
 function frameView() {
   const v = JSON.parse(JSON.stringify(state.view));
-  if (state.dragging) v.samples = 1;
+  // While dragging: 1 subsample at half the size (shown scaled), the full view at rest.
+  if (state.dragging) {
+    v.samples = 1;
+    v.width = Math.max(1, Math.ceil(v.width / 2));
+    v.height = Math.max(1, Math.ceil(v.height / 2));
+  }
   return v;
 }
 function render() {
@@ -75,6 +80,7 @@ async function send() {
       $("view").src = URL.createObjectURL(blob);
       if (old.startsWith("blob:")) URL.revokeObjectURL(old);
       state.shown = v; state.frames++;
+      if (v.samples === 1 && v.width < state.view.width) state.previews++;
       showError("error", "");
       showError("profile-error", "");
       setStatus(`${v.width}×${v.height}, ${v.samples} subsamples, ${v.choice}: ${(performance.now() - t0).toFixed(0)} ms`);

@@ -20,6 +20,9 @@ pub struct Maps {
     pub saturations: Vec<u32>,
 }
 
+/// One band's rows of the three maps.
+type BandMaps = (Vec<f32>, Vec<u32>, Vec<u32>);
+
 impl Frame {
     /// The frame's maps, from the golden model (`exact` or `simple`: the frame's processor
     /// version) and the f64 reference, bands in parallel.
@@ -27,9 +30,7 @@ impl Frame {
         let (w, h) = (self.width as usize, self.height as usize);
         let one = (1u64 << self.profile.formats.intensity_bits) as f64;
         let base = self.golden_pipeline();
-        let bands: Vec<Result<(Vec<f32>, Vec<u32>, Vec<u32>), FrameError>> = (0..self
-            .stage
-            .bands())
+        let bands: Vec<Result<BandMaps, FrameError>> = (0..self.stage.bands())
             .into_par_iter()
             .map(|b| {
                 // 1. The band's lists, and a golden pipeline after the loading mode.
@@ -66,9 +67,9 @@ impl Frame {
                             let lit: Vec<bool> = counters.iter().map(|&c| c == 0).collect();
                             let r = self.model.shade(&self.world_surface(s), &self.lights, &lit);
                             if let Some(o) = exact.get(k) {
-                                for ch in 0..3 {
-                                    let want = r[ch].clamp(0.0, 1.0) * one;
-                                    worst = worst.max((o.intensity[ch].0 as f64 - want).abs());
+                                for (got, want) in o.intensity.iter().zip(r) {
+                                    let want = want.clamp(0.0, 1.0) * one;
+                                    worst = worst.max((got.0 as f64 - want).abs());
                                 }
                             }
                             k += 1;

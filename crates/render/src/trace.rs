@@ -100,7 +100,7 @@ impl Frame {
                     let mut steps = Vec::new();
                     pipe.command_traced(c, Some(&mut steps));
                     TracedObject::Surface {
-                        depth: s.depth as f64,
+                        depth: s.depth,
                         mask: s.mask,
                         object: stage.sources[s.tri as usize].object,
                         normal: n,
@@ -114,8 +114,8 @@ impl Frame {
                 Fragment::Shadow(s) => {
                     pipe.command(c);
                     TracedObject::Shadow {
-                        depth: s.depth as f64,
-                        light: s.light as u16,
+                        depth: s.depth,
+                        light: s.light,
                         opens: s.opens,
                         cycles: cost(c),
                     }
