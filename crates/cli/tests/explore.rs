@@ -152,6 +152,11 @@ fn frames_equal_proof_render_byte_for_byte() {
         for (key, val) in edit.as_object().unwrap() {
             v[key] = val.clone();
         }
+        if k == 1 {
+            // A light's values edited (the ambient's intensity, a positional light moved).
+            v["light_values"][0]["intensity"] = json!([0.2, 0.1, 0.05]);
+            v["light_values"][7]["position"] = json!([1.0, 2.5, 4.0]);
+        }
         if k == 2 {
             v["lights"][1] = json!(false);
             // The simple processor has no positional lights: only the ambient and directional ones.
@@ -226,6 +231,35 @@ fn refusals_bad_profile_escaping_path_oversized_request() {
     assert_eq!(s, 413);
     let (s, _, _) = ex.request("GET", &format!("/{}", "a".repeat(2000)), b"");
     assert_eq!(s, 414);
+    // A frame older than the newest seen is not rendered (a page that moved on).
+    v["profile"] = json!("paper");
+    let body = json!({ "view": v }).to_string();
+    let ask = |seq: u64| {
+        let mut s = TcpStream::connect(&ex.addr).unwrap();
+        write!(
+            s,
+            "POST /api/frame HTTP/1.1\r\nHost: x\r\nX-Proof-Seq: {seq}\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+            body.len()
+        )
+        .unwrap();
+        let mut all = Vec::new();
+        s.read_to_end(&mut all).unwrap();
+        String::from_utf8_lossy(&all[..12]).to_string()
+    };
+    assert!(ask(10).ends_with("200"), "the newest frame");
+    assert!(ask(9).ends_with("409"), "an older frame is answered 409");
+    // A light value the scene loader refuses, with its message.
+    let mut w = v.clone();
+    w["light_values"][0]["intensity"] = json!([2.0, 0.0, 0.0]);
+    let (s, j) = ex.json("/api/frame", &json!({ "view": w }));
+    assert_eq!(s, 400);
+    assert!(
+        j["error"]
+            .as_str()
+            .unwrap()
+            .contains("every component must lie in [0, 1]"),
+        "{j}"
+    );
     // Unknown fields and absurd sizes.
     let (s, _) = ex.json("/api/frame", &json!({ "view": v, "bogus": 1 }));
     assert_eq!(s, 400);
@@ -559,7 +593,10 @@ fn the_page_in_headless_chromium() {
     check(&mut c, "e2e-wide");
     c.eval("document.getElementById('light-1').click()");
     c.settle("proof.shown.lights[1] === false");
-    let view = check(&mut c, "e2e-light");
+    check(&mut c, "e2e-light");
+    c.eval("(() => { const i = document.getElementById('light-0-intensity-0'); i.value = '0.1'; i.dispatchEvent(new Event('change')); })()");
+    c.settle("proof.shown.light_values[0].intensity[0] === 0.1");
+    let view = check(&mut c, "e2e-light-value");
     // 4. Click a pixel: the inspector shows what --pixel prints.
     let (x, y) = (200u32, 330u32);
     let w = view["width"].as_f64().unwrap();

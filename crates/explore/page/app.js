@@ -237,12 +237,27 @@ function bindControls() {
   });
   const lights = $("lights");
   state.scene.lights.forEach((l, i) => {
-    const where = l.direction ? ` towards ${l.direction.join(", ")}` : l.position ? ` at ${l.position.join(", ")}` : "";
     const lab = document.createElement("label");
-    lab.innerHTML = `<input type="checkbox" id="light-${i}"> ${i}: ${l.kind}${where}, I = ${l.intensity.join(", ")}`;
+    lab.innerHTML = `<input type="checkbox" id="light-${i}"> ${i}: ${l.kind}`;
     lights.appendChild(lab);
     const c = $(`light-${i}`); c.checked = v.lights[i];
     c.addEventListener("change", () => { v.lights[i] = c.checked; render(); });
+    // Its values: intensity, and direction or position (the scene loader checks them).
+    const vals = v.light_values[i], row = document.createElement("div");
+    row.className = "light-values";
+    for (const key of ["intensity", "direction", "position"]) {
+      if (!vals[key]) continue;
+      const span = document.createElement("span");
+      span.textContent = key === "intensity" ? "I " : key === "direction" ? " L " : " P ";
+      row.appendChild(span);
+      vals[key].forEach((x, k) => {
+        const inp = document.createElement("input");
+        Object.assign(inp, { type: "number", step: key === "intensity" ? "0.01" : "0.1", value: String(x), id: `light-${i}-${key}-${k}` });
+        inp.addEventListener("change", () => { vals[key][k] = Number(inp.value); render(); });
+        row.appendChild(inp);
+      });
+    }
+    lights.appendChild(row);
   });
   $("map-kind").addEventListener("change", refreshMap);
   $("map-other").addEventListener("change", refreshMap);

@@ -51,6 +51,50 @@ pub struct View {
     pub custom_profile: Option<String>,
     /// Per light of the scene file, in its order: on or off.
     pub lights: Vec<bool>,
+    /// Per light of the scene file, in its order: its values (empty: the file's).
+    #[serde(default)]
+    pub light_values: Vec<LightValues>,
+}
+
+/// A light's values as the page edits them (the scene loader checks them).
+#[derive(Debug, Clone, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightValues {
+    pub intensity: [f64; 3],
+    /// Directional lights: towards the light.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<[f64; 3]>,
+    /// Positional lights.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[f64; 3]>,
+}
+
+impl LightValues {
+    fn of(l: &WorldLight) -> LightValues {
+        match *l {
+            WorldLight::Ambient { intensity } => LightValues {
+                intensity,
+                direction: None,
+                position: None,
+            },
+            WorldLight::Directional {
+                direction,
+                intensity,
+            } => LightValues {
+                intensity,
+                direction: Some(direction),
+                position: None,
+            },
+            WorldLight::Positional {
+                position,
+                intensity,
+            } => LightValues {
+                intensity,
+                direction: None,
+                position: Some(position),
+            },
+        }
+    }
 }
 
 /// The scene the explorer serves: its TOML text and the folder its meshes are read from.
@@ -118,6 +162,7 @@ impl Explorer {
             profile: s.shading.profile.clone(),
             custom_profile: None,
             lights: vec![true; s.lights.len()],
+            light_values: s.lights.iter().map(LightValues::of).collect(),
         }
     }
 
@@ -166,6 +211,13 @@ impl Explorer {
             return refuse(format!(
                 "the view names {} lights; the scene has {}",
                 v.lights.len(),
+                self.scene.lights.len()
+            ));
+        }
+        if !v.light_values.is_empty() && v.light_values.len() != self.scene.lights.len() {
+            return refuse(format!(
+                "the view gives values of {} lights; the scene has {}",
+                v.light_values.len(),
                 self.scene.lights.len()
             ));
         }
@@ -224,9 +276,22 @@ impl Explorer {
         if let Some(toml::Value::Array(lights)) = doc.remove("light") {
             let on: Vec<toml::Value> = lights
                 .into_iter()
+                .enumerate()
                 .zip(&v.lights)
                 .filter(|(_, &on)| on)
-                .map(|(l, _)| l)
+                .map(|((i, mut l), _)| {
+                    // The page's values where it gives them; a key the light lacks stays
+                    // absent (the loader names a wrong one).
+                    if let (Some(e), toml::Value::Table(t)) = (v.light_values.get(i), &mut l) {
+                        t.insert("intensity".into(), arr(e.intensity));
+                        for (key, val) in [("direction", e.direction), ("position", e.position)] {
+                            if let Some(x) = val {
+                                t.insert(key.into(), arr(x));
+                            }
+                        }
+                    }
+                    l
+                })
                 .collect();
             doc.insert("light".into(), toml::Value::Array(on));
         }
@@ -548,6 +613,7 @@ pub fn view_json(v: &View) -> Value {
         "choice": v.choice, "filter": v.filter, "perspective": v.perspective,
         "shadows": v.shadows, "highlight": v.highlight, "profile": v.profile,
         "custom_profile": v.custom_profile, "lights": v.lights,
+        "light_values": v.light_values,
     })
 }
 
