@@ -13,6 +13,7 @@ use proof_timing::{simulate, table5, CostInput, SimConfig};
 use serde::Deserialize;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// The largest side of a frame the page may ask for (the page shows 512×512 by default).
 pub const MAX_SIDE: u32 = 2048;
@@ -106,6 +107,8 @@ pub struct Explorer {
     pub dir: PathBuf,
     /// The scene as its file says.
     pub scene: Scene,
+    /// The last scene parsed at the file's camera, by its text ([`Explorer::scene`]).
+    cache: Mutex<Option<(String, Scene)>>,
 }
 
 impl Explorer {
@@ -138,6 +141,7 @@ impl Explorer {
             text,
             dir,
             scene,
+            cache: Mutex::new(None),
         })
     }
 
@@ -304,7 +308,41 @@ impl Explorer {
     }
 
     /// The view's scene (through the scene loader: its messages on a bad value).
+    ///
+    /// The loader only stores the camera, so the scene of the view's other settings is parsed
+    /// once (meshes, transforms: a tenth of a 512×512 frame) and a moved camera is set on a
+    /// copy, checked as the loader checks it; a camera it would refuse goes through the loader
+    /// for its message.
     pub fn scene(&self, v: &View) -> Result<Scene, Refused> {
+        // 1. The scene at the file's camera, from the cache or the loader.
+        let file = &self.scene.camera;
+        let mut at_file = v.clone();
+        (at_file.eye, at_file.target, at_file.up) = (file.eye, file.target, file.up);
+        let key = self.scene_text(&at_file)?;
+        let cached = {
+            let c = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+            c.as_ref()
+                .filter(|(k, _)| *k == key)
+                .map(|(_, s)| s.clone())
+        };
+        let mut scene = match cached {
+            Some(s) => s,
+            None => {
+                let s = Scene::parse(&key, &self.file, &self.dir)
+                    .map_err(|e| Refused(e.to_string()))?;
+                *self.cache.lock().unwrap_or_else(|e| e.into_inner()) = Some((key, s.clone()));
+                s
+            }
+        };
+        // 2. The view's camera where the loader takes it.
+        let finite = [v.eye, v.target, v.up]
+            .iter()
+            .flatten()
+            .all(|x| x.is_finite());
+        if finite && proof_scene::math::look_at(v.eye, v.target, v.up).is_some() {
+            (scene.camera.eye, scene.camera.target, scene.camera.up) = (v.eye, v.target, v.up);
+            return Ok(scene);
+        }
         let text = self.scene_text(v)?;
         Scene::parse(&text, &self.file, &self.dir).map_err(|e| Refused(e.to_string()))
     }
