@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod cost;
+pub mod explore;
 pub mod fuzz;
 pub mod output;
 pub mod render;

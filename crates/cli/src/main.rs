@@ -1,6 +1,6 @@
 //! `proof`: the command-line face of the PROOF shading system.
 
-use proof_cli::{accuracy, cost, render, shade, simulate, stream_cmd, tables};
+use proof_cli::{accuracy, cost, explore, render, shade, simulate, stream_cmd, tables};
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -32,6 +32,8 @@ enum Command {
     Tables(tables::Args),
     /// Run the cycle-accurate timing model of the shading pipeline on a recorded stream.
     Simulate(simulate::Args),
+    /// Explore a scene in the browser: a local server for the view, the pixel inspector, maps and costs.
+    Explore(explore::Args),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
         Command::Accuracy(a) => accuracy::run(a),
         Command::Cost(a) => cost::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Explore(a) => explore::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
