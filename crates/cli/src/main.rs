@@ -37,6 +37,13 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A closed pipe ends the program quietly, as it does `cat` (`proof render --stats | head`):
+    // Rust ignores SIGPIPE, and the next print would panic on the broken pipe.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of a signal, before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     // A bad PROOF_SIMD is refused before any work (the fast paths would otherwise panic).
     if let Err(e) = proof_fast::Simd::from_env() {

@@ -501,3 +501,35 @@ fn assimp_lines_are_skipped_and_the_concave_polygon_is_ear_clipped() {
         );
     }
 }
+
+#[test]
+fn a_closed_stdout_ends_the_program_without_a_panic() {
+    // `proof render -o - | head -c 100`: the reader goes away early; the program must end as
+    // `cat` does (SIGPIPE), not panic or report an error of its own.
+    use std::io::Read;
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_proof"))
+        .args(["render", "--size", "512x512", "--samples", "1", "-o", "-"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = child.stdout.take().unwrap();
+    let mut first = [0u8; 100];
+    out.read_exact(&mut first).unwrap();
+    drop(out);
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert!(
+        !err.contains("panicked"),
+        "a panic on the closed pipe: {err}"
+    );
+    const SIGPIPE: i32 = 13; // Linux
+    assert_eq!(status.signal(), Some(SIGPIPE), "exit {status:?}: {err}");
+}
