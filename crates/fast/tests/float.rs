@@ -5,6 +5,8 @@
 //! multiplies a relative error by `m` (at most 128 here: about 2^-17); a sum of at most 11
 //! terms of at most 1 each keeps it below 2^-13 with margin.
 
+mod common;
+
 use proof_fast::float::{shade, FloatLights, FloatSurfaces};
 use proof_reference::accuracy::{random_lights, random_surface};
 use proof_reference::Model;
@@ -13,57 +15,30 @@ use proof_stream::{Highlight, ProcessorVersion};
 
 #[test]
 fn float_path_matches_the_f64_reference() {
-    let seed = 7;
-    println!("seed {seed}");
-    let mut rng = Rng::new(seed);
-    for (processor, highlight, positional) in [
-        (ProcessorVersion::Simple, Highlight::Printed, 0),
-        (ProcessorVersion::Normalizing, Highlight::Printed, 5),
-        (ProcessorVersion::Normalizing, Highlight::Half, 5),
-    ] {
-        let lights = random_lights(&mut rng, 5, positional);
-        let eye = [0.0, 0.0, 1.0];
-        let normalize = processor == ProcessorVersion::Normalizing;
-        let model = Model {
-            eye,
-            highlight,
-            normalize,
-        };
-        let fl = FloatLights::new(&lights, eye, highlight, normalize);
-        let mut s = FloatSurfaces::default();
-        let mut world = Vec::new();
-        // 1003 samples: 62 full chunks and a tail; every 7th sample has light 2 shadowed.
-        for i in 0..1003 {
-            let w = random_surface(&mut rng, processor, (1, 128));
-            let lit = if i % 7 == 0 { !(1u64 << 1) } else { u64::MAX };
-            s.push(&w, lit);
-            world.push((w, lit));
-        }
+    // At the active level (tests/levels.rs runs every level on the same cases).
+    for case in common::float_cases() {
+        let s = &case.surfaces;
         let mut out = vec![[0.0f32; 3]; s.len()];
-        shade(&fl, &s, 0, &mut out);
+        shade(&case.float_lights, s, 0, &mut out);
         let mut worst = 0.0f64;
-        for (i, (w, lit)) in world.iter().enumerate() {
-            // light i of the list is non-ambient light i - 1
-            let lit: Vec<bool> = (0..lights.len())
-                .map(|l| l == 0 || (lit >> (l - 1)) & 1 == 1)
-                .collect();
-            let want = model.shade(w, &lights, &lit);
+        for (i, got) in out.iter().enumerate() {
+            let want = case.want(i);
             for c in 0..3 {
-                let e = (out[i][c] as f64 - want[c]).abs();
+                let e = (got[c] as f64 - want[c]).abs();
                 worst = worst.max(e);
                 assert!(
                     e <= 2f64.powi(-13),
                     "{} sample {i} channel {c}: {} vs {}",
-                    processor.name(),
-                    out[i][c],
+                    case.processor.name(),
+                    got[c],
                     want[c]
                 );
             }
         }
         println!(
             "{} {}: largest difference {worst:.2e}",
-            processor.name(),
-            highlight.name()
+            case.processor.name(),
+            case.highlight.name()
         );
     }
 }

@@ -10,13 +10,9 @@
 
 mod common;
 
-use proof_fast::float::{shade_at, FloatLights, FloatSurfaces};
+use proof_fast::float::shade_at;
 use proof_fast::{FastPipeline, Level, Simd};
-use proof_reference::accuracy::{random_lights, random_surface};
-use proof_reference::Model;
 use proof_shading::Pipeline;
-use proof_stream::random::Rng;
-use proof_stream::{Highlight, ProcessorVersion};
 use std::time::Instant;
 
 fn exact(simd: Simd) -> Result<(), String> {
@@ -47,54 +43,28 @@ fn exact(simd: Simd) -> Result<(), String> {
 }
 
 fn float(simd: Simd) -> Result<(), String> {
-    let mut rng = Rng::new(7);
-    for (processor, highlight, positional) in [
-        (ProcessorVersion::Simple, Highlight::Printed, 0),
-        (ProcessorVersion::Normalizing, Highlight::Printed, 5),
-        (ProcessorVersion::Normalizing, Highlight::Half, 5),
-    ] {
-        let lights = random_lights(&mut rng, 5, positional);
-        let eye = [0.0, 0.0, 1.0];
-        let normalize = processor == ProcessorVersion::Normalizing;
-        let model = Model {
-            eye,
-            highlight,
-            normalize,
-        };
-        let fl = FloatLights::new(&lights, eye, highlight, normalize);
-        let mut s = FloatSurfaces::default();
-        let mut world = Vec::new();
-        // 1003 samples: whole vectors at every width and a tail; light 2 shadowed in some.
-        for i in 0..1003 {
-            let w = random_surface(&mut rng, processor, (0, 128));
-            let lit = if i % 7 == 0 { !(1u64 << 1) } else { u64::MAX };
-            s.push(&w, lit);
-            world.push((w, lit));
-        }
+    for case in common::float_cases() {
+        let (fl, s) = (&case.float_lights, &case.surfaces);
         let mut out = vec![[0.0f32; 3]; s.len()];
-        shade_at(simd, &fl, &s, 0, &mut out);
-        for (i, (w, lit)) in world.iter().enumerate() {
+        shade_at(simd, fl, s, 0, &mut out);
+        for (i, got) in out.iter().enumerate() {
             // One sample alone: shorter than any vector, so the scalar lanes shade it.
             let mut one = [[0.0f32; 3]];
-            shade_at(simd, &fl, &s, i, &mut one);
-            if one[0].map(f32::to_bits) != out[i].map(f32::to_bits) {
+            shade_at(simd, fl, s, i, &mut one);
+            if one[0].map(f32::to_bits) != got.map(f32::to_bits) {
                 return Err(format!(
-                    "{} sample {i}: lanes {:?}, scalar {:?}",
-                    processor.name(),
-                    out[i],
+                    "{} sample {i}: lanes {got:?}, scalar {:?}",
+                    case.processor.name(),
                     one[0]
                 ));
             }
-            let reaches: Vec<bool> = (0..lights.len())
-                .map(|l| l == 0 || (lit >> (l - 1)) & 1 == 1)
-                .collect();
-            let want = model.shade(w, &lights, &reaches);
+            let want = case.want(i);
             for c in 0..3 {
-                if (out[i][c] as f64 - want[c]).abs() > 2f64.powi(-13) {
+                if (got[c] as f64 - want[c]).abs() > 2f64.powi(-13) {
                     return Err(format!(
                         "{} sample {i} channel {c}: {} vs the reference {}",
-                        processor.name(),
-                        out[i][c],
+                        case.processor.name(),
+                        got[c],
                         want[c]
                     ));
                 }

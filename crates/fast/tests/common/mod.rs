@@ -3,11 +3,14 @@
 
 #![allow(dead_code)] // each test binary uses its own part
 
+use proof_fast::float::{FloatLights, FloatSurfaces};
 use proof_fixed::{Coefficient, LightIntensity, Profile, VecComp, Vector};
+use proof_reference::accuracy::{random_lights, random_surface};
+use proof_reference::Model;
 use proof_stream::random::{random_stream, RandomConfig, Rng};
 use proof_stream::{
     Command, Header, Highlight, LightData, Material, Object, ProcessorVersion, ShadowPolygon,
-    Stream, Surface, FORMAT_VERSION,
+    Stream, Surface, WorldLight, WorldSurface, FORMAT_VERSION,
 };
 
 /// The random encoded streams: every profile on the lanes or not, both versions, three seeds.
@@ -163,4 +166,68 @@ pub fn raw_stream(
         },
         commands,
     }
+}
+
+/// One case of the float tests: lights, the f64 model, their f32 form, and seeded samples
+/// with their lit masks.
+pub struct FloatCase {
+    pub processor: ProcessorVersion,
+    pub highlight: Highlight,
+    pub lights: Vec<WorldLight>,
+    pub model: Model,
+    pub float_lights: FloatLights,
+    pub surfaces: FloatSurfaces,
+    pub world: Vec<(WorldSurface, u64)>,
+}
+
+impl FloatCase {
+    /// The reference's RGB of sample `i` (light `l` of the list, `l >= 1`, reaches it where
+    /// bit `l - 1` of its mask is set).
+    pub fn want(&self, i: usize) -> [f64; 3] {
+        let (w, lit) = &self.world[i];
+        let reaches: Vec<bool> = (0..self.lights.len())
+            .map(|l| l == 0 || (lit >> (l - 1)) & 1 == 1)
+            .collect();
+        self.model.shade(w, &self.lights, &reaches)
+    }
+}
+
+/// Both versions, both highlight vectors: 1003 samples each (whole vectors at every width
+/// and a tail; light 2 shadowed in every 7th), `m` in `0..=128`, seed 7.
+pub fn float_cases() -> Vec<FloatCase> {
+    let mut rng = Rng::new(7);
+    let mut out = Vec::new();
+    for (processor, highlight, positional) in [
+        (ProcessorVersion::Simple, Highlight::Printed, 0),
+        (ProcessorVersion::Normalizing, Highlight::Printed, 5),
+        (ProcessorVersion::Normalizing, Highlight::Half, 5),
+    ] {
+        let lights = random_lights(&mut rng, 5, positional);
+        let eye = [0.0, 0.0, 1.0];
+        let normalize = processor == ProcessorVersion::Normalizing;
+        let model = Model {
+            eye,
+            highlight,
+            normalize,
+        };
+        let float_lights = FloatLights::new(&lights, eye, highlight, normalize);
+        let mut surfaces = FloatSurfaces::default();
+        let mut world = Vec::new();
+        for i in 0..1003 {
+            let w = random_surface(&mut rng, processor, (0, 128));
+            let lit = if i % 7 == 0 { !(1u64 << 1) } else { u64::MAX };
+            surfaces.push(&w, lit);
+            world.push((w, lit));
+        }
+        out.push(FloatCase {
+            processor,
+            highlight,
+            lights,
+            model,
+            float_lights,
+            surfaces,
+            world,
+        });
+    }
+    out
 }
