@@ -7,7 +7,7 @@
 // to the next processor. The steps of one surface, each one register stage deep:
 //   PREP  k.I per channel; P_p - P and E + (P_p - P) (vector adder)     every surface
 //   NDOT, NLUT, NMUL  the 1/sqrt unit normalizes a vector               N, or P_p - P, or E+..
-//   HADD  E + (P_p - P)/|P_p - P| (half vector, DESIGN §3)               positional, half only
+//   HADD  E + (P_p - P)/|P_p - P| (half vector, interpretation 8)        positional, half only
 //   DOT   N.A clamped and rounded                                        diffuse, specular
 //   PLUT  the log table's lookup (version without normalization only)  specular
 //   PLOG, PMUL, PEXP  the exponent unit: (N.A)^m                         specular

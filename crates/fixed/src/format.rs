@@ -213,7 +213,7 @@ impl Vector {
 
 impl Dot {
     /// Clamp an exact dot product (`2·vector_frac_bits` fraction bits) to `[0, 1]` and round it
-    /// half up to `dot_bits`: negative dot products contribute nothing (DESIGN §3). The flag says
+    /// half up to `dot_bits`: negative dot products contribute nothing (docs/interpretations.md, 4). The flag says
     /// whether it saturated at 1.0 (only an unnormalized `N` longer than 1 does that).
     pub fn clamp_round(exact: i64, f: &Formats) -> (Dot, bool) {
         if exact <= 0 {

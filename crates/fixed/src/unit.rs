@@ -102,7 +102,7 @@ impl ExponentUnit {
         }
     }
 
-    /// `d^m`. `d = 0` gives 0 for every `m` (a surface facing away gets no highlight, DESIGN §3);
+    /// `d^m`. `d = 0` gives 0 for every `m` (a surface facing away gets no highlight, docs/interpretations.md, 4);
     /// `m = 0` gives 1 otherwise; `d = 1` gives 1.
     pub fn pow(&self, d: Dot, m: u32, f: &Formats) -> Dot {
         let one = Dot::one(f);

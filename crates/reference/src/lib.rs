@@ -40,7 +40,7 @@ pub fn normalize(v: [f64; 3]) -> [f64; 3] {
     }
 }
 
-/// `max(x, 0)^m`, with a non-positive base contributing nothing for every `m` (DESIGN §3).
+/// `max(x, 0)^m`, with a non-positive base contributing nothing for every `m` (docs/interpretations.md, 4).
 fn pow_clamped(x: f64, m: f64) -> f64 {
     if x <= 0.0 {
         0.0

@@ -63,7 +63,7 @@ impl Layout {
             ("BFlags", 3),             // new pixel, new scanline, new frame
             ("BSlot", SLOT_BITS),      // light slot (0: ambient)
             ("BLKind", 2),             // LKind* below
-            ("BHalf", 1),              // positional: true half vector (DESIGN §3)
+            ("BHalf", 1),              // positional: true half vector (docs/interpretations.md, 8)
             ("BOpens", 1),             // shadow polygon opens (+1) / closes (-1)
             ("BLInt", 3 * self.light), // I_a / I_d / I_p, 3 channels
             ("BCoef", 9 * self.coef),  // k_a, k_d, k_s, 3 channels each

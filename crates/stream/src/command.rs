@@ -35,7 +35,7 @@ impl ProcessorVersion {
     }
 }
 
-/// What the highlight vector of a positional light is (DESIGN §3).
+/// What the highlight vector of a positional light is (docs/interpretations.md, 8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Highlight {
     /// Equation (3) as printed: `H = (E + P_p - P) / |E + P_p - P|`, `E` scaled like the points.
