@@ -9,7 +9,7 @@
 use crate::shadow::EVERYONE;
 use crate::{ObjectStage, BAND_ROWS};
 use proof_fixed::round::round_half_away;
-use proof_scene::math::{M4, V3};
+use proof_scene::math::{mul_h, M4, V3};
 use proof_scene::samples::SUBPIXEL;
 use proof_scene::Interpolation;
 
@@ -71,7 +71,7 @@ pub(crate) fn setup_refs(
     out: &mut Vec<ScreenTri>,
 ) {
     // Clip-space vertices.
-    let c = [mul_h(clip, p[0]), mul_h(clip, p[1]), mul_h(clip, p[2])];
+    let c = [mul_h(clip, *p[0]), mul_h(clip, *p[1]), mul_h(clip, *p[2])];
     // (The tests below are and-ed without short cuts: the same answers, fewer branches.)
     if !c.iter().flatten().fold(true, |ok, x| ok & x.is_finite()) {
         return;
@@ -149,14 +149,6 @@ fn plane(k: usize, c: &[f64; 4]) -> f64 {
         4 => GUARD * c[3] - c[1],
         _ => GUARD * c[3] + c[1],
     }
-}
-
-/// `proof_scene::math::mul_h`, the same expression (so the same result), here so that it is
-/// inlined.
-#[inline(always)]
-fn mul_h(m: &M4, p: &V3) -> [f64; 4] {
-    let row = |r: &[f64; 4]| r[0] * p[0] + r[1] * p[1] + r[2] * p[2] + r[3];
-    [row(&m[0]), row(&m[1]), row(&m[2]), row(&m[3])]
 }
 
 /// A projected vertex: snapped position (1/256 pixel), `z_ndc`, `1/w`, and barycentrics.

@@ -194,11 +194,9 @@ fn rtl_matches_golden_and_timing_models() {
     let exp_hex = b.tables.join("log.hex");
     let good = std::fs::read_to_string(&exp_hex).unwrap();
     let mut lines: Vec<String> = good.lines().map(String::from).collect();
-    let bits = proof_rtl_cosim::tables::entry_bits(&p);
     // Segment 40 of 64 (line 0 is a comment): base bit 10, 2^-5 of log2(1 + f).
     let word = u64::from_str_radix(&lines[41], 16).unwrap() ^ (1 << 10);
     lines[41] = format!("{word:0w$x}", w = lines[41].len());
-    let _ = bits;
     std::fs::write(&exp_hex, lines.join("\n") + "\n").unwrap();
     let r = verilator::run(&b, &prep.cmd, &prep.exp, false);
     std::fs::write(&exp_hex, good).unwrap();

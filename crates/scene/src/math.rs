@@ -54,7 +54,9 @@ pub fn mul(a: &M4, b: &M4) -> M4 {
     m
 }
 
-/// `M·(p, 1)`, all four homogeneous components.
+/// `M·(p, 1)`, all four homogeneous components (inlined: the object stage's set-up calls it
+/// per vertex).
+#[inline]
 pub fn mul_h(m: &M4, p: V3) -> [f64; 4] {
     let mut r = [0.0; 4];
     for (i, ri) in r.iter_mut().enumerate() {

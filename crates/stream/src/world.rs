@@ -203,7 +203,7 @@ impl Encoder {
                 Ok(LightData::Directional {
                     intensity: self.rgb_light("intensity", intensity)?,
                     direction: self.vector("direction", l)?,
-                    highlight: self.vector("direction", h)?,
+                    highlight: self.vector("highlight", h)?,
                 })
             }
             WorldLight::Positional {
