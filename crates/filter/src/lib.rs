@@ -126,6 +126,11 @@ pub struct FilterStage {
 /// Rows filtered per parallel job of [`FilterStage::image`].
 const IMAGE_BAND: u32 = 16;
 
+/// The unit of the subsample offsets [`FilterStage::new`] takes, in parts of a pixel: the
+/// object stage's subpixel grid (`proof_scene::samples::SUBPIXEL`; this crate depends on no
+/// other, so `crates/render/tests/frame.rs` checks that the two agree).
+pub const SUBSAMPLE_UNIT: i64 = 256;
+
 impl FilterStage {
     /// The filter stage for subsample offsets in 1/256 pixel (the object stage's pattern).
     pub fn new(
@@ -140,7 +145,10 @@ impl FilterStage {
             height,
             pattern: pattern_256
                 .iter()
-                .map(|&(x, y)| [x as f64 / 256.0, y as f64 / 256.0])
+                .map(|&(x, y)| {
+                    let unit = SUBSAMPLE_UNIT as f64;
+                    [x as f64 / unit, y as f64 / unit]
+                })
                 .collect(),
             filter,
             background: background.map(|c| c as f32),
