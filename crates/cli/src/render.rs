@@ -420,9 +420,17 @@ pub fn run(a: Args) -> Result<()> {
             "shadow polygons per covered pixel: mean {:.3}, max {max_sh}",
             shadows as f64 / c
         );
+        // Table 5's o averages over every pixel of the frame (M); the stream's cost per pixel
+        // that carries objects is the mean over covered pixels. Both, each named.
+        let m = (scene.image.width as u64 * scene.image.height as u64).max(1) as f64;
         println!(
-            "objects per covered pixel (o): mean {:.3}",
+            "objects per covered pixel: mean {:.3}",
             (surfaces + shadows) as f64 / c
+        );
+        println!(
+            "objects per pixel (Table 5's o, over all {} pixels): mean {:.3}",
+            m as u64,
+            (surfaces + shadows) as f64 / m
         );
         println!(
             "surface triangles on screen: {}; shadow-volume triangles: {}",

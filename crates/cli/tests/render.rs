@@ -462,7 +462,9 @@ fn stats_and_pixel_trace() {
     assert!(o.status.success());
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(
-        s.contains("surfaces per covered pixel") && s.contains("saturations"),
+        s.contains("surfaces per covered pixel")
+            && s.contains("objects per pixel (Table 5's o, over all")
+            && s.contains("saturations"),
         "{s}"
     );
     assert!(s.contains("pixel 32,30") && s.contains("I_in"), "{s}");
