@@ -21,10 +21,12 @@
 //! `Layout::new` checks 1-3 once per profile, `Lights::new` rule 4 per loaded light; outside
 //! them the caller uses the golden model.
 
-use crate::lanes::{Lanes, Table64, MAX_LANES};
+use crate::lanes::{Lanes, Table16, Table64, MAX_LANES};
 use crate::simd::{Isa, Kernel, Simd};
 use proof_fixed::{Profile, Table, Units};
 use proof_stream::{Highlight, LightData, ProcessorVersion};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
 
 /// A table in lane form: per segment one 32-bit word, the slope in the high half and the
 /// base, offset by -2^15 to a signed half, in the low half, padded to 64 entries: one register
@@ -122,6 +124,9 @@ pub struct Layout {
     exp: LaneTable,
     /// Rule 4: the largest loaded component the simple version's dot products take.
     max_loaded: i32,
+    /// The exponent unit per exponent `m` as a table over every dot product, made on first
+    /// use (`None` where the results or the exponents do not fit it: [`PowTables`]).
+    pow: Option<Arc<PowTables>>,
 }
 
 impl Layout {
@@ -168,6 +173,8 @@ impl Layout {
             // magnitude at most 2^(vi+vf)·a must sum to at most i32::MAX.
             max_loaded: (i32::MAX as i64 / (3i64 << (f.vector_int_bits + f.vector_frac_bits)))
                 as i32,
+            pow: (f.dot_bits <= 15 && f.exponent_bits <= MAX_EXPONENT_BITS)
+                .then(|| Arc::new(PowTables::new(1 << f.exponent_bits))),
         })
     }
 
@@ -175,6 +182,59 @@ impl Layout {
     /// with the simple version's unnormalized `N` (21845 for 16-bit vectors).
     pub fn max_loaded(&self) -> i32 {
         self.max_loaded
+    }
+}
+
+/// The exponent unit's tables exist for exponents of at most this many bits (the `paper`
+/// profile's are 10: 1,024 cells, each empty until its exponent is met).
+const MAX_EXPONENT_BITS: u32 = 12;
+
+/// At most this many exponent tables per [`Layout`] (each at most 64 KiB; most at `m = 32`,
+/// 20 KiB): past it, the objects of further exponents compute their powers.
+const MAX_POW_TABLES: usize = 64;
+
+/// `ExponentUnit::pow(d, m)` of one exponent `m` for every dot product `d` in `[0, 2^fd]`:
+/// the unit is a function of `d` and `m` alone, and a material's exponent is shared by all
+/// its objects, so one table lookup (a gather) replaces the unit's two interpolated table
+/// lookups and the dozen steps around them. The leading zeros of the powers are left out:
+/// entry `j` is the power of `d = zeros + j`, and every `d` below `zeros` reads entry 0,
+/// which is 0.
+#[derive(Debug)]
+struct PowTable {
+    zeros: i32,
+    table: Table16,
+}
+
+/// The [`PowTable`]s of a layout, one cell per exponent, each made once, on first use, by the
+/// kernel of the level that meets it first (every level computes the same powers).
+#[derive(Debug)]
+struct PowTables {
+    cells: Box<[OnceLock<PowTable>]>,
+    made: AtomicUsize,
+}
+
+impl PowTables {
+    fn new(exponents: usize) -> PowTables {
+        PowTables {
+            cells: (0..exponents).map(|_| OnceLock::new()).collect(),
+            made: AtomicUsize::new(0),
+        }
+    }
+
+    /// The table of exponent `m`, made now if it is the first use; `None` for an exponent
+    /// out of range or once [`MAX_POW_TABLES`] are made.
+    #[inline(always)]
+    fn get<V: Lanes>(&self, ln: &Lane<V>, m: i32) -> Option<&PowTable> {
+        let cell = self.cells.get(usize::try_from(m).ok()?)?;
+        if let Some(t) = cell.get() {
+            return Some(t);
+        }
+        // (Two threads meeting a new exponent at once may both make it; one table is kept.)
+        if self.made.fetch_add(1, Ordering::Relaxed) >= MAX_POW_TABLES {
+            return None;
+        }
+        let _ = cell.set(ln.pow_table(m));
+        cell.get()
     }
 }
 
@@ -212,6 +272,9 @@ struct Lane<'a, V> {
     log: LaneLookup<'a, V>,
     exp: LaneLookup<'a, V>,
     vec16: bool,
+    pow_tables: Option<&'a PowTables>,
+    /// `2^fd`, the largest dot product, as a number.
+    max_dot: i32,
 }
 
 impl<'a, V: Lanes> Lane<'a, V> {
@@ -244,7 +307,39 @@ impl<'a, V: Lanes> Lane<'a, V> {
             log: LaneLookup::new(&lay.log),
             exp: LaneLookup::new(&lay.exp),
             vec16: lay.vec16,
+            pow_tables: lay.pow.as_deref(),
+            max_dot: lay.one_d,
         }
+    }
+
+    /// The [`PowTable`] of exponent `m`, computed by [`Lane::pow`] a vector of dot products
+    /// at a time.
+    fn pow_table(&self, m: i32) -> PowTable {
+        let one_d = self.max_dot;
+        let n = one_d as usize + 1;
+        let mut powers = vec![0i32; n.next_multiple_of(V::N)];
+        let mut ds = [0i32; MAX_LANES];
+        let mv = V::splat(m);
+        let mut d = 0;
+        while d < n {
+            for (j, x) in ds.iter_mut().take(V::N).enumerate() {
+                *x = Ord::min((d + j) as i32, one_d);
+            }
+            self.pow(V::load(&ds, 0), mv).store(&mut powers, d);
+            d += V::N;
+        }
+        let zeros = powers[..n].iter().take_while(|&&p| p == 0).count() - 1;
+        let entries: Vec<u16> = powers[zeros..n].iter().map(|&p| p as u16).collect();
+        PowTable {
+            zeros: zeros as i32,
+            table: Table16::new(&entries),
+        }
+    }
+
+    /// [`Lane::pow`] by the exponent's table.
+    #[inline(always)]
+    fn pow_by(&self, d: V, t: &PowTable) -> V {
+        d.sub(V::splat(t.zeros)).gather16(&t.table)
     }
 
     /// `v·v`'s leading one `e` and the `ft`-bit mantissa below it (`round::msb`,
@@ -411,7 +506,10 @@ impl<'a, V: Lanes> Lane<'a, V> {
         d: V,
         d_s: V,
     ) {
-        let dm = self.pow(d_s, V::load(inp.m, k));
+        let dm = match inp.pow[k / V::N] {
+            Some(t) => self.pow_by(d_s, t),
+            None => self.pow(d_s, V::load(inp.m, k)),
+        };
         let all = V::all(lit);
         for c in 0..3 {
             let acc = V::load(&b.acc[c], k);
@@ -619,6 +717,8 @@ struct Inputs<'a> {
     kd: [&'a [i32]; 3],
     ks: [&'a [i32]; 3],
     m: &'a [i32],
+    /// Per vector of the block, the exponent table its objects share, if any.
+    pow: [Option<&'a PowTable>; BLOCK],
 }
 
 #[inline(always)]
@@ -636,7 +736,7 @@ fn load2<V: Lanes>(a: &[[i32; BLOCK]; 2], k: usize) -> [V; 2] {
 #[inline(always)]
 #[allow(clippy::too_many_arguments, clippy::needless_range_loop)] // channels of several arrays
 fn shade_block<'a, V: Lanes>(
-    ln: &Lane<V>,
+    ln: &Lane<'a, V>,
     lights: &Lights,
     s: &'a Surfaces,
     i: usize,
@@ -646,11 +746,23 @@ fn shade_block<'a, V: Lanes>(
     b: &mut Scratch,
 ) {
     let block = |col: &'a [i32]| &col[i..i + len];
-    let inp = Inputs {
+    let mut inp = Inputs {
         kd: [block(&s.kd[0]), block(&s.kd[1]), block(&s.kd[2])],
         ks: [block(&s.ks[0]), block(&s.ks[1]), block(&s.ks[2])],
         m: block(&s.m),
+        pow: [None; BLOCK],
     };
+    // A vector whose objects share one exponent reads its powers from that exponent's table.
+    if let Some(tables) = ln.pow_tables {
+        let mut k = 0;
+        while k + V::N <= len {
+            let m = inp.m[k];
+            if inp.m[k..k + V::N].iter().all(|&x| x == m) {
+                inp.pow[k / V::N] = tables.get(ln, m);
+            }
+            k += V::N;
+        }
+    }
     // Processor 0: normalize N (version including normalization), then k_a·I_a.
     let mut k = 0;
     while k + V::N <= len {
@@ -833,4 +945,37 @@ impl Kernel for ExactKernel<'_> {
             i += len;
         }
     }
+}
+
+/// The exponent unit's powers `d^m` for every dot product `d` in `[0, 2^fd]`, as the kernel
+/// at level `simd` reads them from its table (made at that level); `None` where the layout
+/// keeps no table for `m`. For tests: the table against `ExponentUnit::pow` at every `d`.
+#[doc(hidden)]
+pub fn table_powers_at(simd: Simd, lay: &Layout, m: u32) -> Option<Vec<i32>> {
+    struct Powers<'a> {
+        lay: &'a Layout,
+        m: u32,
+    }
+    impl Kernel for Powers<'_> {
+        type Output = Option<Vec<i32>>;
+        #[inline(always)]
+        fn run<S: Isa>(self) -> Option<Vec<i32>> {
+            let ln = Lane::<S::I>::new(self.lay);
+            let t = ln.pow_tables?.get(&ln, i32::try_from(self.m).ok()?)?;
+            let n = ln.max_dot as usize + 1;
+            let mut out = vec![0; n.next_multiple_of(S::I::N)];
+            let mut ds = [0i32; MAX_LANES];
+            let mut d = 0;
+            while d < n {
+                for (j, x) in ds.iter_mut().take(S::I::N).enumerate() {
+                    *x = Ord::min((d + j) as i32, ln.max_dot);
+                }
+                ln.pow_by(S::I::load(&ds, 0), t).store(&mut out, d);
+                d += S::I::N;
+            }
+            out.truncate(n);
+            Some(out)
+        }
+    }
+    simd.dispatch(Powers { lay, m })
 }

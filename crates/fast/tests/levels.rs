@@ -4,21 +4,28 @@
 //!
 //! - `exact::LEVEL`: the random and raw streams of `tests/common` through the fast pipeline at
 //!   that level, bit for bit against the golden model.
+//!   With every surface of a stream at one exponent too (`uniform_exponent_streams`), which
+//!   the kernel shades through its exponent tables.
+//! - `pow::LEVEL`: each exponent table, made and read at that level, against the golden
+//!   `ExponentUnit::pow` at every dot product, for exponents across the range.
 //! - `float::LEVEL`: seeded float samples at that level, bit for bit against the same samples
 //!   shaded one at a time by the scalar lanes (the tails' path, a third implementation of the
 //!   kernel), and within 2^-13 of the f64 reference (the threshold of `tests/float.rs`).
 
 mod common;
 
+use proof_fast::exact::{table_powers_at, Layout};
 use proof_fast::float::shade_at;
 use proof_fast::{FastPipeline, Level, Simd};
+use proof_fixed::{Dot, Profile, Units};
 use proof_shading::Pipeline;
 use std::time::Instant;
 
 fn exact(simd: Simd) -> Result<(), String> {
     let streams = common::random_encoded_streams()
         .into_iter()
-        .chain(common::raw_streams());
+        .chain(common::raw_streams())
+        .chain(common::uniform_exponent_streams());
     for (what, s, p) in streams {
         let (golden, _) = Pipeline::run(&s, &p);
         let fast = FastPipeline::new(&p)
@@ -37,6 +44,36 @@ fn exact(simd: Simd) -> Result<(), String> {
                 "{what}: object {i} differs: golden {:?}, fast {:?}",
                 golden[i], fast[i]
             ));
+        }
+    }
+    Ok(())
+}
+
+fn pow(simd: Simd) -> Result<(), String> {
+    for name in ["paper", "narrow"] {
+        let p = Profile::load(name).unwrap();
+        let f = &p.formats;
+        let lay = Layout::new(&p).unwrap();
+        let unit = Units::new(&p).exponent;
+        let m_max = (1u32 << f.exponent_bits) - 1;
+        let mut ms: Vec<u32> = [0, 1, 2, 3, 7, 10, 31, 32, 33, 100, 511, m_max - 1, m_max]
+            .into_iter()
+            .filter(|&m| m <= m_max)
+            .collect();
+        ms.dedup();
+        for m in ms {
+            let Some(got) = table_powers_at(simd, &lay, m) else {
+                return Err(format!("{name}: no exponent table for m = {m}"));
+            };
+            if got.len() != (1 << f.dot_bits) + 1 {
+                return Err(format!("{name} m = {m}: {} powers", got.len()));
+            }
+            for (d, &g) in got.iter().enumerate() {
+                let want = unit.pow(Dot(d as u32), m, f).0 as i32;
+                if g != want {
+                    return Err(format!("{name} m = {m}, d = {d}: table {g}, golden {want}"));
+                }
+            }
         }
     }
     Ok(())
@@ -83,7 +120,7 @@ fn main() {
         .skip(1)
         .filter(|a| !a.starts_with('-'))
         .collect();
-    let cases: [(&str, Case); 2] = [("exact", exact), ("float", float)];
+    let cases: [(&str, Case); 3] = [("exact", exact), ("pow", pow), ("float", float)];
     let (mut passed, mut failed, mut ignored, mut filtered) = (0, 0, 0, 0);
     let mut failures = Vec::new();
     println!();

@@ -3,7 +3,7 @@
 //! merged on the index bits (measured against a gather in docs/performance.md), leading zeros
 //! come from the exponent of an exact conversion to f32, masks are whole lanes.
 
-use super::{FloatLanes, Lanes, Mask, Table64};
+use super::{FloatLanes, Lanes, Mask, Table16, Table64};
 use std::arch::x86_64::*;
 
 /// The AVX2 level (`crate::simd::Level::Avx2`).
@@ -155,6 +155,19 @@ impl Lanes for I32x8 {
     #[inline(always)]
     fn lookup64(self, t: &Table64) -> Self {
         unsafe { lookup64_permutes(self.0, t) }
+    }
+    #[inline(always)]
+    fn gather16(self, t: &Table16) -> Self {
+        // 32-bit reads at byte offset 2·i, i clamped to the table: the padding entry keeps the
+        // last read inside it; the high half (the next entry) is masked off.
+        unsafe {
+            let i = _mm256_min_epi32(
+                _mm256_max_epi32(self.0, _mm256_setzero_si256()),
+                _mm256_set1_epi32(t.last()),
+            );
+            let g = _mm256_i32gather_epi32::<2>(t.padded().as_ptr() as *const i32, i);
+            I32x8(_mm256_and_si256(g, _mm256_set1_epi32(0xffff)))
+        }
     }
 }
 

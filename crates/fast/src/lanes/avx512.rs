@@ -1,6 +1,6 @@
 //! 16 lanes in one AVX-512 register (F, BW, CD, VL): tables read by two-register permutes.
 
-use super::{FloatLanes, Lanes, Mask, Table64};
+use super::{FloatLanes, Lanes, Mask, Table16, Table64};
 use std::arch::x86_64::*;
 
 /// The AVX-512 level (`crate::simd::Level::Avx512`).
@@ -140,6 +140,18 @@ impl Lanes for I32x16 {
             );
             let upper = _mm512_test_epi32_mask(self.0, _mm512_set1_epi32(32));
             I32x16(_mm512_mask_blend_epi32(upper, lo, hi))
+        }
+    }
+    #[inline(always)]
+    fn gather16(self, t: &Table16) -> Self {
+        // As the AVX2 level's: 32-bit reads at 2·i inside the padded table, high half masked.
+        unsafe {
+            let i = _mm512_min_epi32(
+                _mm512_max_epi32(self.0, _mm512_setzero_si512()),
+                _mm512_set1_epi32(t.last()),
+            );
+            let g = _mm512_i32gather_epi32::<2>(i, t.padded().as_ptr() as *const _);
+            I32x16(_mm512_and_si512(g, _mm512_set1_epi32(0xffff)))
         }
     }
 }

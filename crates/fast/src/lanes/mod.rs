@@ -82,6 +82,9 @@ pub(crate) trait Lanes: Copy {
     fn any(m: Self::M) -> bool;
     /// Lanes of `t` at the indices `self & 63`.
     fn lookup64(self, t: &Table64) -> Self;
+    /// Entries of `t` at the indices `self`, each clamped to `0..=t.last()` (a table of any
+    /// length in memory: a gather).
+    fn gather16(self, t: &Table16) -> Self;
 
     /// Three components from structure-of-arrays storage.
     #[inline(always)]
@@ -158,6 +161,37 @@ fn madd16(a: i32, b: i32) -> i32 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(C, align(64))]
 pub struct Table64(pub [i32; 64]);
+
+/// A table of unsigned 16-bit entries of any length, for [`Lanes::gather16`]. One entry of
+/// padding follows the last, so that a 32-bit gather at a 16-bit index stays inside the table.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Table16(Box<[u16]>);
+
+impl Table16 {
+    /// `entries` (at least one, fewer than 2^31).
+    pub fn new(entries: &[u16]) -> Table16 {
+        assert!(!entries.is_empty() && entries.len() < i32::MAX as usize);
+        let mut v = Vec::with_capacity(entries.len() + 1);
+        v.extend_from_slice(entries);
+        v.push(0);
+        Table16(v.into_boxed_slice())
+    }
+    /// The last index (the gathers clamp to it).
+    #[inline(always)]
+    pub fn last(&self) -> i32 {
+        self.0.len() as i32 - 2
+    }
+    /// The entry at `i` clamped to the table: one lane of [`Lanes::gather16`].
+    #[inline(always)]
+    pub fn get(&self, i: i32) -> i32 {
+        self.0[i.clamp(0, self.last()) as usize] as i32
+    }
+    /// The entries and the padding after them.
+    #[inline(always)]
+    pub(crate) fn padded(&self) -> &[u16] {
+        &self.0
+    }
+}
 
 impl Lanes for i32 {
     type M = bool;
@@ -265,6 +299,10 @@ impl Lanes for i32 {
     fn lookup64(self, t: &Table64) -> i32 {
         t.0[self as usize & 63]
     }
+    #[inline(always)]
+    fn gather16(self, t: &Table16) -> i32 {
+        t.get(self)
+    }
 }
 
 impl FloatLanes for f32 {
@@ -371,13 +409,25 @@ mod tests {
         b: &'a [i32],
     }
 
-    const OPS: [&str; 22] = [
+    const OPS: [&str; 23] = [
         "add", "sub", "mul", "madd16", "subs16", "adds16", "sra", "srl", "sll", "and", "or", "min",
         "max", "min_u", "lzcnt", "eq", "gt", "lookup64", "bit0", "bit17", "bit31", "lzcnt24",
+        "gather16",
     ];
 
+    /// The tables the lookups read: distinct entries, the 16-bit one with high bits set (the
+    /// gathers must mask the next entry off) and shorter than the indices, so that they clamp.
+    fn tables() -> (Table64, Table16) {
+        let mut t = Table64([0; 64]);
+        for (k, e) in t.0.iter_mut().enumerate() {
+            *e = (k as i32 * 0x0101_0101) ^ 0x5a5a_0000;
+        }
+        let t16: Vec<u16> = (0..700u32).map(|k| ((k * 0x9e37) ^ 0xa5a5) as u16).collect();
+        (t, Table16::new(&t16))
+    }
+
     #[inline(always)]
-    fn apply<V: Lanes>(op: usize, a: V, b: V, t: &Table64) -> V {
+    fn apply<V: Lanes>(op: usize, a: V, b: V, t: &Table64, t16: &Table16) -> V {
         let one = V::splat(1);
         let zero = V::splat(0);
         match op {
@@ -402,7 +452,9 @@ mod tests {
             18 => V::select(a.bit(0), one, zero),
             19 => V::select(a.bit(17), one, zero),
             20 => V::select(a.bit(31), one, zero),
-            _ => a.and(V::splat(0xff_ffff)).lzcnt24(),
+            21 => a.and(V::splat(0xff_ffff)).lzcnt24(),
+            // Indices from -100 to 923 into 700 entries.
+            _ => a.and(V::splat(0x3ff)).sub(V::splat(100)).gather16(t16),
         }
     }
 
@@ -410,16 +462,14 @@ mod tests {
         type Output = Vec<Vec<i32>>;
         #[inline(always)]
         fn run<S: Isa>(self) -> Vec<Vec<i32>> {
-            let mut t = Table64([0; 64]);
-            for (k, e) in t.0.iter_mut().enumerate() {
-                *e = (k as i32 * 0x0101_0101) ^ 0x5a5a_0000;
-            }
+            let (t, t16) = tables();
             let n = S::I::N;
             let mut out = vec![vec![0; self.a.len()]; OPS.len() + 2];
             for (op, o) in out.iter_mut().enumerate() {
                 let mut i = 0;
                 while i + n <= self.a.len() {
-                    let r = apply(op, S::I::load(self.a, i), S::I::load(self.b, i), &t);
+                    let (a, b) = (S::I::load(self.a, i), S::I::load(self.b, i));
+                    let r = apply(op, a, b, &t, &t16);
                     r.store(o, i);
                     i += n;
                 }
@@ -454,13 +504,10 @@ mod tests {
             .unwrap()
             .dispatch(Ops { a: &a, b: &b });
         // The portable level against the scalar impl, lane by lane.
-        let mut t = Table64([0; 64]);
-        for (k, e) in t.0.iter_mut().enumerate() {
-            *e = (k as i32 * 0x0101_0101) ^ 0x5a5a_0000;
-        }
+        let (t, t16) = tables();
         for (op, w) in want.iter().take(OPS.len()).enumerate() {
             for i in 0..len {
-                let s = apply::<i32>(op, a[i], b[i], &t);
+                let s = apply::<i32>(op, a[i], b[i], &t, &t16);
                 assert_eq!(w[i], s, "portable {}({:#x}, {:#x})", OPS[op], a[i], b[i]);
             }
         }

@@ -2,7 +2,7 @@
 //! from the low byte (negative: right), so counts are clamped to 32 first, which gives the
 //! `Lanes` rule (0, or the sign) for every count of 32 and more; tables are read lane by lane.
 
-use super::{FloatLanes, Lanes, Mask, Table64};
+use super::{FloatLanes, Lanes, Mask, Table16, Table64};
 use std::arch::aarch64::*;
 
 /// The NEON level (`crate::simd::Level::Neon`).
@@ -168,6 +168,18 @@ impl Lanes for I32x4 {
                 at(vgetq_lane_s32::<1>(i)),
                 at(vgetq_lane_s32::<2>(i)),
                 at(vgetq_lane_s32::<3>(i)),
+            ];
+            I32x4(vld1q_s32(v.as_ptr()))
+        }
+    }
+    #[inline(always)]
+    fn gather16(self, t: &Table16) -> Self {
+        unsafe {
+            let v = [
+                t.get(vgetq_lane_s32::<0>(self.0)),
+                t.get(vgetq_lane_s32::<1>(self.0)),
+                t.get(vgetq_lane_s32::<2>(self.0)),
+                t.get(vgetq_lane_s32::<3>(self.0)),
             ];
             I32x4(vld1q_s32(v.as_ptr()))
         }

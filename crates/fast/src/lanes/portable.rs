@@ -2,7 +2,7 @@
 //! (`impl Lanes for i32`): the compiler vectorizes the loops for whatever the build targets
 //! (SSE2 on any x86-64, Advanced SIMD on aarch64), on any CPU and with no unsafe code.
 
-use super::{FloatLanes, Lanes, Mask, Table64};
+use super::{FloatLanes, Lanes, Mask, Table16, Table64};
 
 /// The portable level (`crate::simd::Level::Portable`).
 pub(crate) struct Portable;
@@ -148,6 +148,10 @@ impl Lanes for I32s {
     #[inline(always)]
     fn lookup64(self, t: &Table64) -> Self {
         I32s(map1(self.0, |i| t.0[i as usize & 63]))
+    }
+    #[inline(always)]
+    fn gather16(self, t: &Table16) -> Self {
+        I32s(map1(self.0, |i| t.get(i)))
     }
 }
 

@@ -61,6 +61,28 @@ pub fn raw_streams() -> Vec<(String, Stream, Profile)> {
     out
 }
 
+/// The random and raw streams of the lane profiles with every surface's exponent set to one
+/// value per stream (a material's objects share theirs): whole vectors then share an exponent,
+/// and the kernel reads their powers from the exponent's table (`exact::PowTable`).
+pub fn uniform_exponent_streams() -> Vec<(String, Stream, Profile)> {
+    let exponents = [0u16, 1, 2, 5, 32, 77, 1000, 1023];
+    random_encoded_streams()
+        .into_iter()
+        .chain(raw_streams())
+        .filter(|(_, _, p)| p.name != "wide")
+        .enumerate()
+        .map(|(i, (what, mut s, p))| {
+            let m = exponents[i % exponents.len()] % (1 << p.formats.exponent_bits);
+            for c in &mut s.commands {
+                if let Command::Object(Object::Surface(surface)) = c {
+                    surface.material.m = m;
+                }
+            }
+            (format!("{what}, every m = {m}"), s, p)
+        })
+        .collect()
+}
+
 /// A raw value uniformly in `lo..=hi`.
 pub fn raw(rng: &mut Rng, lo: i64, hi: i64) -> i64 {
     lo + rng.below((hi - lo + 1) as u64) as i64
