@@ -313,7 +313,9 @@ impl<'a, V: Lanes> Lane<'a, V> {
     }
 
     /// The [`PowTable`] of exponent `m`, computed by [`Lane::pow`] a vector of dot products
-    /// at a time.
+    /// at a time (inlined, as every step of the kernel, so that it is compiled with the
+    /// level's target features).
+    #[inline(always)]
     fn pow_table(&self, m: i32) -> PowTable {
         let one_d = self.max_dot;
         let n = one_d as usize + 1;
