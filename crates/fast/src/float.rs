@@ -154,11 +154,7 @@ impl FloatSurfaces {
 /// `1/sqrt(s)`, and 0 for `s = 0` (a zero vector has no direction: it lights nothing).
 #[inline(always)]
 fn inverse_length<V: FloatLanes>(s: V) -> V {
-    V::select(
-        s.gt(V::splat(0.0)),
-        V::splat(1.0).div(s.sqrt()),
-        V::splat(0.0),
-    )
+    V::keep(s.gt(V::splat(0.0)), V::splat(1.0).div(s.sqrt()))
 }
 
 #[inline(always)]
@@ -187,7 +183,7 @@ pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I, bits: u32) -> V {
     #[inline(always)]
     fn flush<V: FloatLanes>(v: V) -> V {
         let tiny = V::splat(f32::from_bits((127 - 60) << 23)); // 2^-60
-        V::select(v.gt(tiny), v, V::splat(0.0))
+        V::keep(v.gt(tiny), v)
     }
     let one_bit = V::I::splat(1);
     let mut r = V::splat(1.0);
@@ -203,6 +199,50 @@ pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I, bits: u32) -> V {
     r
 }
 
+/// [`pow`] of lanes that share one exponent `m`: the same multiplications and flushes in the
+/// same order, under scalar control (no per-lane selects), so each lane's bits are [`pow`]'s.
+/// The first multiplication into `r = 1` is left out: `1·p` is `p` exactly, and `p` is
+/// already flushed.
+#[inline(always)]
+fn pow_uniform<V: FloatLanes>(x: V, m: u32) -> V {
+    #[inline(always)]
+    fn flush<V: FloatLanes>(v: V) -> V {
+        let tiny = V::splat(f32::from_bits((127 - 60) << 23)); // 2^-60, as in `pow`
+        V::keep(v.gt(tiny), v)
+    }
+    if m == 0 {
+        return V::splat(1.0);
+    }
+    // The squarings up to the lowest set bit, then r = p, then one squaring per further bit.
+    let low = m.trailing_zeros();
+    let mut p = flush(x);
+    for _ in 0..low {
+        p = flush(p.mul(p));
+    }
+    let mut r = p;
+    let mut rest = m >> low >> 1;
+    while rest != 0 {
+        p = flush(p.mul(p));
+        if rest & 1 == 1 {
+            r = flush(r.mul(p));
+        }
+        rest >>= 1;
+    }
+    r
+}
+
+/// The exponent all of the lanes of `m` share, if they share one.
+#[inline(always)]
+fn uniform<V: Lanes>(m: V) -> Option<u32> {
+    let mut all = [0i32; MAX_LANES];
+    m.store(&mut all, 0);
+    let first = all[0];
+    all[1..V::N]
+        .iter()
+        .all(|&x| x == first)
+        .then_some(first as u32)
+}
+
 /// The number of bits of the largest of `m`'s lanes (each non-negative).
 #[inline(always)]
 fn exponent_bits<V: Lanes>(m: V) -> u32 {
@@ -211,10 +251,51 @@ fn exponent_bits<V: Lanes>(m: V) -> u32 {
     32 - all[..V::N].iter().fold(0, |a, &x| a | x).leading_zeros()
 }
 
+/// One light pair's constants in lanes, splat once per kernel call (so that the loops read
+/// them as memory operands instead of loading and broadcasting scalars per use).
+#[derive(Clone, Copy)]
+enum LaneLight<V> {
+    Directional { l: [V; 3], h: [V; 3] },
+    Positional { p: [V; 3], half: bool },
+}
+
+/// [`FloatLights`] in lanes.
+struct LaneLights<V> {
+    ambient: [V; 3],
+    eye: [V; 3],
+    pairs: Vec<([V; 3], LaneLight<V>)>,
+}
+
+impl<V: FloatLanes> LaneLights<V> {
+    #[inline(always)]
+    fn new(l: &FloatLights) -> Self {
+        let mut pairs = Vec::with_capacity(l.pairs.len());
+        for &(intensity, light) in &l.pairs {
+            let light = match light {
+                FloatLight::Directional { l, h } => LaneLight::Directional {
+                    l: V::splat3(l),
+                    h: V::splat3(h),
+                },
+                FloatLight::Positional { p, half } => LaneLight::Positional {
+                    p: V::splat3(p),
+                    half,
+                },
+            };
+            pairs.push((V::splat3(intensity), light));
+        }
+        LaneLights {
+            ambient: V::splat3(l.ambient),
+            eye: V::splat3(l.eye),
+            pairs,
+        }
+    }
+}
+
 /// Samples `i..i + V::N` into `out[i - base..]`.
 #[inline(always)]
 fn shade_lanes<V: FloatLanes>(
     lights: &FloatLights,
+    ll: &LaneLights<V>,
     s: &FloatSurfaces,
     i: usize,
     out: &mut [[f32; 3]],
@@ -232,15 +313,15 @@ fn shade_lanes<V: FloatLanes>(
     );
     let m = V::I::load(&s.m, i);
     let m_bits = exponent_bits(m);
+    let m_uniform = uniform(m);
     let zero = V::splat(0.0);
     let mut acc = [
-        ka[0].mul(V::splat(lights.ambient[0])),
-        ka[1].mul(V::splat(lights.ambient[1])),
-        ka[2].mul(V::splat(lights.ambient[2])),
+        ka[0].mul(ll.ambient[0]),
+        ka[1].mul(ll.ambient[1]),
+        ka[2].mul(ll.ambient[2]),
     ];
-    let e = V::splat3(lights.eye);
-    for (bit, &(intensity, light)) in lights.pairs.iter().enumerate() {
-        // Lit lanes only (a light beyond the mask's columns reaches none).
+    let e = ll.eye;
+    for (bit, (intensity, light)) in ll.pairs.iter().enumerate() {
         let Some(column) = s.lit.get(bit / 32) else {
             break;
         };
@@ -248,16 +329,13 @@ fn shade_lanes<V: FloatLanes>(
         if !V::I::any(on) {
             continue;
         }
-        // N·L and N·H (Table 2's A for the light's two processors).
+        let all_on = V::I::all(on);
         let (d, base_h) = match light {
-            FloatLight::Directional { l, h } => (dot3(&n, &V::splat3(l)), dot3(&n, &V::splat3(h))),
-            FloatLight::Positional { p: pp, half } => {
-                // N·(v/|v|) as (N·v)/|v|: the dot products and lengths side by side, then
-                // one scaling each (a shorter chain than normalizing the vectors first).
-                let pp = V::splat3(pp);
+            LaneLight::Directional { l, h } => (dot3(&n, l), dot3(&n, h)),
+            LaneLight::Positional { p: pp, half } => {
                 let v = [pp[0].sub(p[0]), pp[1].sub(p[1]), pp[2].sub(p[2])];
                 let rv = inverse_length(dot3(&v, &v));
-                let w = if half {
+                let w = if *half {
                     [v[0].mul(rv), v[1].mul(rv), v[2].mul(rv)]
                 } else {
                     v
@@ -267,18 +345,21 @@ fn shade_lanes<V: FloatLanes>(
                 (dot3(&n, &v).mul(rv), dot3(&n, &w).mul(rw))
             }
         };
-        // (N·H)^m, on positive bases only (the others contribute nothing).
-        let pos = base_h.gt(zero);
-        let pw = pow(base_h, m, m_bits);
-        // Negative dot products contribute nothing.
-        let dd = V::select(d.gt(zero), d, zero);
-        let sp = V::select(pos, pw, zero);
-        // (k_d·I)·d + (k_s·I)·d_s^m per channel, only where the light reaches (the products
-        // with I wait for no dot product: the light's latency stays short).
+        let pw = match m_uniform {
+            Some(m) => pow_uniform(base_h, m),
+            None => pow(base_h, m, m_bits),
+        };
+        // The diffuse and specular factors, 0 where the dot product is not positive.
+        let dd = V::keep(d.gt(zero), d);
+        let sp = V::keep(base_h.gt(zero), pw);
         for c in 0..3 {
-            let i_c = V::splat(intensity[c]);
-            let t = kd[c].mul(i_c).mul(dd).add(ks[c].mul(i_c).mul(sp));
-            acc[c] = V::select(on, acc[c].add(t), acc[c]);
+            // I·(k_d·d + k_s·s^m): the light's intensity multiplied in once.
+            let t = intensity[c].mul(kd[c].mul(dd).add(ks[c].mul(sp)));
+            acc[c] = if all_on {
+                acc[c].add(t)
+            } else {
+                V::select(on, acc[c].add(t), acc[c])
+            };
         }
     }
     let mut tmp = [[0f32; MAX_LANES]; 3];
@@ -332,12 +413,14 @@ impl Kernel for FloatKernel<'_> {
         } = self;
         let end = start + out.len();
         let mut i = start;
+        let ll = LaneLights::<S::F>::new(lights);
         while i + S::F::N <= end {
-            shade_lanes::<S::F>(lights, s, i, out, start);
+            shade_lanes::<S::F>(lights, &ll, s, i, out, start);
             i += S::F::N;
         }
+        let ll = LaneLights::<f32>::new(lights);
         while i < end {
-            shade_lanes::<f32>(lights, s, i, out, start);
+            shade_lanes::<f32>(lights, &ll, s, i, out, start);
             i += 1;
         }
     }

@@ -257,6 +257,10 @@ impl FloatLanes for F32x8 {
         unsafe { F32x8(_mm256_blendv_ps(b.0, a.0, _mm256_castsi256_ps(m.0))) }
     }
     #[inline(always)]
+    fn keep(m: M8, a: Self) -> Self {
+        unsafe { F32x8(_mm256_and_ps(_mm256_castsi256_ps(m.0), a.0)) }
+    }
+    #[inline(always)]
     fn to_bits(self) -> I32x8 {
         unsafe { I32x8(_mm256_castps_si256(self.0)) }
     }

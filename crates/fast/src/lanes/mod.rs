@@ -123,6 +123,12 @@ pub(crate) trait FloatLanes: Copy {
     /// Ordered `self > o` (false where either is NaN).
     fn gt(self, o: Self) -> <Self::I as Lanes>::M;
     fn select(m: <Self::I as Lanes>::M, a: Self, b: Self) -> Self;
+    /// `a` where `m` is set, +0.0 elsewhere: [`FloatLanes::select`] with 0, one AND where
+    /// the mask is whole lanes.
+    #[inline(always)]
+    fn keep(m: <Self::I as Lanes>::M, a: Self) -> Self {
+        Self::select(m, a, Self::splat(0.0))
+    }
     fn to_bits(self) -> Self::I;
     fn from_bits(i: Self::I) -> Self;
 
@@ -422,7 +428,9 @@ mod tests {
         for (k, e) in t.0.iter_mut().enumerate() {
             *e = (k as i32 * 0x0101_0101) ^ 0x5a5a_0000;
         }
-        let t16: Vec<u16> = (0..700u32).map(|k| ((k * 0x9e37) ^ 0xa5a5) as u16).collect();
+        let t16: Vec<u16> = (0..700u32)
+            .map(|k| ((k * 0x9e37) ^ 0xa5a5) as u16)
+            .collect();
         (t, Table16::new(&t16))
     }
 
