@@ -1,5 +1,5 @@
 //! The lane kernels alone, one core: `cargo run --release -p proof-bench --example kernels --
-//! [WIDTH] [RUNS] [R] [P]` shades a WIDTH × WIDTH paper workload (o = 3, R = P = 5; default 256) RUNS
+//! [WIDTH] [RUNS] [R] [P] [THREADS]` shades a WIDTH × WIDTH paper workload (o = 3, R = P = 5; default 256) RUNS
 //! times (default 15) per path and SIMD level (`PROOF_SIMD` for one) and prints the minimum and
 //! median nanoseconds per fragment: the kernels' own speed, with no peer and no second core,
 //! for comparing kernel changes on a shared machine (the minimum is the least disturbed run).
@@ -19,11 +19,14 @@ fn main() {
         .map_or(15, |s| s.parse().expect("RUNS: a number"));
     let r: u32 = args.next().map_or(5, |s| s.parse().expect("R: a number"));
     let p: u32 = args.next().map_or(5, |s| s.parse().expect("P: a number"));
+    let threads: usize = args
+        .next()
+        .map_or(1, |s| s.parse().expect("THREADS: a number"));
     let w = Workload::new(side, side, 3, r, p, PAPER_SEED);
     let profile = Profile::load("paper").expect("the paper profile");
     let frags = w.fragments() as f64;
     println!(
-        "CPU: {}; {} fragments, one core",
+        "CPU: {}; {} fragments, {threads} thread(s)",
         proof_bench::measure::cpu_model(),
         w.fragments()
     );
@@ -33,11 +36,11 @@ fn main() {
             ("float", prepare_float),
         ] {
             let mut p = prepare(&w, &profile, simd);
-            p.run_threads(1);
+            p.run_threads(threads);
             let mut ns: Vec<f64> = (0..runs)
                 .map(|_| {
                     let t = Instant::now();
-                    p.run_threads(1);
+                    p.run_threads(threads);
                     t.elapsed().as_secs_f64() * 1e9 / frags
                 })
                 .collect();

@@ -192,7 +192,8 @@ impl Table16 {
     pub fn get(&self, i: i32) -> i32 {
         self.0[i.clamp(0, self.last()) as usize] as i32
     }
-    /// The entries and the padding after them.
+    /// The entries and the padding after them (what the x86 gathers read).
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     pub(crate) fn padded(&self) -> &[u16] {
         &self.0
