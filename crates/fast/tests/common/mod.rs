@@ -219,10 +219,24 @@ impl FloatCase {
 pub fn float_cases() -> Vec<FloatCase> {
     let mut rng = Rng::new(7);
     let mut out = Vec::new();
-    for (processor, highlight, positional) in [
-        (ProcessorVersion::Simple, Highlight::Printed, 0),
-        (ProcessorVersion::Normalizing, Highlight::Printed, 5),
-        (ProcessorVersion::Normalizing, Highlight::Half, 5),
+    // Exponents drawn per sample (vectors of mixed `m`: the per-lane powering), and one shared
+    // by every sample (whole vectors of one `m`: the kernel's scalar-controlled powering).
+    for (processor, highlight, positional, m) in [
+        (ProcessorVersion::Simple, Highlight::Printed, 0, (0, 128)),
+        (
+            ProcessorVersion::Normalizing,
+            Highlight::Printed,
+            5,
+            (0, 128),
+        ),
+        (ProcessorVersion::Normalizing, Highlight::Half, 5, (0, 128)),
+        (
+            ProcessorVersion::Normalizing,
+            Highlight::Printed,
+            5,
+            (37, 37),
+        ),
+        (ProcessorVersion::Simple, Highlight::Printed, 0, (32, 32)),
     ] {
         let lights = random_lights(&mut rng, 5, positional);
         let eye = [0.0, 0.0, 1.0];
@@ -236,7 +250,7 @@ pub fn float_cases() -> Vec<FloatCase> {
         let mut surfaces = FloatSurfaces::default();
         let mut world = Vec::new();
         for i in 0..1003 {
-            let w = random_surface(&mut rng, processor, (0, 128));
+            let w = random_surface(&mut rng, processor, m);
             let lit = if i % 7 == 0 { !(1u64 << 1) } else { u64::MAX };
             surfaces.push(&w, lit);
             world.push((w, lit));
