@@ -759,7 +759,7 @@ fn shade_block<'a, V: Lanes>(
         let mut k = 0;
         while k + V::N <= len {
             let m = inp.m[k];
-            if inp.m[k..k + V::N].iter().all(|&x| x == m) {
+            if V::all(V::load(inp.m, k).eq(V::splat(m))) {
                 inp.pow[k / V::N] = tables.get(ln, m);
             }
             k += V::N;
