@@ -873,16 +873,8 @@ fn shade_block<'a, V: Lanes>(
         }
     }
     // The last processor's I_out, per object.
-    let mut k = 0;
-    while k + V::N <= len {
-        let mut tmp = [[0i32; MAX_LANES]; 3];
-        for c in 0..3 {
-            V::load(&b.acc[c], k).store(&mut tmp[c], 0);
-        }
-        for j in 0..V::N {
-            out[i + k + j - base] = [tmp[0][j], tmp[1][j], tmp[2][j]];
-        }
-        k += V::N;
+    for (k, o) in out[i - base..i - base + len].iter_mut().enumerate() {
+        *o = [b.acc[0][k], b.acc[1][k], b.acc[2][k]];
     }
 }
 
