@@ -300,6 +300,7 @@ fn shade_lanes<V: FloatLanes>(
     i: usize,
     out: &mut [[f32; 3]],
     base: usize,
+    tmp: &mut [[f32; MAX_LANES]; 3],
 ) {
     let mut n = V::load3(&s.normal, i);
     if lights.normalize_n {
@@ -362,12 +363,11 @@ fn shade_lanes<V: FloatLanes>(
             };
         }
     }
-    let mut tmp = [[0f32; MAX_LANES]; 3];
     for c in 0..3 {
         acc[c].store(&mut tmp[c], 0);
     }
-    for k in 0..V::N {
-        out[i - base + k] = [tmp[0][k], tmp[1][k], tmp[2][k]];
+    for (k, o) in out[i - base..i - base + V::N].iter_mut().enumerate() {
+        *o = [tmp[0][k], tmp[1][k], tmp[2][k]];
     }
 }
 
@@ -413,14 +413,16 @@ impl Kernel for FloatKernel<'_> {
         } = self;
         let end = start + out.len();
         let mut i = start;
+        // The staging rows of a vector's outputs, made once per call.
+        let mut tmp = [[0f32; MAX_LANES]; 3];
         let ll = LaneLights::<S::F>::new(lights);
         while i + S::F::N <= end {
-            shade_lanes::<S::F>(lights, &ll, s, i, out, start);
+            shade_lanes::<S::F>(lights, &ll, s, i, out, start, &mut tmp);
             i += S::F::N;
         }
         let ll = LaneLights::<f32>::new(lights);
         while i < end {
-            shade_lanes::<f32>(lights, &ll, s, i, out, start);
+            shade_lanes::<f32>(lights, &ll, s, i, out, start, &mut tmp);
             i += 1;
         }
     }
