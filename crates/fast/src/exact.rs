@@ -17,9 +17,12 @@
 //!    three products sum inside i32; otherwise the golden model shades (`Lights::new`). In the
 //!    version including normalization `N` is normalized first (length about 2^fv, its three
 //!    components summing to at most √3 of it), so any loaded vector in range fits.
+//! 5. Tables pack into 16-bit halves (`LaneTable::new`).
+//! 6. Where [`normalized_bound`] shows that no normalized component can leave the vector range,
+//!    the lanes skip the normalization's saturation (it cannot act); elsewhere they saturate.
 //!
-//! `Layout::new` checks 1-3 once per profile, `Lights::new` rule 4 per loaded light; outside
-//! them the caller uses the golden model.
+//! `Layout::new` checks 1-3 and 6 once per profile, `Lights::new` rule 4 per loaded light;
+//! outside them the caller uses the golden model.
 
 use crate::lanes::{Lanes, Table16, Table64, MAX_LANES};
 use crate::simd::{Isa, Kernel, Simd};
@@ -124,6 +127,8 @@ pub struct Layout {
     exp: LaneTable,
     /// Rule 4: the largest loaded component the simple version's dot products take.
     max_loaded: i32,
+    /// Rule 6: a normalized component never leaves the vector range ([`normalized_bound`]).
+    norm_fits: bool,
     /// The exponent unit per exponent `m` as a table over every dot product, made on first
     /// use (`None` where the results or the exponents do not fit it: [`PowTables`]).
     pow: Option<Arc<PowTables>>,
@@ -173,6 +178,8 @@ impl Layout {
             // magnitude at most 2^(vi+vf)·a must sum to at most i32::MAX.
             max_loaded: (i32::MAX as i64 / (3i64 << (f.vector_int_bits + f.vector_frac_bits)))
                 as i32,
+            norm_fits: normalized_bound(&u.rsqrt.even, &u.rsqrt.odd, f.vector_frac_bits, ft)
+                < ((1i64 << (f.vector_int_bits + f.vector_frac_bits)) - 1) as f64,
             pow: (f.dot_bits <= 15 && f.exponent_bits <= MAX_EXPONENT_BITS)
                 .then(|| Arc::new(PowTables::new(1 << f.exponent_bits))),
         })
@@ -183,6 +190,28 @@ impl Layout {
     pub fn max_loaded(&self) -> i32 {
         self.max_loaded
     }
+}
+
+/// Rule 6: a bound on `|N_c·T| >> shift` (plus one for the rounding) over every vector the
+/// 1/sqrt unit normalizes. With `v·v = 2^e (1+f)`, `e = 2k + p`, each `|v_c| <= 2^k sqrt(2^p
+/// (1+f))` and the shift is `ft - fv + k`, so a component is at most `sqrt(2^p (1+f))·T·2^(fv-ft)
+/// + 1`; per segment of the parity's table, `f` below the segment's end and `T` at most
+/// `base + max(slope, 0)` (the interpolation stays between the chord's ends). Where the bound is
+/// inside the vector format, the saturation of `Vector::saturating` never acts on a normalized
+/// vector and the lanes leave it out.
+fn normalized_bound(even: &Table, odd: &Table, fv: u32, ft: u32) -> f64 {
+    let mut bound = 0f64;
+    for (p, t) in [(0, even), (1, odd)] {
+        let n = t.base.len() as f64;
+        for (i, (&b, &sl)) in t.base.iter().zip(&t.slope).enumerate() {
+            let f_end = (i as f64 + 1.0) / n;
+            let t_max = (b + Ord::max(sl, 0)) as f64;
+            let v = ((1u32 << p) as f64 * (1.0 + f_end)).sqrt() * t_max;
+            bound = bound.max(v * 2f64.powi(fv as i32 - ft as i32) + 1.0);
+        }
+    }
+    // (f64 rounding of the bound: one more unit of margin.)
+    bound + 1.0
 }
 
 /// The exponent unit's tables exist for exponents of at most this many bits (the `paper`
@@ -275,6 +304,8 @@ struct Lane<'a, V> {
     pow_tables: Option<&'a PowTables>,
     /// `2^fd`, the largest dot product, as a number.
     max_dot: i32,
+    /// Rule 6 holds: normalized components need no saturation.
+    norm_fits: bool,
 }
 
 impl<'a, V: Lanes> Lane<'a, V> {
@@ -309,6 +340,7 @@ impl<'a, V: Lanes> Lane<'a, V> {
             vec16: lay.vec16,
             pow_tables: lay.pow.as_deref(),
             max_dot: lay.one_d,
+            norm_fits: lay.norm_fits,
         }
     }
 
@@ -404,11 +436,18 @@ impl<'a, V: Lanes> Lane<'a, V> {
         let half = self.one.sll(shift).srl(self.one);
         // No closures or `array::map` in the kernel: LLVM does not inline them into the
         // target-feature function, and the intrinsics inside them then become calls.
-        let u = [
-            self.clamp_vec(v[0].mul(t).add(half).sra(shift)),
-            self.clamp_vec(v[1].mul(t).add(half).sra(shift)),
-            self.clamp_vec(v[2].mul(t).add(half).sra(shift)),
+        let mut u = [
+            v[0].mul(t).add(half).sra(shift),
+            v[1].mul(t).add(half).sra(shift),
+            v[2].mul(t).add(half).sra(shift),
         ];
+        if !self.norm_fits {
+            u = [
+                self.clamp_vec(u[0]),
+                self.clamp_vec(u[1]),
+                self.clamp_vec(u[2]),
+            ];
+        }
         if !V::any(zero) {
             return u; // no zero vector among the lanes (nearly always)
         }
@@ -972,4 +1011,42 @@ pub fn table_powers_at(simd: Simd, lay: &Layout, m: u32) -> Option<Vec<i32>> {
         }
     }
     simd.dispatch(Powers { lay, m })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rule 6 on the profiles: the bound covers every normalized component's magnitude, found
+    /// here by brute force over every mantissa of both parities, and it admits the lane
+    /// profiles' formats but not one whose range ends at 1.0 (where a unit vector saturates).
+    #[test]
+    fn the_normalization_bound_covers_every_mantissa() {
+        for name in ["paper", "narrow"] {
+            let p = Profile::load(name).unwrap();
+            let f = &p.formats;
+            let ft = p.tables.frac_bits;
+            let u = Units::new(&p);
+            let mut worst = 0f64;
+            for (parity, t) in [(0u32, &u.rsqrt.even), (1, &u.rsqrt.odd)] {
+                for m in 0..1u64 << ft {
+                    let f_end = (m + 1) as f64 / (1u64 << ft) as f64;
+                    let v = ((1u32 << parity) as f64 * (1.0 + f_end)).sqrt()
+                        * t.lookup(m) as f64
+                        * 2f64.powi(f.vector_frac_bits as i32 - ft as i32);
+                    worst = worst.max(v);
+                }
+            }
+            let bound = normalized_bound(&u.rsqrt.even, &u.rsqrt.odd, f.vector_frac_bits, ft);
+            assert!(
+                bound >= worst + 1.0,
+                "{name}: bound {bound}, brute force {worst}"
+            );
+            assert!(Layout::new(&p).unwrap().norm_fits, "{name}");
+            let mut unit_range = p.clone();
+            unit_range.formats.vector_int_bits = 0;
+            let lay = Layout::new(&unit_range).unwrap();
+            assert!(!lay.norm_fits, "{name} with vectors in [-1, 1)");
+        }
+    }
 }
