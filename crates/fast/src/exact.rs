@@ -192,13 +192,13 @@ impl Layout {
     }
 }
 
-/// Rule 6: a bound on `|N_c·T| >> shift` (plus one for the rounding) over every vector the
-/// 1/sqrt unit normalizes. With `v·v = 2^e (1+f)`, `e = 2k + p`, each `|v_c| <= 2^k sqrt(2^p
-/// (1+f))` and the shift is `ft - fv + k`, so a component is at most `sqrt(2^p (1+f))·T·2^(fv-ft)
-/// + 1`; per segment of the parity's table, `f` below the segment's end and `T` at most
-/// `base + max(slope, 0)` (the interpolation stays between the chord's ends). Where the bound is
-/// inside the vector format, the saturation of `Vector::saturating` never acts on a normalized
-/// vector and the lanes leave it out.
+/// Rule 6: a bound on `|N_c·T| >> shift`, plus one for the rounding, over every vector the
+/// 1/sqrt unit normalizes. With `v·v = 2^e (1+f)` and `e = 2k + p`, each `|v_c|` is at most
+/// `2^k sqrt(2^p (1+f))` and the shift is `ft - fv + k`, so a component is at most
+/// `sqrt(2^p (1+f))·T·2^(fv-ft)` plus one; per segment of the parity's table, `f` is below the
+/// segment's end and `T` at most `base + max(slope, 0)` (the interpolation stays between the
+/// chord's ends). Where the bound is inside the vector format, the saturation of
+/// `Vector::saturating` never acts on a normalized vector and the lanes leave it out.
 fn normalized_bound(even: &Table, odd: &Table, fv: u32, ft: u32) -> f64 {
     let mut bound = 0f64;
     for (p, t) in [(0, even), (1, odd)] {
