@@ -28,7 +28,7 @@ use crate::lanes::{Lanes, Table16, Table64, MAX_LANES};
 use crate::simd::{Isa, Kernel, Simd};
 use proof_fixed::{Profile, Table, Units};
 use proof_stream::{Highlight, LightData, ProcessorVersion};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
 /// A table in lane form: per segment one 32-bit word, the slope in the high half and the
@@ -181,8 +181,19 @@ impl Layout {
             norm_fits: normalized_bound(&u.rsqrt.even, &u.rsqrt.odd, f.vector_frac_bits, ft)
                 < ((1i64 << (f.vector_int_bits + f.vector_frac_bits)) - 1) as f64,
             pow: (f.dot_bits <= 15 && f.exponent_bits <= MAX_EXPONENT_BITS)
-                .then(|| Arc::new(PowTables::new(1 << f.exponent_bits))),
+                .then(|| Arc::new(PowTables::new(1 << f.exponent_bits, (1 << f.dot_bits) + 1))),
         })
+    }
+
+    /// Make an exponent's table once `objects` of its objects have come in vectors of that
+    /// exponent alone (default: as many as the table has entries, where it starts to pay). For
+    /// tests that shade the tables' path on short streams.
+    #[doc(hidden)]
+    pub fn with_exponent_tables_after(mut self, objects: u32) -> Layout {
+        if let Some(t) = &self.pow {
+            self.pow = Some(Arc::new(PowTables::new(t.cells.len(), objects)));
+        }
+        self
     }
 
     /// Rule 4: the largest component magnitude of a loaded `L` or `H` that the lanes shade
@@ -234,34 +245,49 @@ struct PowTable {
     table: Table16,
 }
 
-/// The [`PowTable`]s of a layout, one cell per exponent, each made once, on first use, by the
-/// kernel of the level that meets it first (every level computes the same powers).
+/// The [`PowTable`]s of a layout, one cell per exponent, each made once by the kernel of the
+/// level that meets it (every level computes the same powers). A table costs about as much
+/// to make as the exponent unit's work for as many objects as it has entries, so an exponent
+/// gets one only once that many of its objects have come in whole vectors (`after`): a short
+/// stream, or one whose exponents change from object to object, computes its powers.
 #[derive(Debug)]
 struct PowTables {
     cells: Box<[OnceLock<PowTable>]>,
+    /// Per exponent, the objects met in vectors of that exponent alone, until its table exists.
+    seen: Box<[AtomicU32]>,
+    after: u32,
     made: AtomicUsize,
 }
 
 impl PowTables {
-    fn new(exponents: usize) -> PowTables {
+    fn new(exponents: usize, after: u32) -> PowTables {
         PowTables {
             cells: (0..exponents).map(|_| OnceLock::new()).collect(),
+            seen: (0..exponents).map(|_| AtomicU32::new(0)).collect(),
+            after,
             made: AtomicUsize::new(0),
         }
     }
 
-    /// The table of exponent `m`, made now if it is the first use; `None` for an exponent
-    /// out of range or once [`MAX_POW_TABLES`] are made.
+    /// The table of exponent `m` for a vector of `V::N` objects that share it: made now if
+    /// `after` such objects have come (or `now`); `None` before, for an exponent out of
+    /// range, or once [`MAX_POW_TABLES`] are made.
     #[inline(always)]
-    fn get<V: Lanes>(&self, ln: &Lane<V>, m: i32) -> Option<&PowTable> {
-        let cell = self.cells.get(usize::try_from(m).ok()?)?;
+    fn get<V: Lanes>(&self, ln: &Lane<V>, m: i32, now: bool) -> Option<&PowTable> {
+        let i = usize::try_from(m).ok()?;
+        let cell = self.cells.get(i)?;
         if let Some(t) = cell.get() {
             return Some(t);
         }
-        // (Two threads meeting a new exponent at once may both make it; one table is kept.)
-        if self.made.fetch_add(1, Ordering::Relaxed) >= MAX_POW_TABLES {
+        if self.made.load(Ordering::Relaxed) >= MAX_POW_TABLES {
             return None;
         }
+        let seen = self.seen[i].fetch_add(V::N as u32, Ordering::Relaxed);
+        if !now && seen.saturating_add(V::N as u32) < self.after {
+            return None;
+        }
+        // (Two threads meeting the threshold at once may both make it; one table is kept.)
+        self.made.fetch_add(1, Ordering::Relaxed);
         let _ = cell.set(ln.pow_table(m));
         cell.get()
     }
@@ -799,7 +825,7 @@ fn shade_block<'a, V: Lanes>(
         while k + V::N <= len {
             let m = inp.m[k];
             if V::all(V::load(inp.m, k).eq(V::splat(m))) {
-                inp.pow[k / V::N] = tables.get(ln, m);
+                inp.pow[k / V::N] = tables.get(ln, m, false);
             }
             k += V::N;
         }
@@ -994,7 +1020,7 @@ pub fn table_powers_at(simd: Simd, lay: &Layout, m: u32) -> Option<Vec<i32>> {
         #[inline(always)]
         fn run<S: Isa>(self) -> Option<Vec<i32>> {
             let ln = Lane::<S::I>::new(self.lay);
-            let t = ln.pow_tables?.get(&ln, i32::try_from(self.m).ok()?)?;
+            let t = ln.pow_tables?.get(&ln, i32::try_from(self.m).ok()?, true)?;
             let n = ln.max_dot as usize + 1;
             let mut out = vec![0; n.next_multiple_of(S::I::N)];
             let mut ds = [0i32; MAX_LANES];

@@ -50,6 +50,13 @@ impl FastPipeline {
         self.simd
     }
 
+    /// [`Layout::with_exponent_tables_after`] (for tests).
+    #[doc(hidden)]
+    pub fn with_exponent_tables_after(mut self, objects: u32) -> FastPipeline {
+        self.layout = self.layout.map(|l| l.with_exponent_tables_after(objects));
+        self
+    }
+
     /// Use at most `n` threads (1: single core).
     pub fn with_threads(mut self, n: usize) -> FastPipeline {
         self.threads = n.max(1);

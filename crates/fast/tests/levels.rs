@@ -22,16 +22,29 @@ use proof_shading::Pipeline;
 use std::time::Instant;
 
 fn exact(simd: Simd) -> Result<(), String> {
+    // The uniform-exponent streams once with the default threshold of the exponent tables
+    // (too short to reach it: the powers computed) and once with tables from the first vector.
     let streams = common::random_encoded_streams()
         .into_iter()
         .chain(common::raw_streams())
-        .chain(common::uniform_exponent_streams());
-    for (what, s, p) in streams {
+        .map(|(w, s, p)| (w, s, p, None))
+        .chain(
+            common::uniform_exponent_streams()
+                .into_iter()
+                .flat_map(|(w, s, p)| {
+                    [
+                        (w.clone(), s.clone(), p.clone(), None),
+                        (format!("{w}, tables from the start"), s, p, Some(0)),
+                    ]
+                }),
+        );
+    for (what, s, p, after) in streams {
         let (golden, _) = Pipeline::run(&s, &p);
-        let fast = FastPipeline::new(&p)
-            .with_simd(simd)
-            .with_threads(1)
-            .run(&s);
+        let mut fast = FastPipeline::new(&p).with_simd(simd).with_threads(1);
+        if let Some(n) = after {
+            fast = fast.with_exponent_tables_after(n);
+        }
+        let fast = fast.run(&s);
         if golden.len() != fast.len() {
             return Err(format!(
                 "{what}: {} outputs, golden {}",
