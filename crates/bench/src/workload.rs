@@ -240,7 +240,7 @@ impl Workload {
                 }
             }
         }
-        Ok(Stream {
+        let stream = Stream {
             header: Header {
                 version: FORMAT_VERSION,
                 profile: profile.name.clone(),
@@ -248,7 +248,9 @@ impl Workload {
                 light_pairs,
             },
             commands,
-        })
+        };
+        stream.debug_check(&profile.formats);
+        Ok(stream)
     }
 
     /// The workload file (docs/bench.md): little-endian, header, lights, then the normals and
@@ -519,6 +521,7 @@ mod tests {
         let w = small();
         let profile = Profile::load("paper").unwrap();
         let s = w.to_commands(&profile).unwrap();
+        s.check(&profile.formats).unwrap();
         assert_eq!(s.header.light_pairs, 5);
         assert_eq!(s.header.processors(), 11);
         let count = |f: fn(&Command) -> bool| s.commands.iter().filter(|c| f(c)).count();
@@ -537,6 +540,7 @@ mod tests {
         }
         // A slice of rows: its fragments, with the whole frame's tags.
         let slice = w.to_commands_rows(&profile, 2..4).unwrap();
+        slice.check(&profile.formats).unwrap();
         let (part, _) = Pipeline::run(&slice, &profile);
         assert_eq!(part.len(), 42);
         assert_eq!(part[0].tag, 42);

@@ -246,8 +246,10 @@ pub fn prepare(bytes: &[u8], source: &str) -> Result<Prepared> {
         highlight,
         normalize: processor == ProcessorVersion::Normalizing,
     };
+    let stream = proof_stream::Stream { header, commands };
+    stream.debug_check(&profile.formats);
     Ok(Prepared {
-        stream: proof_stream::Stream { header, commands },
+        stream,
         profile,
         model,
         lights,

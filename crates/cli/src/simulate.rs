@@ -8,10 +8,10 @@ use crate::cost::{num, rounding_note};
 use crate::output::Outputs;
 use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
-use proof_stream::{ProcessorVersion, Stream};
+use proof_stream::{Processor, ProcessorVersion, Stream};
 use proof_timing::frame::Summary;
 use proof_timing::{
-    simulate, table5, CostInput, CostModel, Deal, Feed, FrameReport, Report, Role, SimConfig,
+    simulate, table5, CostInput, CostModel, Deal, Feed, FrameReport, Report, SimConfig,
 };
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -540,7 +540,7 @@ fn text(c: &Context_, single: &Report, results: &[FrameResult]) -> String {
             let _ = writeln!(
                 s,
                 "    {:<9}  {:>6}  {:>8}  {:>6}",
-                Role::of(i).label(),
+                Processor::of(i).label(),
                 num(100.0 * t.busy as f64 / all, 1),
                 num(100.0 * t.stalled as f64 / all, 1),
                 num(100.0 * t.idle as f64 / all, 1)
@@ -566,7 +566,7 @@ fn json(c: &Context_, single: &Report, results: &[FrameResult]) -> serde_json::V
                     let one = f.processor_total(i);
                     serde_json::json!({
                         "processor": i,
-                        "role": Role::of(i).label(),
+                        "role": Processor::of(i).label(),
                         "one_pipeline": { "busy": one.busy, "stalled": one.stalled, "idle": one.idle },
                         "pipelines": { "busy": t.busy, "stalled": t.stalled, "idle": t.idle },
                     })
@@ -685,7 +685,7 @@ fn pictures(o: &mut Outputs, dir: &Path, r: &FrameResult, budget: f64) -> Result
                 let t = par.processor_total(i);
                 let all = (t.busy + t.stalled + t.idle).max(1) as f64;
                 (
-                    Role::of(i).label(),
+                    Processor::of(i).label(),
                     [
                         t.busy as f64 / all,
                         t.stalled as f64 / all,

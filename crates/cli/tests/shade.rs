@@ -66,6 +66,15 @@ fn shadow_polygons_produce_no_output_and_shadow_their_light() {
     assert_eq!(objs[0]["float"], serde_json::json!([0.25, 0.25, 0.25]));
 }
 
+#[test]
+fn the_prepared_stream_meets_the_contract() {
+    let objects = format!(r#"{{"shadow": {{"light": 1, "opens": true}}}}, {SURFACE}"#);
+    let p =
+        proof_cli::shade::prepare(doc("simple", LIGHTS, &objects).as_bytes(), "doc.json").unwrap();
+    p.stream.check(&p.profile.formats).unwrap();
+    assert_eq!(p.stream.commands.len(), 2 + 1 + 1 + 1 + 2);
+}
+
 #[track_caller]
 fn refused(input: &str, needles: &[&str]) {
     let (code, _, err) = proof(&["shade"], input);

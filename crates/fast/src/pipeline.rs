@@ -9,8 +9,8 @@
 use crate::exact::{self, Layout, Lights, Surfaces};
 use crate::simd::Simd;
 use proof_fixed::{Intensity, Profile};
-use proof_shading::{count_shadow, Pipeline, PixelPosition, ShadedObject};
-use proof_stream::{Command, Header, LightData, Object, Stream};
+use proof_shading::{Pipeline, PixelPosition, ShadedObject};
+use proof_stream::{Command, Header, LightData, Object, ShadowCounters, Stream};
 
 /// The fast shading stage for one profile.
 #[derive(Debug, Clone)]
@@ -88,7 +88,7 @@ impl FastPipeline {
         let counter_bits = self.profile.formats.shadow_counter_bits;
         let mut slots: Vec<Option<LightData>> = vec![None; h.light_pairs as usize + 1];
         let mut lights = Lights::new(layout, h.processor, &slots)?;
-        let mut counters = vec![0i32; slots.len()];
+        let mut counters = ShadowCounters::new(slots.len() - 1, counter_bits);
         let mut at = PixelPosition::default();
         let mut batch = Surfaces::default();
         let mut places = Vec::new();
@@ -107,15 +107,15 @@ impl FastPipeline {
                 }
                 Command::NewFrame | Command::NewScanline | Command::NewPixel => {
                     if at.advance(c) {
-                        counters.iter_mut().for_each(|c| *c = 0);
+                        counters.reset();
                     }
                 }
                 Command::Object(Object::Shadow(s)) => {
-                    // The pair's counters, one per light (both processors count alike).
-                    count(&mut counters, s.light, s.opens, counter_bits);
+                    // The pair's counter, one per light (both processors count alike).
+                    counters.count(s.light, s.opens);
                 }
                 Command::Object(Object::Surface(s)) => {
-                    batch.push(&s, lit_mask(&counters));
+                    batch.push(&s, counters.lit_mask());
                     places.push(Place { at, tag: s.tag });
                 }
             }
@@ -179,26 +179,6 @@ impl FastPipeline {
     }
 }
 
-/// The lit mask of a surface that arrives with the shadow `counters` (slot 0 the ambient
-/// processor's, unused): bit `l - 1` set where pair `l`'s counter is 0.
-#[inline]
-pub fn lit_mask(counters: &[i32]) -> u64 {
-    counters[1..]
-        .iter()
-        .enumerate()
-        .fold(0u64, |m, (i, &c)| m | ((c == 0) as u64) << i)
-}
-
-/// A shadow polygon of pair `light` passes: `count_shadow` on its counter, which keeps its
-/// value where it would saturate (as in the processors).
-#[inline]
-fn count(counters: &mut [i32], light: u16, opens: bool, bits: u32) {
-    let c = &mut counters[light as usize];
-    if let Some(next) = count_shadow(*c, opens, bits) {
-        *c = next;
-    }
-}
-
 /// The fast path with a frame's lights loaded ([`FastPipeline::loaded`]).
 #[derive(Debug, Clone)]
 pub struct Loaded<'a> {
@@ -211,16 +191,10 @@ pub struct Loaded<'a> {
 }
 
 impl Loaded<'_> {
-    /// Shadow counters for a new pixel: slot 0 (ambient, never counted) and one per pair.
-    pub fn counters(&self) -> Vec<i32> {
-        vec![0; self.pairs + 1]
-    }
-
-    /// A shadow polygon of pair `light` passes (`count_shadow`; a saturating counter keeps
-    /// its value, as in the processors).
-    #[inline]
-    pub fn shadow(&self, counters: &mut [i32], light: u16, opens: bool) {
-        count(counters, light, opens, self.counter_bits);
+    /// Shadow counters for a new pixel, of the profile's width: slot 0 (ambient, never
+    /// counted) and one per pair.
+    pub fn counters(&self) -> ShadowCounters {
+        ShadowCounters::new(self.pairs, self.counter_bits)
     }
 
     /// Shade `s` into `out` (one RGB per surface, raw intensities), bit-identical to the

@@ -19,7 +19,7 @@ pub use trace::{PixelTrace, TracedObject};
 use proof_fast::encode::WorldSurfaces;
 use proof_fast::exact::Surfaces;
 use proof_fast::float::{FloatLights, FloatSurfaces};
-use proof_fast::pipeline::{lit_mask, Loaded};
+use proof_fast::pipeline::Loaded;
 use proof_fast::{FastPipeline, Simd};
 use proof_filter::{BoxFilter, FilterStage, ReconstructionFilter, Resolved};
 use proof_fixed::{Intensity, Profile};
@@ -29,7 +29,10 @@ use proof_reference::Model;
 use proof_scene::math::V3;
 use proof_scene::{Filter, Material, Scene, ShadingChoice};
 use proof_shading::{Pipeline, Saturations};
-use proof_stream::{Command, EncodeError, ProcessorVersion, WorldLight, WorldSurface};
+use proof_stream::{
+    Command, EncodeError, ProcessorVersion, ShadowCounters, WorldLight, WorldSurface,
+    UNBOUNDED_COUNTER_BITS,
+};
 use rayon::prelude::*;
 
 /// Keep the memory that frames free for the next frames: glibc's allocator otherwise serves
@@ -393,6 +396,13 @@ impl Frame {
             stats.add(&o.stats);
             commands.extend_from_slice(&o.commands);
         }
+        if opts.record {
+            proof_stream::validate::debug_check_commands(
+                &self.enc.header,
+                &commands,
+                &self.profile.formats,
+            );
+        }
         (stats, commands)
     }
 
@@ -433,7 +443,7 @@ impl Frame {
         }
         let mut counters = match &mode {
             Mode::Lanes(l) => l.counters(),
-            _ => Vec::new(),
+            _ => ShadowCounters::new(0, UNBOUNDED_COUNTER_BITS),
         };
         for y in band.y0..band.y1 {
             if record {
@@ -469,16 +479,18 @@ impl Frame {
                     // A pixel without surfaces gives no output, and its shadow polygons only
                     // move counters that the next *new pixel* resets.
                     Mode::Lanes(l) if surfaces > 0 => {
-                        counters.iter_mut().for_each(|c| *c = 0);
+                        counters.reset();
                         for (k, f) in list.iter().enumerate() {
                             match f {
-                                Fragment::Shadow(s) => l.shadow(&mut counters, s.light, s.opens),
+                                Fragment::Shadow(s) => {
+                                    counters.count(s.light, s.opens);
+                                }
                                 Fragment::Surface(s) => {
                                     // What `enc.surface` encodes, encoded in bulk below.
                                     let (n, p) = self.stage.interpolated(s);
                                     let p = [0, 1, 2].map(|k| p[k] - self.enc.centre[k]);
                                     let m = self.enc.material(s.tri);
-                                    world.push(n, p, m, lit_mask(&counters));
+                                    world.push(n, p, m, counters.lit_mask());
                                     masks.push(s.mask);
                                     places.push(band.offsets[i] + k as u32);
                                 }
@@ -488,7 +500,7 @@ impl Frame {
                     Mode::Lanes(_) => {}
                     Mode::Float => {
                         lit_surfaces(self.lights.len(), list, |s, counters| {
-                            floats.push_counters(&self.world_surface(s), counters);
+                            floats.push_counters(&self.world_surface(s), counters.values());
                             masks.push(s.mask);
                         });
                     }
@@ -569,7 +581,7 @@ impl Frame {
         let n = self.lights.len();
         lit_surfaces(n, list, |s, counters| {
             // Light 0 (ambient) always reaches; light l > 0 where its counter is 0.
-            let reaches = |li: usize| li == 0 || counters[li] == 0;
+            let reaches = |li: usize| li == 0 || counters.get(li).lit();
             let base = s.tri as usize * 3 * n;
             let mut c = [0.0f32; 3];
             for li in (0..n).filter(|&li| reaches(li)) {
@@ -616,20 +628,19 @@ fn vertex_terms(stage: &ObjectStage, lights: &[WorldLight], model: &Model) -> Ve
 }
 
 /// `f` of a pixel's surfaces front to back, each with the shadow counters it arrives with
-/// (one per light of the list: light `l` reaches it where `counters[l]` is 0), kept unbounded
-/// (the float and Gouraud paths; the exact paths count as the processors do).
+/// (one per light of the list: light `l` reaches it where its counter is 0), never saturating
+/// (the float and Gouraud paths; the exact paths count at the profile's width, as the
+/// processors do).
 fn lit_surfaces<'a>(
     lights: usize,
     list: &'a [Fragment],
-    mut f: impl FnMut(&'a SurfaceFragment, &[i32]),
+    mut f: impl FnMut(&'a SurfaceFragment, &ShadowCounters),
 ) {
-    let mut counters = vec![0i32; lights];
+    let mut counters = ShadowCounters::new(lights.saturating_sub(1), UNBOUNDED_COUNTER_BITS);
     for frag in list {
         match frag {
             Fragment::Shadow(s) => {
-                if let Some(k) = counters.get_mut(s.light as usize) {
-                    *k += if s.opens { 1 } else { -1 };
-                }
+                counters.count(s.light, s.opens);
             }
             Fragment::Surface(s) => f(s, &counters),
         }

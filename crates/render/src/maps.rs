@@ -64,7 +64,8 @@ impl Frame {
                         let mut k = 0;
                         let mut worst = 0.0f64;
                         lit_surfaces(self.lights.len(), list, |s, counters| {
-                            let lit: Vec<bool> = counters.iter().map(|&c| c == 0).collect();
+                            let lit: Vec<bool> =
+                                counters.values().iter().map(|&c| c == 0).collect();
                             let r = self.model.shade(&self.world_surface(s), &self.lights, &lit);
                             if let Some(o) = exact.get(k) {
                                 for (got, want) in o.intensity.iter().zip(r) {

@@ -8,4 +8,5 @@ pub mod pipeline;
 pub mod processor;
 
 pub use pipeline::{Pipeline, PixelPosition, Saturations, ShadedObject, Step};
-pub use processor::{count_shadow, Role, ShadingProcessor};
+pub use processor::ShadingProcessor;
+pub use proof_stream::{Processor, Role};

@@ -6,10 +6,10 @@
 //! in every processor. The timing model adds the when.
 
 pub use crate::processor::Saturations;
-use crate::processor::{InFlight, Role, ShadingProcessor};
+use crate::processor::{InFlight, ShadingProcessor};
 use proof_fixed::profile::Formats;
 use proof_fixed::{Intensity, Profile, Units};
-use proof_stream::{Command, Header, Object, Stream, Surface};
+use proof_stream::{Command, Header, Object, Processor, Role, Stream, Surface};
 
 /// The intensity of one surface object leaving the shading stage, with where it belongs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -122,16 +122,12 @@ impl Pipeline {
     }
 
     /// Load (or, with `None`, delete) a light in slot 0 (processor 0) or a processor pair.
-    /// Only the slot's own processors are visited (`2·slot − 1` and `2·slot`, the inverse of
-    /// [`ShadingProcessor::new`]'s rule, which the `slot` test below keeps honest): a loading
-    /// mode of `L` lights costs `O(L)`, not `O(L²)` (issue 11: 65,535 lights).
+    /// Only the slot's own processors are visited ([`Processor::of_slot`]): a loading mode of
+    /// `L` lights costs `O(L)`, not `O(L²)` (a stream may load 65,535 lights).
     fn load(&mut self, slot: u16, light: Option<proof_stream::LightData>) {
-        let first = (2 * slot as usize).saturating_sub(1);
-        let end = (2 * slot as usize + 1).min(self.processors.len());
-        for p in self.processors[first.min(end)..end]
-            .iter_mut()
-            .filter(|p| p.slot == slot)
-        {
+        let range = Processor::of_slot(slot);
+        let end = range.end.min(self.processors.len());
+        for p in &mut self.processors[range.start.min(end)..end] {
             p.light = light;
         }
     }
@@ -152,7 +148,7 @@ impl Pipeline {
                     role: p.role,
                     slot: p.slot,
                     loaded: p.light.is_some(),
-                    counter: p.counter,
+                    counter: p.counter.value(),
                     i_in,
                     i_out: obj.intensity,
                 });

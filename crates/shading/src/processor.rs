@@ -4,28 +4,9 @@
 
 use proof_fixed::profile::Formats;
 use proof_fixed::{Dot, Intensity, Units, Vector};
-use proof_stream::{Highlight, LightData, ProcessorVersion, ShadowPolygon, Surface};
-
-/// Which term of Table 2 a processor computes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// Processor 0: `k_a·I_a`, `x = 0` (and the normalization of `N`, if the version has it).
-    Ambient,
-    /// Processor `2l-1`: `k_d·I·(N·L)`, `x = 1`.
-    Diffuse,
-    /// Processor `2l`: `k_s·I·(N·H)^m`, `x = m`.
-    Specular,
-}
-
-impl Role {
-    pub fn name(self) -> &'static str {
-        match self {
-            Role::Ambient => "ambient",
-            Role::Diffuse => "diffuse",
-            Role::Specular => "specular",
-        }
-    }
-}
+use proof_stream::{
+    Highlight, LightData, Processor, ProcessorVersion, Role, ShadowCounter, ShadowPolygon, Surface,
+};
 
 /// Saturation events, counted rather than hidden (`--stats`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -72,29 +53,25 @@ pub struct ShadingProcessor {
     /// The loaded light data; `None` after *delete* or before *define*: `I_in` passes unchanged.
     pub light: Option<LightData>,
     /// The shadow-polygon counter (section 3.3): 0 means lit.
-    pub counter: i32,
+    pub counter: ShadowCounter,
 }
 
 impl ShadingProcessor {
     pub fn new(index: usize, version: ProcessorVersion) -> ShadingProcessor {
-        let (role, slot) = match index {
-            0 => (Role::Ambient, 0),
-            i if i % 2 == 1 => (Role::Diffuse, i.div_ceil(2) as u16),
-            i => (Role::Specular, (i / 2) as u16),
-        };
+        let Processor { index, role, slot } = Processor::of(index);
         ShadingProcessor {
             index,
             role,
             slot,
             version,
             light: None,
-            counter: 0,
+            counter: ShadowCounter::default(),
         }
     }
 
     /// *new pixel*: the counter starts from zero in every pixel.
     pub fn new_pixel(&mut self) {
-        self.counter = 0;
+        self.counter.reset();
     }
 
     /// A shadow polygon passing by: count it if it belongs to this processor's light.
@@ -102,9 +79,8 @@ impl ShadingProcessor {
         if self.role == Role::Ambient || s.light != self.slot {
             return;
         }
-        match count_shadow(self.counter, s.opens, f.shadow_counter_bits) {
-            Some(next) => self.counter = next,
-            None => sat.counter += 1,
+        if !self.counter.count(s.opens, f.shadow_counter_bits) {
+            sat.counter += 1;
         }
     }
 
@@ -116,7 +92,7 @@ impl ShadingProcessor {
         }
         let Some(light) = self.light else { return };
         // Inside a shadow polyhedron of this light: I_in passes on (section 3.3).
-        if self.counter != 0 {
+        if !self.counter.lit() {
             return;
         }
         // (N·A)^x and the coefficient k of Table 2.
@@ -202,15 +178,6 @@ fn normalized(u: &Units, v: Vector, f: &Formats, sat: &mut Saturations) -> Vecto
     let n = u.rsqrt.normalize(v, f);
     sat.vector += n.saturated as u64;
     n.vector
-}
-
-/// One step of the signed shadow counter of `bits` bits (section 3.3): +1 for a polygon that
-/// opens, -1 for one that closes; `None` where it would leave its range (it then saturates:
-/// keeps its value, and the caller counts the event).
-pub fn count_shadow(counter: i32, opens: bool, bits: u32) -> Option<i32> {
-    let max = (1i32 << (bits - 1)) - 1;
-    let next = counter + if opens { 1 } else { -1 };
-    (next <= max && next >= -max - 1).then_some(next)
 }
 
 fn clamp(exact: i64, f: &Formats, sat: &mut Saturations) -> Dot {

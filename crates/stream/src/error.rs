@@ -13,6 +13,8 @@ pub enum Location {
     Header,
     /// The file as a whole: it could not be opened or read.
     File,
+    /// The 0-based index of a command of a stream made in memory ([`crate::Stream::check`]).
+    Command(usize),
 }
 
 /// A stream that cannot be read: malformed, truncated, invalid for its header, or out of order.
@@ -56,6 +58,7 @@ impl fmt::Display for StreamError {
             Location::Line(l) => write!(f, "{}:{l}: {}", self.source, self.message),
             Location::Header => write!(f, "{}: header: {}", self.source, self.message),
             Location::File => write!(f, "{}: {}", self.source, self.message),
+            Location::Command(i) => write!(f, "{}: command {i}: {}", self.source, self.message),
         }
     }
 }

@@ -5,6 +5,7 @@
 pub mod binary;
 pub mod command;
 pub mod error;
+pub mod processor;
 pub mod random;
 pub mod read;
 pub mod stats;
@@ -14,5 +15,6 @@ pub mod world;
 
 pub use command::*;
 pub use error::{Location, StreamError};
+pub use processor::{Processor, Role, ShadowCounter, ShadowCounters, UNBOUNDED_COUNTER_BITS};
 pub use read::{read_any, read_file};
 pub use world::{EncodeError, Encoder, WorldLight, WorldSurface};

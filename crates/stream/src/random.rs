@@ -176,6 +176,7 @@ pub fn random_stream(seed: u64, cfg: &RandomConfig) -> Stream {
         processor: cfg.processor,
         light_pairs,
     };
+    let formats = profile.formats.clone();
     let enc = Encoder::new(
         profile,
         cfg.processor,
@@ -250,5 +251,7 @@ pub fn random_stream(seed: u64, cfg: &RandomConfig) -> Stream {
             }
         }
     }
-    Stream { header, commands }
+    let stream = Stream { header, commands };
+    stream.debug_check(&formats);
+    stream
 }

@@ -1,7 +1,8 @@
 //! What makes a command valid for a header and profile. Every reader checks each command with
 //! [`check`], so no face ever sees an out-of-range raw value or a light its processor lacks.
 
-use crate::command::{Command, Header, LightData, Object, ProcessorVersion};
+use crate::command::{Command, Header, LightData, Object, ProcessorVersion, Stream};
+use crate::error::{Location, StreamError};
 use proof_fixed::profile::Formats;
 use proof_fixed::{Coefficient, LightIntensity, Vector};
 
@@ -200,5 +201,44 @@ impl Order {
     /// Whether `slot` currently holds a light.
     pub fn is_loaded(&self, slot: u16) -> bool {
         self.loaded.get(slot as usize).copied().unwrap_or(false)
+    }
+}
+
+impl Stream {
+    /// Check a stream made in memory as every reader checks a file ([`check_commands`]).
+    pub fn check(&self, f: &Formats) -> Result<(), StreamError> {
+        check_commands(&self.header, &self.commands, f)
+    }
+
+    /// [`Stream::check`] in debug builds ([`debug_check_commands`]).
+    #[track_caller]
+    pub fn debug_check(&self, f: &Formats) {
+        debug_check_commands(&self.header, &self.commands, f)
+    }
+}
+
+/// Check commands made in memory as every reader checks a file: each command's values by
+/// [`check`], its place by [`Order`]. The error names the command's index.
+pub fn check_commands(h: &Header, commands: &[Command], f: &Formats) -> Result<(), StreamError> {
+    let mut order = Order::new(h);
+    for (i, c) in commands.iter().enumerate() {
+        check(c, h, f)
+            .map_err(|m| format!("{}: {m}", c.name()))
+            .and_then(|()| order.step(c))
+            .map_err(|m| StreamError::new("<memory>", Location::Command(i), m))?;
+    }
+    Ok(())
+}
+
+/// [`check_commands`] in debug builds, where a producer hands its stream on (the object
+/// stage's through the renderer, `random_stream`, `proof shade`'s, the benchmark workload): a
+/// stream made in memory that breaks the contract is the producer's bug. Tests, which run in
+/// release builds too, call [`Stream::check`] themselves.
+#[track_caller]
+pub fn debug_check_commands(h: &Header, commands: &[Command], f: &Formats) {
+    if cfg!(debug_assertions) {
+        if let Err(e) = check_commands(h, commands, f) {
+            panic!("a stream made in memory breaks the stream contract: {e}");
+        }
     }
 }

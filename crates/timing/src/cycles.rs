@@ -18,38 +18,7 @@
 
 use crate::TimingError;
 use proof_fixed::profile::Timing;
-use proof_stream::{Command, Header, LightData, Object, ProcessorVersion};
-
-/// What processor `i` of a pipeline computes (section 3.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// Processor 0: the ambient term (and the normalization of `N`).
-    Ambient,
-    /// Processor `2l-1`: the diffuse term of the light in slot `l`.
-    Diffuse(u16),
-    /// Processor `2l`: the specular term of the light in slot `l`.
-    Specular(u16),
-}
-
-impl Role {
-    /// The role of processor `i`.
-    pub fn of(i: usize) -> Role {
-        match i {
-            0 => Role::Ambient,
-            i if i % 2 == 1 => Role::Diffuse(i.div_ceil(2) as u16),
-            i => Role::Specular((i / 2) as u16),
-        }
-    }
-
-    /// A short label for tables and plots: `amb`, `d1`, `s1`, ...
-    pub fn label(self) -> String {
-        match self {
-            Role::Ambient => "amb".into(),
-            Role::Diffuse(l) => format!("d{l}"),
-            Role::Specular(l) => format!("s{l}"),
-        }
-    }
-}
+use proof_stream::{Command, Header, LightData, Object, Processor, ProcessorVersion, Role};
 
 /// What a light slot holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -94,7 +63,7 @@ impl Cycles {
         let n = header.processors();
         let handover = (0..n)
             .map(|i| {
-                if matches!(Role::of(i), Role::Diffuse(_)) {
+                if Processor::of(i).role == Role::Diffuse {
                     timing.handover
                 } else {
                     0
@@ -207,9 +176,9 @@ impl Cycles {
                 self.update_surface();
                 self.fill_load(slot, |role| match (role, kind) {
                     (Role::Ambient, _) => 3,
-                    (Role::Diffuse(_), _) => 6,
-                    (Role::Specular(_), SlotKind::Positional) => 9,
-                    (Role::Specular(_), _) => 6,
+                    (Role::Diffuse, _) => 6,
+                    (Role::Specular, SlotKind::Positional) => 9,
+                    (Role::Specular, _) => 6,
                 });
                 Ok(Some(&self.load))
             }
@@ -237,13 +206,9 @@ impl Cycles {
     /// elsewhere.
     fn fill_load(&mut self, slot: u16, words: impl Fn(Role) -> u32) {
         for (i, c) in self.load.iter_mut().enumerate() {
-            let role = Role::of(i);
-            let loads = match role {
-                Role::Ambient => slot == 0,
-                Role::Diffuse(l) | Role::Specular(l) => l == slot,
-            };
-            *c = if loads {
-                words(role) * self.timing.load_word
+            let p = Processor::of(i);
+            *c = if p.slot == slot {
+                words(p.role) * self.timing.load_word
             } else {
                 self.timing.pass
             };
@@ -254,17 +219,18 @@ impl Cycles {
     fn update_surface(&mut self) {
         let t = &self.timing;
         for (i, c) in self.surface.iter_mut().enumerate() {
-            *c = match Role::of(i) {
+            let p = Processor::of(i);
+            *c = match p.role {
                 Role::Ambient => match self.version {
                     ProcessorVersion::Simple => t.ambient,
                     ProcessorVersion::Normalizing => t.ambient_normalize,
                 },
-                Role::Diffuse(l) => match self.slots[l as usize] {
+                Role::Diffuse => match self.slots[p.slot as usize] {
                     SlotKind::Directional => t.directional_diffuse,
                     SlotKind::Positional => t.positional_diffuse,
                     _ => t.pass,
                 },
-                Role::Specular(l) => match self.slots[l as usize] {
+                Role::Specular => match self.slots[p.slot as usize] {
                     SlotKind::Directional => t.directional_specular,
                     SlotKind::Positional => t.positional_specular,
                     _ => t.pass,

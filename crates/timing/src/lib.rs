@@ -11,7 +11,7 @@ pub mod frame;
 pub mod pipeline;
 
 pub use cost::{table5, CostInput, CostModel};
-pub use cycles::{Cycles, Role};
+pub use cycles::Cycles;
 pub use frame::{simulate, Deal, FrameReport, PipelineReport, Report, SimConfig};
 pub use pipeline::{Feed, Pipeline, ProcessorStats};
 
