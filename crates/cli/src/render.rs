@@ -6,25 +6,10 @@ use anyhow::{bail, Context, Result};
 use proof_filter::encode_png;
 use proof_fixed::Profile;
 use proof_render::{Frame, Options, Stats};
-use proof_scene::{Encoding, Filter, Interpolation, Scene, ShadingChoice};
+use proof_scene::{Encoding, Filter, Overrides, Scene, ShadingChoice};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
-
-#[derive(Clone, Copy, clap::ValueEnum)]
-pub enum ChoiceArg {
-    Exact,
-    Simple,
-    Float,
-    Gouraud,
-}
-
-#[derive(Clone, Copy, clap::ValueEnum)]
-pub enum FilterArg {
-    Box,
-    Tent,
-    Mitchell,
-}
 
 /// Negative numbers are values, not options (`--fps -1` is refused by range, not as an
 /// unknown argument).
@@ -39,7 +24,7 @@ pub struct Args {
     pub output: PathBuf,
     /// Shading choice (overrides the scene's).
     #[arg(long, value_enum)]
-    pub shading: Option<ChoiceArg>,
+    pub shading: Option<ShadingChoice>,
     /// Image size WIDTHxHEIGHT (overrides the scene's).
     #[arg(long, allow_hyphen_values = true)]
     pub size: Option<String>,
@@ -48,7 +33,7 @@ pub struct Args {
     pub samples: Option<u32>,
     /// Reconstruction filter (overrides the scene's).
     #[arg(long, value_enum)]
-    pub filter: Option<FilterArg>,
+    pub filter: Option<Filter>,
     /// Write a linear 16-bit PNG instead of sRGB 8-bit.
     #[arg(long)]
     pub linear16: bool,
@@ -157,7 +142,7 @@ pub fn memory_estimate(scene: &Scene, record: bool) -> u64 {
 
 /// Refuse a render whose [`memory_estimate`] exceeds the budget (`--max-memory`, else the
 /// machine's available memory).
-fn check_memory(scene: &Scene, record: bool, max: Option<&str>) -> Result<()> {
+pub fn check_memory(scene: &Scene, record: bool, max: Option<&str>) -> Result<()> {
     let estimate = memory_estimate(scene, record);
     let (budget, from) = match max {
         Some(m) => (parse_bytes(m)?, "--max-memory"),
@@ -192,6 +177,14 @@ pub fn parse_pair(s: &str, sep: char, what: &str) -> Result<(u32, u32)> {
         a.trim().parse().ok().with_context(bad)?,
         b.trim().parse().ok().with_context(bad)?,
     ))
+}
+
+/// An override refused by the scene, named by its option (`--size 0x3: ...`).
+pub fn override_error(e: proof_scene::OverrideError) -> anyhow::Error {
+    match e {
+        proof_scene::OverrideError::Frame(m) => anyhow::anyhow!("{m}"),
+        option => anyhow::anyhow!("--{option}"),
+    }
 }
 
 /// The scene's profile; one named by the scene is blamed on its `[shading] profile` line.
@@ -232,59 +225,22 @@ pub fn run(a: Args) -> Result<()> {
     for w in &scene.warnings {
         eprintln!("proof: warning: {w}");
     }
-    if let Some(c) = a.shading {
-        scene.shading.choice = match c {
-            ChoiceArg::Exact => ShadingChoice::Exact,
-            ChoiceArg::Simple => ShadingChoice::Simple,
-            ChoiceArg::Float => ShadingChoice::Float,
-            ChoiceArg::Gouraud => ShadingChoice::Gouraud,
-        };
-    }
-    if let Some(s) = &a.size {
-        let (w, h) = parse_pair(s, 'x', "--size")?;
-        if !(1..=proof_scene::MAX_SIDE).contains(&w) || !(1..=proof_scene::MAX_SIDE).contains(&h) {
-            bail!(
-                "--size {s}: each side must lie in [1, {}]",
-                proof_scene::MAX_SIDE
-            );
-        }
-        (scene.image.width, scene.image.height) = (w, h);
-    }
-    if let Some(n) = a.samples {
-        if !(1..=proof_scene::MAX_SAMPLES).contains(&n) {
-            bail!(
-                "--samples {n}: must lie in [1, {}]",
-                proof_scene::MAX_SAMPLES
-            );
-        }
-        scene.image.samples = n;
-    }
-    let img = &scene.image;
-    if img.width as u64 * img.height as u64 * img.samples as u64 > proof_scene::MAX_FRAME_SAMPLES {
-        bail!(
-            "{}x{} with {} subsamples exceeds {} subsamples per frame",
-            img.width,
-            img.height,
-            img.samples,
-            proof_scene::MAX_FRAME_SAMPLES
-        );
-    }
-    if let Some(f) = a.filter {
-        scene.image.filter = match f {
-            FilterArg::Box => Filter::Box,
-            FilterArg::Tent => Filter::Tent,
-            FilterArg::Mitchell => Filter::Mitchell,
-        };
-    }
-    if a.linear16 {
-        scene.image.encoding = Encoding::Linear16;
-    }
-    if a.perspective {
-        scene.shading.interpolation = Interpolation::Perspective;
-    }
-    if let Some(p) = &a.profile {
-        scene.shading.profile = p.clone();
-    }
+    let size = a
+        .size
+        .as_deref()
+        .map(|s| parse_pair(s, 'x', "--size"))
+        .transpose()?;
+    scene
+        .apply(&Overrides {
+            choice: a.shading,
+            size,
+            samples: a.samples,
+            filter: a.filter,
+            linear16: a.linear16,
+            perspective: a.perspective,
+            profile: a.profile.clone(),
+        })
+        .map_err(override_error)?;
     let pixel = a
         .pixel
         .as_deref()

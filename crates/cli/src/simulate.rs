@@ -6,12 +6,15 @@
 
 use crate::cost::{num, rounding_note};
 use crate::output::Outputs;
+use crate::render;
 use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
+use proof_scene::{Overrides, Scene, ShadingChoice};
 use proof_stream::{Processor, ProcessorVersion, Stream};
 use proof_timing::frame::Summary;
 use proof_timing::{
-    simulate, table5, CostInput, CostModel, Deal, Feed, FrameReport, Report, SimConfig,
+    fewest_pipelines, simulate, table5, CostInput, CostModel, Deal, Feed, FrameReport, Report,
+    SimConfig,
 };
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -36,7 +39,7 @@ pub struct Args {
     /// Shading choice of the scene's render (`simple` records the processor without
     /// normalization; as `proof render --shading`).
     #[arg(long, value_enum)]
-    shading: Option<crate::render::ChoiceArg>,
+    shading: Option<ShadingChoice>,
     /// Render the scene without shadow polygons (as `proof render --no-shadows`).
     #[arg(long)]
     no_shadows: bool,
@@ -97,73 +100,33 @@ const MAX_PROCESSORS: usize = 10_000_000;
 /// The deepest buffer between two processors simulated.
 const MAX_BUFFER: usize = 4096;
 
-/// Render `a.scene` (or the built-in demo) with `proof render`'s own code, recording its command
-/// stream into a private temporary directory, and read the stream back.
+/// Record `a.scene`'s (or the built-in demo's) command stream in memory, with the scene
+/// options `proof render` takes and every other value the scene's.
 fn render_stream(a: &Args) -> Result<(Stream, Profile)> {
-    // `proof render`'s options, parsed by its own argument parser: every option this command
-    // does not pass keeps `proof render`'s default.
-    #[derive(clap::Parser)]
-    #[command(no_binary_name = true)]
-    struct Render {
-        #[command(flatten)]
-        args: crate::render::Args,
+    let mut scene = match &a.scene {
+        Some(p) => Scene::load(p)?,
+        None => Scene::demo()?,
+    };
+    for w in &scene.warnings {
+        eprintln!("proof: warning: {w}");
     }
-    let dir = TempDir::new()?;
-    let mut argv: Vec<std::ffi::OsString> = vec![
-        "--output".into(),
-        dir.0.join("render.png").into(),
-        "--stream".into(),
-        dir.0.join("frame.stream").into(),
-    ];
-    if let Some(s) = &a.size {
-        argv.extend(["--size".into(), s.into()]);
-    }
-    if let Some(n) = a.samples {
-        argv.extend(["--samples".into(), n.to_string().into()]);
-    }
-    if let Some(c) = a.shading {
-        let name = clap::ValueEnum::to_possible_value(&c)
-            .map(|v| v.get_name().to_string())
-            .context("shading choice")?;
-        argv.extend(["--shading".into(), name.into()]);
-    }
-    if a.no_shadows {
-        argv.push("--no-shadows".into());
-    }
-    if let Some(scene) = &a.scene {
-        argv.extend(["--".into(), scene.into()]);
-    }
-    let render = <Render as clap::Parser>::try_parse_from(argv)
-        .map_err(|e| anyhow::anyhow!("the scene's render options: {e}"))?;
-    crate::render::run(render.args)?;
-    let stream = dir.0.join("frame.stream");
-    proof_stream::read_file(&stream).with_context(|| "reading back the rendered stream")
-}
-
-/// A directory of this process's own under the system's temporary directory, removed with
-/// everything in it when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new() -> Result<TempDir> {
-        static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
-        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.subsec_nanos());
-        let dir =
-            std::env::temp_dir().join(format!("proof-simulate-{}-{nanos}-{n}", std::process::id()));
-        // `create_dir` (not `_all`) fails if the path exists: the directory is ours alone.
-        std::fs::create_dir(&dir)
-            .with_context(|| format!("{}: cannot create a temporary directory", dir.display()))?;
-        Ok(TempDir(dir))
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
+    let size = a
+        .size
+        .as_deref()
+        .map(|s| render::parse_pair(s, 'x', "--size"))
+        .transpose()?;
+    let overrides = Overrides {
+        choice: a.shading,
+        size,
+        samples: a.samples,
+        ..Overrides::default()
+    };
+    scene.apply(&overrides).map_err(render::override_error)?;
+    render::check_memory(&scene, true, None)?;
+    let profile = render::load_profile(&scene, false)?;
+    let stream = proof_render::record_stream(&scene, &profile, !a.no_shadows)
+        .map_err(|e| render::frame_error(&scene, &profile, e))?;
+    Ok((stream, profile))
 }
 
 /// What the simulation found for one frame.
@@ -259,8 +222,14 @@ pub fn run(a: Args) -> Result<()> {
     let (p, met) = match fixed {
         Some(p) => (p, None),
         None => {
-            let (p, met) =
-                fewest_pipelines(&stream, &profile, &base, &single, budget, most_pipelines)?;
+            let (p, met) = fewest_pipelines(
+                &stream,
+                &profile.timing,
+                &base,
+                &single,
+                budget,
+                most_pipelines,
+            )?;
             (p, Some(met))
         }
     };
@@ -341,64 +310,6 @@ fn formula(f: &FrameReport, stream: &Stream, profile: &Profile, fps: f64) -> Opt
         version: stream.header.processor,
     };
     table5(&input, &profile.timing).ok()
-}
-
-/// The fewest pipelines for which every frame takes at most `budget` cycles, assuming that more
-/// pipelines never make a frame slower: from the perfectly balanced share of one pipeline's
-/// cycles, doubling until it fits, then bisecting. `false` when even one pipeline per pixel
-/// (at most `most_pipelines`) does not fit.
-fn fewest_pipelines(
-    stream: &Stream,
-    profile: &Profile,
-    base: &SimConfig,
-    single: &Report,
-    budget: f64,
-    most_pipelines: usize,
-) -> Result<(usize, bool)> {
-    let worst = single.frames.iter().map(|f| f.cycles).max().unwrap_or(0) as f64;
-    let most = single
-        .frames
-        .iter()
-        .map(|f| f.pixels)
-        .max()
-        .unwrap_or(1)
-        .clamp(1, most_pipelines as u64) as usize;
-    let fits = |p: usize| -> Result<bool> {
-        let r = simulate(
-            stream,
-            &profile.timing,
-            &SimConfig {
-                pipelines: p,
-                ..*base
-            },
-        )?;
-        Ok(r.frames.iter().all(|f| f.cycles as f64 <= budget))
-    };
-    let mut lo = ((worst / budget).ceil() as usize).clamp(1, most);
-    if fits(lo)? {
-        return Ok((lo, true));
-    }
-    let mut hi = lo;
-    loop {
-        if hi >= most {
-            return Ok((most, fits(most)?));
-        }
-        hi = (hi * 2).min(most);
-        if fits(hi)? {
-            break;
-        }
-        lo = hi;
-    }
-    // lo does not fit, hi does.
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if fits(mid)? {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Ok((hi, true))
 }
 
 fn version_name(v: ProcessorVersion) -> &'static str {

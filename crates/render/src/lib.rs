@@ -30,7 +30,7 @@ use proof_scene::math::V3;
 use proof_scene::{Filter, Material, Scene, ShadingChoice};
 use proof_shading::{Pipeline, Saturations};
 use proof_stream::{
-    Command, EncodeError, ProcessorVersion, ShadowCounters, WorldLight, WorldSurface,
+    Command, EncodeError, ProcessorVersion, ShadowCounters, Stream, WorldLight, WorldSurface,
     UNBOUNDED_COUNTER_BITS,
 };
 use rayon::prelude::*;
@@ -265,6 +265,20 @@ impl Frame {
     /// The SIMD level the fast lanes run at.
     pub fn simd(&self) -> Simd {
         self.simd
+    }
+
+    /// The frame's command stream (section 3.2) made in memory, as `proof render --stream`
+    /// records it: the header, the loading mode, *new frame*, every scanline and pixel.
+    pub fn record_stream(&self) -> Result<Stream, FrameError> {
+        let opts = Options {
+            golden: false,
+            record: true,
+        };
+        let shaded = self.shade(opts, &|| {})?;
+        Ok(Stream {
+            header: self.enc.header.clone(),
+            commands: shaded.commands,
+        })
     }
 
     /// The golden pipeline after the loading mode and *new frame*.
@@ -595,6 +609,16 @@ impl Frame {
             entries.push((c.map(|c| c.clamp(0.0, 1.0)), s.mask));
         });
     }
+}
+
+/// `scene`'s frame under `profile` (with `shadows` off, no shadow polygon) recorded as a
+/// command stream in memory ([`Frame::record_stream`]).
+pub fn record_stream(
+    scene: &Scene,
+    profile: &Profile,
+    shadows: bool,
+) -> Result<Stream, FrameError> {
+    Frame::new(scene, profile, shadows)?.record_stream()
 }
 
 /// A surface sample with normal `n`, point `p` and material `m`, as the reference takes it.

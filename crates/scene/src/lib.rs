@@ -10,10 +10,12 @@
 
 pub mod math;
 pub mod mesh;
+mod overrides;
 pub mod samples;
 
 use math::{mul, mul3, mul_point, normal_matrix, rotate_axis, scaling, translate, V3};
 pub use mesh::{Material, Mesh, MeshError, Triangle};
+pub use overrides::{OverrideError, Overrides};
 pub use proof_stream::Highlight;
 use proof_stream::WorldLight;
 use serde::Deserialize;
@@ -77,6 +79,7 @@ impl Camera {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Filter {
     /// Equal weight to every subsample of the pixel.
@@ -109,6 +112,7 @@ pub struct Image {
 
 /// The four shading choices, all through the same object and filter stages.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum ShadingChoice {
     /// The golden processors including normalization.
@@ -472,13 +476,8 @@ impl Scene {
             Some(i) => {
                 let side = |v: &Spanned<i64>, what: &str| -> Result<u32, SceneError> {
                     let x = *v.get_ref();
-                    if !(1..=MAX_SIDE as i64).contains(&x) {
-                        return cx.err(
-                            Some(v.span()),
-                            format!("image.{what} {x} must lie in [1, {MAX_SIDE}]"),
-                        );
-                    }
-                    Ok(x as u32)
+                    overrides::check_side(x)
+                        .or_else(|m| cx.err(Some(v.span()), format!("image.{what} {x} {m}")))
                 };
                 let width = side(&i.width, "width")?;
                 let height = side(&i.height, "height")?;
@@ -486,14 +485,16 @@ impl Scene {
                     None => 16,
                     Some(s) => {
                         let x = *s.get_ref();
-                        if !(1..=MAX_SAMPLES as i64).contains(&x) {
-                            return cx.err(Some(s.span()), format!("image.samples {x} must lie in [1, {MAX_SAMPLES}] (the coverage mask is 64 bits)"));
-                        }
-                        x as u32
+                        overrides::check_samples(x).or_else(|m| {
+                            cx.err(
+                                Some(s.span()),
+                                format!("image.samples {x} {m} (the coverage mask is 64 bits)"),
+                            )
+                        })?
                     }
                 };
-                if width as u64 * height as u64 * samples as u64 > MAX_FRAME_SAMPLES {
-                    return cx.err(Some(i.width.span()), format!("image {width}×{height} with {samples} subsamples exceeds {MAX_FRAME_SAMPLES} subsamples per frame"));
+                if let Err(m) = overrides::check_frame(width, height, samples) {
+                    return cx.err(Some(i.width.span()), m);
                 }
                 let background = match &i.background {
                     Some(b) => cx.unit_rgb(b, "image.background")?,

@@ -8,7 +8,7 @@ use proof_stream::{
     Command, Header, Highlight, LightData, Object, ProcessorVersion, ShadowPolygon, Stream,
     Surface, FORMAT_VERSION,
 };
-use proof_timing::{simulate, Deal, Feed, FrameReport, SimConfig};
+use proof_timing::{fewest_pipelines, simulate, Deal, Feed, FrameReport, SimConfig};
 
 use ProcessorVersion::{Normalizing, Simple};
 
@@ -500,4 +500,37 @@ fn light_order_changes_latency_not_frame_cycles() {
     let b = run(&positional_first, SimConfig::default());
     assert_eq!((a.object_latency.max, b.object_latency.max), (65, 53));
     assert_eq!((a.cycles, b.cycles), (46 + 19 * 13, 46 + 19 * 13));
+}
+
+#[test]
+fn the_fewest_pipelines_are_the_fewest_that_meet_the_budget() {
+    // 64 pixels of one surface each, one directional light: 7 cycles a surface (Table 4).
+    let stream = constant_stream(Simple, 1, 0, 1, 8, 8);
+    let base = SimConfig::default();
+    let single = simulate(&stream, &timing(), &base).unwrap();
+    let cycles = |p: usize| {
+        let c = SimConfig {
+            pipelines: p,
+            ..base
+        };
+        simulate(&stream, &timing(), &c).unwrap().frames[0].cycles as f64
+    };
+    // A budget one pipeline meets.
+    let one = cycles(1);
+    assert_eq!(
+        fewest_pipelines(&stream, &timing(), &base, &single, one, 1000).unwrap(),
+        (1, true)
+    );
+    // A budget nothing meets: one pipeline per pixel, not met.
+    assert_eq!(
+        fewest_pipelines(&stream, &timing(), &base, &single, 1.0, 1000).unwrap(),
+        (64, false)
+    );
+    // Between: the answer meets the budget, one fewer does not.
+    for budget in [one / 3.0, one / 7.0, 100.0] {
+        let (p, met) = fewest_pipelines(&stream, &timing(), &base, &single, budget, 1000).unwrap();
+        assert!(met && p > 1, "budget {budget}: p = {p}");
+        assert!(cycles(p) <= budget, "budget {budget}: p = {p}");
+        assert!(cycles(p - 1) > budget, "budget {budget}: p = {p}");
+    }
 }
