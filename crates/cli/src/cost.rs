@@ -371,7 +371,6 @@ pub fn plot(
     dev: &Device,
     fill: f64,
 ) -> Result<()> {
-    use std::fmt::Write as _;
     let lights: Vec<u32> = (1..=20).collect();
     let mut series = Vec::new();
     for d in proof_timing::device::DESIGNS {
@@ -393,74 +392,23 @@ pub fn plot(
         }
         series.push((d, pts));
     }
-    let (w, h, left, bottom, top, right) = (720.0, 400.0, 60.0, 50.0, 40.0, 20.0);
-    let ymax = series
-        .iter()
-        .flat_map(|s| s.1.iter().map(|p| p.1))
-        .max()
-        .unwrap_or(1)
-        .max(1) as f64;
-    let step = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0]
-        .into_iter()
-        .find(|s| ymax / s <= 10.0)
-        .unwrap_or(1000.0);
-    let ytop = (ymax / step).ceil() * step;
-    let (pw, ph) = (w - left - right, h - top - bottom);
-    let xf = |n: u32| left + pw * (n as f64 - 1.0) / 19.0;
-    let yf = |v: f64| top + ph - ph * v / ytop;
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"11\">\n\
-         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
-         <text x=\"{left}\" y=\"20\" font-size=\"13\">{} chips for real time ({} pixels, {} frames/s, o = {}) against lights R + P</text>\n",
+    let title = format!(
+        "{} chips for real time ({} pixels, {} frames/s, o = {}) against lights R + P",
         dev.name,
         trim(base.pixels),
         trim(base.fps),
         trim(base.objects)
     );
-    let mut y = 0.0;
-    while y <= ytop + 1e-9 {
-        let _ = writeln!(s, "<line x1=\"{left}\" x2=\"{}\" y1=\"{:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>", left + pw, yf(y), yf(y), left - 6.0, yf(y) + 4.0, y);
-        y += step;
-    }
-    for &n in &lights {
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{n}</text>",
-            xf(n),
-            h - bottom + 16.0
-        );
-    }
-    let _ = writeln!(
-        s,
-        "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">lights R + P</text>",
-        left + pw / 2.0,
-        h - 10.0
-    );
-    let colours = ["#3b6ea8", "#c0392b", "#27ae60", "#8e44ad"];
-    for (k, (d, pts)) in series.iter().enumerate() {
-        let c = colours[k % colours.len()];
-        let path: Vec<String> = pts
-            .iter()
-            .map(|&(n, v)| format!("{:.1},{:.1}", xf(n), yf(v as f64)))
-            .collect();
-        let _ = writeln!(
-            s,
-            "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>",
-            path.join(" ")
-        );
-        for &(n, v) in pts {
-            let _ = writeln!(s, "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"2.5\" fill=\"{c}\"><title>{} lights: {v} chips</title></circle>", xf(n), yf(v as f64), n);
-        }
-        let _ = writeln!(
-            s,
-            "<text x=\"{}\" y=\"{}\" fill=\"{c}\">{} ({} MHz)</text>",
-            left + 10.0,
-            top + 14.0 + 14.0 * k as f64,
-            d.name,
-            num(d.fmax_mhz, 1)
-        );
-    }
-    s += "</svg>\n";
+    let labels = crate::plot::Labels {
+        title: &title,
+        x: "lights R + P",
+        y: "chips",
+    };
+    let series: Vec<(String, Vec<(u32, u64)>)> = series
+        .into_iter()
+        .map(|(d, pts)| (format!("{} ({} MHz)", d.name, num(d.fmax_mhz, 1)), pts))
+        .collect();
+    let s = crate::plot::lines(&labels, &series)?;
     std::fs::write(path, s).with_context(|| path.display().to_string())?;
     Ok(())
 }

@@ -6,6 +6,7 @@ pub mod cost;
 pub mod explore;
 pub mod fuzz;
 pub mod output;
+pub mod plot;
 pub mod render;
 pub mod rtl;
 pub mod shade;

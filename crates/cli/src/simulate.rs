@@ -6,6 +6,7 @@
 
 use crate::cost::{num, rounding_note};
 use crate::output::Outputs;
+use crate::plot::{self, Labels};
 use crate::render;
 use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
@@ -576,44 +577,39 @@ fn pictures(o: &mut Outputs, dir: &Path, r: &FrameResult, budget: f64) -> Result
         .enumerate()
         .map(|(i, &c)| (i.to_string(), c as f64))
         .collect();
-    svg_bars(
-        o,
-        &dir.join(format!("frame-{n}-objects.svg")),
-        &format!(
-            "frame {n}: pixels by objects (surfaces + shadow polygons); mean o = {}",
-            num(f.objects_mean(), 3)
-        ),
-        "objects",
-        "pixels",
-        &bars,
-        None,
-    )?;
+    let title = format!(
+        "frame {n}: pixels by objects (surfaces + shadow polygons); mean o = {}",
+        num(f.objects_mean(), 3)
+    );
+    let labels = Labels {
+        title: &title,
+        x: "objects",
+        y: "pixels",
+    };
+    let svg = plot::bars(&labels, &bars, None)?;
+    stage_svg(o, &dir.join(format!("frame-{n}-objects.svg")), svg)?;
     // Per-processor utilisation over the p pipelines.
     let par = r.parallel;
-    let stacks: Vec<(String, [f64; 3])> =
+    let stacks: Vec<(String, Vec<f64>)> =
         (0..f.pipelines.first().map_or(0, |p| p.processors.len()))
             .map(|i| {
                 let t = par.processor_total(i);
                 let all = (t.busy + t.stalled + t.idle).max(1) as f64;
-                (
-                    Processor::of(i).label(),
-                    [
-                        t.busy as f64 / all,
-                        t.stalled as f64 / all,
-                        t.idle as f64 / all,
-                    ],
-                )
+                let shares = [t.busy, t.stalled, t.idle].map(|c| c as f64 / all);
+                (Processor::of(i).label(), shares.to_vec())
             })
             .collect();
-    svg_stacked(
-        o,
-        &dir.join(format!("frame-{n}-utilisation.svg")),
-        &format!(
-            "frame {n}: each processor's cycles, summed over {} pipelines",
-            par.pipelines.len()
-        ),
-        &stacks,
-    )?;
+    let title = format!(
+        "frame {n}: each processor's cycles, summed over {} pipelines",
+        par.pipelines.len()
+    );
+    let labels = Labels {
+        title: &title,
+        x: "processor",
+        y: "share of the frame",
+    };
+    let svg = plot::stacked(&labels, &stacks, &plot::BUSY_STALLED_IDLE)?;
+    stage_svg(o, &dir.join(format!("frame-{n}-utilisation.svg")), svg)?;
     // The pipelines' finish times against the frame's due time.
     let finish: Vec<(String, f64)> = par
         .pipelines
@@ -621,193 +617,16 @@ fn pictures(o: &mut Outputs, dir: &Path, r: &FrameResult, budget: f64) -> Result
         .enumerate()
         .map(|(i, p)| (i.to_string(), p.finish as f64))
         .collect();
-    svg_bars(
-        o,
-        &dir.join(format!("frame-{n}-pipelines.svg")),
-        &format!("frame {n}: finish of each pipeline (dashed: the frame's due time)"),
-        "pipeline",
-        "cycles",
-        &finish,
-        Some(budget),
-    )
+    let title = format!("frame {n}: finish of each pipeline (dashed: the frame's due time)");
+    let labels = Labels {
+        title: &title,
+        x: "pipeline",
+        y: "cycles",
+    };
+    let svg = plot::bars(&labels, &finish, Some(budget))?;
+    stage_svg(o, &dir.join(format!("frame-{n}-pipelines.svg")), svg)
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-const W: f64 = 720.0;
-const H: f64 = 360.0;
-const LEFT: f64 = 70.0;
-const BOTTOM: f64 = 40.0;
-const TOP: f64 = 40.0;
-
-fn svg_head(title: &str) -> String {
-    format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" font-family=\"sans-serif\" font-size=\"11\">\n\
-         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{LEFT}\" y=\"20\" font-size=\"13\">{}</text>\n",
-        esc(title)
-    )
-}
-
-/// A bar chart; `line` draws a horizontal reference.
-fn svg_bars(
-    o: &mut Outputs,
-    path: &Path,
-    title: &str,
-    xlabel: &str,
-    ylabel: &str,
-    bars: &[(String, f64)],
-    line: Option<f64>,
-) -> Result<()> {
-    let mut s = svg_head(title);
-    let (max, step) = nice_axis(
-        bars.iter()
-            .map(|b| b.1)
-            .fold(line.unwrap_or(0.0), f64::max)
-            .max(1.0),
-    );
-    let (pw, ph) = (W - LEFT - 20.0, H - TOP - BOTTOM);
-    let bw = pw / bars.len().max(1) as f64;
-    let label_every = (bars.len() / 20).max(1);
-    for (i, (label, v)) in bars.iter().enumerate() {
-        let h = ph * v / max;
-        let x = LEFT + i as f64 * bw;
-        let _ = writeln!(s, "<rect x=\"{x:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{h:.2}\" fill=\"#3b6ea8\"><title>{} {}: {}</title></rect>", TOP + ph - h, (bw * 0.85).max(0.5), esc(xlabel), esc(label), v);
-        if i % label_every == 0 {
-            let _ = writeln!(
-                s,
-                "<text x=\"{:.2}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-                x + bw / 2.0,
-                H - BOTTOM + 14.0,
-                esc(label)
-            );
-        }
-    }
-    if let Some(l) = line {
-        let y = TOP + ph - ph * l / max;
-        let _ = writeln!(s, "<line x1=\"{LEFT}\" x2=\"{}\" y1=\"{y:.2}\" y2=\"{y:.2}\" stroke=\"#c0392b\" stroke-dasharray=\"4 3\"/>", LEFT + pw);
-        let _ = writeln!(
-            s,
-            "<text x=\"{}\" y=\"{:.2}\" text-anchor=\"end\" fill=\"#c0392b\">due: {} {}</text>",
-            LEFT + pw,
-            y - 4.0,
-            num(l, 0),
-            esc(ylabel)
-        );
-    }
-    axes(&mut s, xlabel, ylabel, max, step, false);
-    s += "</svg>\n";
-    o.stage(path, |w| Ok(w.write_all(s.as_bytes())?))
-}
-
-/// Stacked bars of busy / stalled / idle fractions per processor.
-fn svg_stacked(
-    o: &mut Outputs,
-    path: &Path,
-    title: &str,
-    stacks: &[(String, [f64; 3])],
-) -> Result<()> {
-    const COLOURS: [(&str, &str); 3] = [
-        ("#2e8b57", "busy"),
-        ("#e67e22", "stalled"),
-        ("#bdc3c7", "idle"),
-    ];
-    let mut s = svg_head(title);
-    let (pw, ph) = (W - LEFT - 20.0, H - TOP - BOTTOM);
-    let bw = pw / stacks.len().max(1) as f64;
-    for (i, (label, parts)) in stacks.iter().enumerate() {
-        let x = LEFT + i as f64 * bw;
-        let mut y = TOP + ph;
-        for (k, part) in parts.iter().enumerate() {
-            let h = ph * part;
-            y -= h;
-            let _ = writeln!(s, "<rect x=\"{x:.2}\" y=\"{y:.2}\" width=\"{:.2}\" height=\"{h:.2}\" fill=\"{}\"><title>{} {}: {:.1}%</title></rect>", (bw * 0.85).max(0.5), COLOURS[k].0, esc(label), COLOURS[k].1, part * 100.0);
-        }
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.2}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-            x + bw / 2.0,
-            H - BOTTOM + 14.0,
-            esc(label)
-        );
-    }
-    for (k, (colour, name)) in COLOURS.iter().enumerate() {
-        let x = W - 220.0 + k as f64 * 70.0;
-        let _ = writeln!(s, "<rect x=\"{x}\" y=\"10\" width=\"10\" height=\"10\" fill=\"{colour}\"/><text x=\"{}\" y=\"19\">{name}</text>", x + 14.0);
-    }
-    axes(&mut s, "processor", "share of the frame", 1.0, 0.25, true);
-    s += "</svg>\n";
-    o.stage(path, |w| Ok(w.write_all(s.as_bytes())?))
-}
-
-/// An axis from 0 to a round maximum at least `max`, in 4 to 5 steps of 1, 2, 2.5 or 5 times a
-/// power of ten: `(maximum, step)`.
-fn nice_axis(max: f64) -> (f64, f64) {
-    let raw = max / 4.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|&st| st >= raw)
-        .unwrap_or(10.0 * mag);
-    ((max / step).ceil() * step, step)
-}
-
-/// A tick label: 250, 12.5k, 1.5M, or a percentage.
-fn tick(v: f64, percent: bool) -> String {
-    if percent {
-        format!("{}%", num(v * 100.0, 1))
-    } else if v >= 1e6 {
-        format!("{}M", num(v / 1e6, 3))
-    } else if v >= 1e4 {
-        format!("{}k", num(v / 1e3, 2))
-    } else {
-        num(v, 2)
-    }
-}
-
-fn axes(s: &mut String, xlabel: &str, ylabel: &str, max: f64, step: f64, percent: bool) {
-    let (pw, ph) = (W - LEFT - 20.0, H - TOP - BOTTOM);
-    let _ = writeln!(
-        s,
-        "<line x1=\"{LEFT}\" x2=\"{LEFT}\" y1=\"{TOP}\" y2=\"{}\" stroke=\"black\"/>",
-        TOP + ph
-    );
-    let _ = writeln!(
-        s,
-        "<line x1=\"{LEFT}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>",
-        LEFT + pw,
-        TOP + ph,
-        TOP + ph
-    );
-    let ticks = (max / step).round() as usize;
-    for k in 0..=ticks {
-        let v = step * k as f64;
-        let y = TOP + ph - ph * v / max;
-        let _ = writeln!(
-            s,
-            "<line x1=\"{}\" x2=\"{LEFT}\" y1=\"{y:.2}\" y2=\"{y:.2}\" stroke=\"black\"/>\n<text x=\"{}\" y=\"{:.2}\" text-anchor=\"end\">{}</text>",
-            LEFT - 3.0,
-            LEFT - 5.0,
-            y + 4.0,
-            tick(v, percent)
-        );
-    }
-    let _ = writeln!(
-        s,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-        LEFT + pw / 2.0,
-        H - 8.0,
-        esc(xlabel)
-    );
-    let _ = writeln!(
-        s,
-        "<text x=\"14\" y=\"{}\" transform=\"rotate(-90 14 {})\" text-anchor=\"middle\">{}</text>",
-        TOP + ph / 2.0,
-        TOP + ph / 2.0,
-        esc(ylabel)
-    );
+fn stage_svg(o: &mut Outputs, path: &Path, svg: String) -> Result<()> {
+    o.stage(path, |w| Ok(w.write_all(svg.as_bytes())?))
 }
