@@ -36,9 +36,9 @@ fn main() {
         let frame = proof_render::Frame::new(&scene, &profile, true).expect("the frame");
         let t1 = Instant::now();
         use rayon::prelude::*;
-        let n: usize = (0..frame.stage.bands())
+        let n: usize = (0..frame.stage().bands())
             .into_par_iter()
-            .map(|b| frame.stage.band(b).fragments.len())
+            .map(|b| frame.stage().band(b).fragments.len())
             .sum();
         let t2 = Instant::now();
         let image = frame

@@ -276,7 +276,7 @@ pub fn run(a: Args) -> Result<()> {
     // 3. Bands: object stage → shading stage, in parallel, in order (crates/render). --stats
     // shades on the golden model, which counts saturations.
     let bar = if terminal {
-        indicatif::ProgressBar::new(frame.stage.bands() as u64)
+        indicatif::ProgressBar::new(frame.stage().bands() as u64)
     } else {
         indicatif::ProgressBar::hidden()
     };
@@ -332,7 +332,7 @@ pub fn run(a: Args) -> Result<()> {
             &mut outputs,
             path,
             crate::stream_cmd::form_of(path),
-            &frame.enc.header,
+            frame.header(),
             shaded.commands.iter(),
         )?;
     }
@@ -352,7 +352,7 @@ pub fn run(a: Args) -> Result<()> {
             a.output.display()
         );
     }
-    let (stage, enc) = (&frame.stage, &frame.enc);
+    let (stage, header) = (frame.stage(), frame.header());
     let Stats {
         covered,
         surfaces,
@@ -395,8 +395,8 @@ pub fn run(a: Args) -> Result<()> {
         );
         println!(
             "lights: {} processor pairs + ambient; processors: {}",
-            enc.header.light_pairs,
-            enc.header.processors()
+            header.light_pairs,
+            header.processors()
         );
         println!(
             "saturations: intensity {}, dot {}, vector {}, counter {}",

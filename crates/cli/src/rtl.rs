@@ -22,7 +22,7 @@ pub fn render(
     if !verilator::available() {
         bail!("--rtl needs verilator on the PATH (scripts/install-deps installs it)");
     }
-    let header = frame.enc.header.clone();
+    let header = frame.header().clone();
     let pairs = header.light_pairs;
     let (simple, normalizing) = match header.processor {
         ProcessorVersion::Simple => (pairs, 1),

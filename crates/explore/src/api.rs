@@ -540,11 +540,11 @@ impl Explorer {
             )
             .map_err(|e| Refused(e.to_string()))?;
         let stream = Stream {
-            header: frame.enc.header.clone(),
+            header: frame.header().clone(),
             commands: r.commands,
         };
         // 2. The timing model on it.
-        let timing = &frame.profile.timing;
+        let timing = &frame.profile().timing;
         let report =
             simulate(&stream, timing, &SimConfig::default()).map_err(|e| Refused(e.to_string()))?;
         let fr = report
@@ -560,7 +560,7 @@ impl Explorer {
             .collect();
         // 3. Table 5 with the frame's M, R, P and o.
         let (mut dir, mut pos) = (0, 0);
-        for l in &frame.lights {
+        for l in frame.lights() {
             match l {
                 WorldLight::Directional { .. } => dir += 1,
                 WorldLight::Positional { .. } => pos += 1,
@@ -576,14 +576,14 @@ impl Explorer {
             positional: pos,
             objects,
             clock_mhz: timing.clock_mhz,
-            version: frame.enc.header.processor,
+            version: frame.header().processor,
         };
         let t5 = table5(&input, timing).map_err(|e| Refused(e.to_string()))?;
         Ok(json!({
             "table5": {
                 "M": pixels, "fps": 30, "R": dir, "P": pos, "o": objects,
                 "clock_mhz": timing.clock_mhz,
-                "version": frame.enc.header.processor.name(),
+                "version": frame.header().processor.name(),
                 "cycle_ns": t5.cycle_ns,
                 "pixel_formula": t5.pixel_formula(),
                 "pixel_ns": t5.pixel_ns,

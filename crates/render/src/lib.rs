@@ -30,8 +30,8 @@ use proof_scene::math::V3;
 use proof_scene::{Filter, Material, Scene, ShadingChoice};
 use proof_shading::{Pipeline, Saturations};
 use proof_stream::{
-    Command, EncodeError, ProcessorVersion, ShadowCounters, Stream, WorldLight, WorldSurface,
-    UNBOUNDED_COUNTER_BITS,
+    Command, EncodeError, Header, ProcessorVersion, ShadowCounters, Stream, WorldLight,
+    WorldSurface, UNBOUNDED_COUNTER_BITS,
 };
 use rayon::prelude::*;
 
@@ -155,15 +155,15 @@ thread_local! {
 
 /// A frame prepared: the object stage set up, the stream encoding and loading mode fixed.
 pub struct Frame {
-    pub stage: ObjectStage,
-    pub enc: StreamEncoder,
+    stage: ObjectStage,
+    enc: StreamEncoder,
     /// Loading mode: a *define* per light, slot 0 the summed ambient light.
-    pub defines: Vec<Command>,
-    pub profile: Profile,
-    pub choice: ShadingChoice,
+    defines: Vec<Command>,
+    profile: Profile,
+    choice: ShadingChoice,
     /// The frame's light list as the f64 reference sees it: the ambient light, then slots 1...
-    pub lights: Vec<WorldLight>,
-    pub model: Model,
+    lights: Vec<WorldLight>,
+    model: Model,
     width: u32,
     height: u32,
     filter_stage: FilterStage,
@@ -265,6 +265,30 @@ impl Frame {
     /// The SIMD level the fast lanes run at.
     pub fn simd(&self) -> Simd {
         self.simd
+    }
+
+    /// The object stage, set up for the scene.
+    pub fn stage(&self) -> &ObjectStage {
+        &self.stage
+    }
+
+    /// The stream's header: profile, processor version, light pairs.
+    pub fn header(&self) -> &Header {
+        &self.enc.header
+    }
+
+    /// The loading mode: a *define* per light, slot 0 the summed ambient light.
+    pub fn defines(&self) -> &[Command] {
+        &self.defines
+    }
+
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    /// The frame's lights as the f64 reference sees them: the ambient light, then slots 1...
+    pub fn lights(&self) -> &[WorldLight] {
+        &self.lights
     }
 
     /// The frame's command stream (section 3.2) made in memory, as `proof render --stream`

@@ -65,9 +65,9 @@ fn the_recorded_stream_shades_to_the_frames_entries() {
             shaded.commands.len() > shaded.resolved.entries.len(),
             "{name}"
         );
-        proof_stream::validate::check_commands(&frame.enc.header, &shaded.commands, &p.formats)
+        proof_stream::validate::check_commands(frame.header(), &shaded.commands, &p.formats)
             .unwrap_or_else(|e| panic!("{name}: {e}"));
-        let mut golden = Pipeline::new(&frame.enc.header, &p);
+        let mut golden = Pipeline::new(frame.header(), &p);
         let out: Vec<([u32; 3], u64)> = shaded
             .commands
             .iter()

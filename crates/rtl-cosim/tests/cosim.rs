@@ -138,7 +138,7 @@ fn rtl_matches_golden_and_timing_models() {
     };
     let shaded = frame.render(opts, &|| {}).unwrap();
     let stream = proof_stream::Stream {
-        header: frame.enc.header.clone(),
+        header: frame.header().clone(),
         commands: shaded.commands.clone(),
     };
     let run = proof_rtl_cosim::frame::run(
