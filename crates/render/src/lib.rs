@@ -12,17 +12,17 @@
 //! - `float` on the fast float path, `gouraud` from the terms at the vertices.
 
 mod maps;
+mod modes;
 mod trace;
 pub use maps::Maps;
 pub use trace::{PixelTrace, TracedObject};
 
-use proof_fast::encode::WorldSurfaces;
-use proof_fast::exact::Surfaces;
-use proof_fast::float::{FloatLights, FloatSurfaces};
+use modes::{float::Float, golden::Golden, gouraud::Gouraud, lanes::Lanes, Pixel, Shader};
+use proof_fast::float::FloatLights;
 use proof_fast::pipeline::Loaded;
 use proof_fast::{FastPipeline, Simd};
 use proof_filter::{BoxFilter, FilterStage, ReconstructionFilter, Resolved};
-use proof_fixed::{Intensity, Profile};
+use proof_fixed::Profile;
 use proof_object::stream::StreamEncoder;
 use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment, BAND_ROWS};
 use proof_reference::Model;
@@ -128,31 +128,6 @@ pub struct Rendered {
     pub stats: Stats,
 }
 
-/// Per-thread working vectors of [`Frame::band`] (the lanes' inputs and outputs).
-#[derive(Default)]
-struct Scratch {
-    world: WorldSurfaces,
-    lanes: Surfaces,
-    /// Each surface's index in the band's fragments (to name a refused one's pixel).
-    places: Vec<u32>,
-    masks: Vec<u64>,
-    rgb: Vec<[i32; 3]>,
-}
-
-impl Scratch {
-    fn clear(&mut self) {
-        self.world.clear();
-        self.lanes.clear();
-        self.places.clear();
-        self.masks.clear();
-        self.rgb.clear();
-    }
-}
-
-thread_local! {
-    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
-}
-
 /// A frame prepared: the object stage set up, the stream encoding and loading mode fixed.
 pub struct Frame {
     stage: ObjectStage,
@@ -175,14 +150,6 @@ pub struct Frame {
     gouraud: Vec<[f32; 3]>,
     /// The SIMD level of the fast lanes (`exact`, `simple`, `float`).
     simd: Simd,
-}
-
-/// How a band's surfaces are shaded.
-enum Mode<'a> {
-    Lanes(&'a Loaded<'a>),
-    Golden,
-    Float,
-    Gouraud,
 }
 
 /// What one band gives back.
@@ -405,7 +372,7 @@ impl Frame {
         }
     }
 
-    /// Band `b` through the object stage and the shading stage.
+    /// Band `b` through the object stage and the shading stage, in the frame's mode.
     fn shade_band(
         &self,
         b: u32,
@@ -413,13 +380,14 @@ impl Frame {
         base: &Option<Pipeline>,
         opts: Options,
     ) -> Result<BandOut, FrameError> {
-        let mode = match (lanes, self.choice) {
-            (Some(l), _) => Mode::Lanes(l),
-            (None, ShadingChoice::Exact | ShadingChoice::Simple) => Mode::Golden,
-            (None, ShadingChoice::Float) => Mode::Float,
-            (None, ShadingChoice::Gouraud) => Mode::Gouraud,
-        };
-        self.band(&self.stage.band(b), mode, base, opts.record)
+        let band = self.stage.band(b);
+        let record = opts.record;
+        match (lanes, base, self.choice) {
+            (Some(l), _, _) => self.band(&band, Lanes::new(l, band.fragments.len()), record),
+            (None, Some(base), _) => self.band(&band, Golden::new(base), record),
+            (None, None, ShadingChoice::Float) => self.band(&band, Float::default(), record),
+            (None, None, _) => self.band(&band, Gouraud, record),
+        }
     }
 
     /// The frame's figures and (recorded) command stream from its bands.
@@ -444,59 +412,33 @@ impl Frame {
         (stats, commands)
     }
 
-    /// One band through the shading stage.
-    fn band(
+    /// One band through the shading stage in the mode `shader`: per row its *new scanline*,
+    /// per pixel its figures, its commands (where the mode shades them or the stream is
+    /// recorded) and its entries, then what the mode kept for the band's end.
+    fn band<S: Shader>(
         &self,
         band: &Band,
-        mode: Mode,
-        base: &Option<Pipeline>,
+        mut shader: S,
         record: bool,
     ) -> Result<BandOut, FrameError> {
         let mut out = BandOut::default();
-        let pixels = ((band.y1 - band.y0) * band.width) as usize;
-        out.counts.resize(pixels, 0);
-        let formats = &self.profile.formats;
-        let mut pipe = match mode {
-            Mode::Golden => base.clone(),
-            _ => None,
-        };
-        let commands = record || pipe.is_some();
+        out.counts
+            .resize(((band.y1 - band.y0) * band.width) as usize, 0);
+        let commands = record || shader.needs_commands();
         let mut cmds = Vec::new();
-        // The band's working vectors, kept per thread from band to band (no allocation per
-        // band); a band that fails leaves fresh ones to the next.
-        let mut scratch = SCRATCH.with(|s| std::mem::take(&mut *s.borrow_mut()));
-        scratch.clear();
-        let Scratch {
-            world,
-            lanes,
-            places,
-            masks,
-            rgb,
-        } = &mut scratch;
-        let mut floats = FloatSurfaces::default();
-        if let Mode::Lanes(_) = mode {
-            world.reserve(band.fragments.len());
-            masks.reserve(band.fragments.len());
-            places.reserve(band.fragments.len());
-        }
-        let mut counters = match &mode {
-            Mode::Lanes(l) => l.counters(),
-            _ => ShadowCounters::new(0, UNBOUNDED_COUNTER_BITS),
-        };
         for y in band.y0..band.y1 {
+            // 1. The row.
             if record {
                 out.commands.push(Command::NewScanline);
             }
-            if let Some(p) = &mut pipe {
-                p.command(&Command::NewScanline);
-            }
+            shader.scanline();
             let row = ((y - band.y0) * band.width) as usize;
             let offsets = &band.offsets[row..=row + band.width as usize];
             if !commands && offsets[0] == offsets[band.width as usize] {
                 continue; // a row without objects: nothing to shade, count or record
             }
             for x in 0..band.width {
-                let i = row + x as usize;
+                // 2. The pixel: its figures, its commands, its entries.
                 let (a, b) = (offsets[x as usize], offsets[x as usize + 1]);
                 if a == b && !commands {
                     continue; // most pixels: nothing to shade, count or record
@@ -507,104 +449,26 @@ impl Frame {
                     .filter(|f| matches!(f, Fragment::Surface(_)))
                     .count() as u32;
                 out.stats.pixel(surfaces, list.len() as u32 - surfaces);
-                let at = |source| FrameError::Pixel { x, y, source };
                 if commands {
                     cmds.clear();
-                    self.enc.pixel(&self.stage, list, &mut cmds).map_err(at)?;
+                    self.enc
+                        .pixel(&self.stage, list, &mut cmds)
+                        .map_err(|source| FrameError::Pixel { x, y, source })?;
                 }
-                let before = out.entries.len();
-                match &mode {
-                    // A pixel without surfaces gives no output, and its shadow polygons only
-                    // move counters that the next *new pixel* resets.
-                    Mode::Lanes(l) if surfaces > 0 => {
-                        counters.reset();
-                        for (k, f) in list.iter().enumerate() {
-                            match f {
-                                Fragment::Shadow(s) => {
-                                    counters.count(s.light, s.opens);
-                                }
-                                Fragment::Surface(s) => {
-                                    // What `enc.surface` encodes, encoded in bulk below.
-                                    let (n, p) = self.stage.interpolated(s);
-                                    let p = [0, 1, 2].map(|k| p[k] - self.enc.centre[k]);
-                                    let m = self.enc.material(s.tri);
-                                    world.push(n, p, m, counters.lit_mask());
-                                    masks.push(s.mask);
-                                    places.push(band.offsets[i] + k as u32);
-                                }
-                            }
-                        }
-                    }
-                    Mode::Lanes(_) => {}
-                    Mode::Float => {
-                        lit_surfaces(self.lights.len(), list, |s, counters| {
-                            floats.push_counters(&self.world_surface(s), counters.values());
-                            masks.push(s.mask);
-                        });
-                    }
-                    Mode::Golden => {
-                        let p = pipe.as_mut().expect("the golden mode has a pipeline");
-                        for c in &cmds {
-                            if let Some(o) = p.command(c) {
-                                let rgb = o.intensity.map(|i| i.to_f64(formats) as f32);
-                                out.entries.push((rgb, o.tag));
-                            }
-                        }
-                    }
-                    Mode::Gouraud => self.gouraud_pixel(list, &mut out.entries),
-                }
-                let shaded = match mode {
-                    Mode::Lanes(_) | Mode::Float => surfaces,
-                    Mode::Golden | Mode::Gouraud => (out.entries.len() - before) as u32,
+                let pixel = Pixel {
+                    list,
+                    first: a,
+                    surfaces,
+                    commands: &cmds,
                 };
-                out.counts[i] = shaded;
+                out.counts[row + x as usize] = shader.pixel(self, &pixel, &mut out.entries);
                 if record {
                     out.commands.extend_from_slice(&cmds);
                 }
             }
         }
-        match &mode {
-            Mode::Lanes(l) => {
-                lanes.reserve(world.len());
-                if let Err(i) = world.encode_into(&self.enc.encoder, lanes) {
-                    // The encoder refuses surface i: it says why, of its pixel.
-                    let at = places[i];
-                    let pixel = band.offsets.partition_point(|&o| o <= at) as u32 - 1;
-                    let (x, y) = (pixel % band.width, band.y0 + pixel / band.width);
-                    let source = match band.fragments[at as usize] {
-                        Fragment::Surface(s) => self.enc.surface(&self.stage, &s).err(),
-                        Fragment::Shadow(_) => None,
-                    }
-                    .expect("the bulk encoding refuses a surface the encoder refuses");
-                    return Err(FrameError::Pixel { x, y, source });
-                }
-                rgb.resize(lanes.len(), [0; 3]);
-                l.shade(lanes, rgb);
-                out.entries = rgb
-                    .iter()
-                    .zip(masks.iter())
-                    .map(|(c, &m)| (c.map(|v| Intensity(v as u32).to_f64(formats) as f32), m))
-                    .collect();
-            }
-            Mode::Float => {
-                let mut rgb = vec![[0.0f32; 3]; floats.len()];
-                let lights = self
-                    .float_lights
-                    .as_ref()
-                    .expect("the float choice's lights");
-                proof_fast::float::shade_at(self.simd, lights, &floats, 0, &mut rgb);
-                out.entries = rgb
-                    .iter()
-                    .zip(masks.iter())
-                    .map(|(c, &m)| (c.map(|v| v.clamp(0.0, 1.0)), m))
-                    .collect();
-            }
-            Mode::Golden => {
-                out.stats.saturations = pipe.map(|p| p.saturations).unwrap_or_default();
-            }
-            Mode::Gouraud => {}
-        }
-        SCRATCH.with(|s| *s.borrow_mut() = scratch);
+        // 3. What the mode kept, shaded.
+        shader.finish(self, band, &mut out)?;
         Ok(out)
     }
 
@@ -612,26 +476,6 @@ impl Frame {
     fn world_surface(&self, s: &SurfaceFragment) -> WorldSurface {
         let (n, p, m) = self.stage.surface(s);
         world_surface(n, p, &m)
-    }
-
-    /// Gouraud: per surface the vertices' terms of the lights that reach it, interpolated.
-    fn gouraud_pixel(&self, list: &[Fragment], entries: &mut Vec<([f32; 3], u64)>) {
-        let n = self.lights.len();
-        lit_surfaces(n, list, |s, counters| {
-            // Light 0 (ambient) always reaches; light l > 0 where its counter is 0.
-            let reaches = |li: usize| li == 0 || counters.get(li).lit();
-            let base = s.tri as usize * 3 * n;
-            let mut c = [0.0f32; 3];
-            for li in (0..n).filter(|&li| reaches(li)) {
-                for (k, &w) in s.weights.iter().enumerate() {
-                    let v = self.gouraud[base + k * n + li];
-                    for ch in 0..3 {
-                        c[ch] += w as f32 * v[ch];
-                    }
-                }
-            }
-            entries.push((c.map(|c| c.clamp(0.0, 1.0)), s.mask));
-        });
     }
 }
 
