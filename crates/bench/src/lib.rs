@@ -11,6 +11,6 @@ pub mod view;
 pub mod workload;
 
 pub use compare::{compare, Difference};
-pub use measure::{time_runs, Timing};
+pub use measure::{time_runs, RunTimes};
 pub use peer::{Peer, PeerError};
 pub use workload::{Workload, PAPER_SEED};

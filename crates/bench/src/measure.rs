@@ -6,11 +6,11 @@ use std::time::Instant;
 
 /// The times of the timed runs of one measurement, in seconds.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Timing {
+pub struct RunTimes {
     pub seconds: Vec<f64>,
 }
 
-impl Timing {
+impl RunTimes {
     pub fn median(&self) -> f64 {
         median(&self.seconds)
     }
@@ -21,7 +21,7 @@ impl Timing {
 }
 
 /// Run `f` `warmup` times untimed, then `runs` times timed.
-pub fn time_runs<T>(warmup: u32, runs: u32, mut f: impl FnMut() -> T) -> Timing {
+pub fn time_runs<T>(warmup: u32, runs: u32, mut f: impl FnMut() -> T) -> RunTimes {
     for _ in 0..warmup {
         std::hint::black_box(f());
     }
@@ -32,7 +32,7 @@ pub fn time_runs<T>(warmup: u32, runs: u32, mut f: impl FnMut() -> T) -> Timing 
             t.elapsed().as_secs_f64()
         })
         .collect();
-    Timing { seconds }
+    RunTimes { seconds }
 }
 
 /// The 1-minute load average (from /proc/loadavg), printed beside timings: other processes on

@@ -21,14 +21,8 @@ use std::path::Path;
 /// The seed of the benchmarks' workload (printed with every figure).
 pub const PAPER_SEED: u64 = 1990;
 
-/// The material every object of the workload has (equations (1)-(3): `k_a`, `k_d`, `k_s`, `m`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    pub ka: [f64; 3],
-    pub kd: [f64; 3],
-    pub ks: [f64; 3],
-    pub m: f64,
-}
+/// The material every object of the workload has: the scene's (equations (1)-(3)).
+pub use proof_scene::Material;
 
 /// `width × height` pixels of `objects_per_pixel` surface samples each, lit by an ambient light
 /// and `lights` (the directional ones first, then the positional ones).

@@ -5,7 +5,7 @@ use crate::output::Outputs;
 use anyhow::{bail, Context, Result};
 use proof_filter::encode_png;
 use proof_fixed::Profile;
-use proof_render::{Frame, Options, Stats};
+use proof_render::{Frame, FrameStats, Options};
 use proof_scene::{Encoding, Filter, Overrides, Scene, ShadingChoice};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -353,7 +353,7 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     let (stage, header) = (frame.stage(), frame.header());
-    let Stats {
+    let FrameStats {
         covered,
         surfaces,
         shadows,

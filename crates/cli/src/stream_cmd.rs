@@ -3,7 +3,7 @@
 
 use crate::output::Outputs;
 use anyhow::{anyhow, Result};
-use proof_stream::stats::Stats;
+use proof_stream::stats::StreamStats;
 use proof_stream::{binary, text, Command, Header, Stream};
 use std::path::{Path, PathBuf};
 
@@ -92,7 +92,7 @@ pub fn run(args: Args) -> Result<()> {
         let form = args.to.unwrap_or_else(|| form_of(out));
         write_commands(out, form, &stream.header, stream.commands.iter())?;
     }
-    let stats = Stats::of(&stream);
+    let stats = StreamStats::of(&stream);
     if args.json {
         println!("{}", stats.to_json());
     } else {

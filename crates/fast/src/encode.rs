@@ -9,7 +9,7 @@
 use crate::exact::Surfaces;
 use proof_fixed::profile::Formats;
 use proof_fixed::VecComp;
-use proof_stream::{Encoder, Material};
+use proof_stream::{Encoder, MaterialData};
 
 /// Surfaces in world units, structure of arrays, with their encoded materials and lit masks.
 #[derive(Debug, Clone, Default)]
@@ -18,7 +18,7 @@ pub struct WorldSurfaces {
     pub normal: [Vec<f64>; 3],
     /// `P` in the stream's cube (centred), before the division by the extent.
     pub point: [Vec<f64>; 3],
-    pub material: Vec<Material>,
+    pub material: Vec<MaterialData>,
     pub lit: Vec<u64>,
 }
 
@@ -44,7 +44,7 @@ impl WorldSurfaces {
         self.lit.reserve(n);
     }
     #[inline]
-    pub fn push(&mut self, normal: [f64; 3], point: [f64; 3], material: Material, lit: u64) {
+    pub fn push(&mut self, normal: [f64; 3], point: [f64; 3], material: MaterialData, lit: u64) {
         for c in 0..3 {
             self.normal[c].push(normal[c]);
             self.point[c].push(point[c]);

@@ -10,7 +10,8 @@ use proof_fast::FastPipeline;
 use proof_fixed::{Coefficient, LightIntensity, Profile, VecComp, Vector};
 use proof_shading::Pipeline;
 use proof_stream::{
-    Command, Header, LightData, Material, Object, ProcessorVersion, Stream, Surface, FORMAT_VERSION,
+    Command, Header, LightData, MaterialData, Object, ProcessorVersion, Stream, Surface,
+    FORMAT_VERSION,
 };
 
 fn check(stream: &Stream, profile: &Profile, what: &str) {
@@ -85,7 +86,7 @@ fn the_simple_versions_loaded_vector_bound_is_the_widths() {
         let surface = Surface {
             normal: Vector::from_raw([lo as i32; 3]),
             point: Vector::from_raw([0; 3]),
-            material: Material {
+            material: MaterialData {
                 ka: [one_c; 3],
                 kd: [one_c; 3],
                 ks: [one_c; 3],

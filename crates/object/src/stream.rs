@@ -25,7 +25,7 @@ pub struct StreamEncoder {
     pub centre: V3,
     pub header: Header,
     /// Each source triangle's material, encoded once.
-    materials: Vec<proof_stream::Material>,
+    materials: Vec<proof_stream::MaterialData>,
 }
 
 impl StreamEncoder {
@@ -59,7 +59,7 @@ impl StreamEncoder {
         let mut materials = Vec::with_capacity(stage.sources.len());
         for (oi, o) in scene.objects.iter().enumerate() {
             let mesh = &o.mesh;
-            let mut encoded: Vec<Option<proof_stream::Material>> =
+            let mut encoded: Vec<Option<proof_stream::MaterialData>> =
                 vec![None; mesh.materials.len() + 1];
             for t in &mesh.triangles {
                 let k = mesh.material_index(t);
@@ -123,7 +123,7 @@ impl StreamEncoder {
 
     /// Source triangle `tri`'s encoded material.
     #[inline]
-    pub fn material(&self, tri: u32) -> proof_stream::Material {
+    pub fn material(&self, tri: u32) -> proof_stream::MaterialData {
         self.materials[tri as usize]
     }
 

@@ -62,8 +62,9 @@ impl Model {
         };
         let mut c = [0.0; 3];
         for (i, light) in lights.iter().enumerate() {
-            // Equation (1), or the two terms of equation (2) or (3) with (diffuse, specular) dots.
-            let (k_i, diffuse, specular) = match *light {
+            // Equation (1), or the two terms of equation (2) or (3): the light's intensity (I_d or I_p) and
+            // the (diffuse, specular) dots.
+            let (intensity, diffuse, specular) = match *light {
                 WorldLight::Ambient { intensity } => {
                     for ch in 0..3 {
                         c[ch] += s.ka[ch] * intensity[ch];
@@ -95,7 +96,7 @@ impl Model {
             let d = pow_clamped(diffuse, 1.0);
             let sp = pow_clamped(specular, s.m);
             for ch in 0..3 {
-                c[ch] += s.kd[ch] * k_i[ch] * d + s.ks[ch] * k_i[ch] * sp;
+                c[ch] += s.kd[ch] * intensity[ch] * d + s.ks[ch] * intensity[ch] * sp;
             }
         }
         c

@@ -81,7 +81,7 @@ pub struct Options {
 
 /// The stream's figures over a frame.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Stats {
+pub struct FrameStats {
     /// Pixels with at least one surface.
     pub covered: u64,
     pub surfaces: u64,
@@ -92,7 +92,7 @@ pub struct Stats {
     pub saturations: Saturations,
 }
 
-impl Stats {
+impl FrameStats {
     fn pixel(&mut self, surfaces: u32, shadows: u32) {
         self.covered += (surfaces > 0) as u64;
         self.surfaces += surfaces as u64;
@@ -101,7 +101,7 @@ impl Stats {
         self.max_shadows = self.max_shadows.max(shadows);
     }
 
-    fn add(&mut self, o: &Stats) {
+    fn add(&mut self, o: &FrameStats) {
         self.covered += o.covered;
         self.surfaces += o.surfaces;
         self.shadows += o.shadows;
@@ -117,7 +117,7 @@ pub struct Shaded {
     pub resolved: Resolved,
     /// With `Options::record`: the frame's command stream from its loading mode on.
     pub commands: Vec<Command>,
-    pub stats: Stats,
+    pub stats: FrameStats,
 }
 
 /// A frame's image (linear RGB, row-major, top row first) and its stream.
@@ -125,7 +125,7 @@ pub struct Rendered {
     pub image: Vec<[f32; 3]>,
     /// With `Options::record`: the frame's command stream from its loading mode on.
     pub commands: Vec<Command>,
-    pub stats: Stats,
+    pub stats: FrameStats,
 }
 
 /// A frame prepared: the object stage set up, the stream encoding and loading mode fixed.
@@ -158,7 +158,7 @@ struct BandOut {
     commands: Vec<Command>,
     entries: Vec<([f32; 3], u64)>,
     counts: Vec<u32>,
-    stats: Stats,
+    stats: FrameStats,
 }
 
 impl Frame {
@@ -391,8 +391,8 @@ impl Frame {
     }
 
     /// The frame's figures and (recorded) command stream from its bands.
-    fn gather(&self, outs: &[BandOut], opts: Options) -> (Stats, Vec<Command>) {
-        let mut stats = Stats::default();
+    fn gather(&self, outs: &[BandOut], opts: Options) -> (FrameStats, Vec<Command>) {
+        let mut stats = FrameStats::default();
         let mut commands = Vec::new();
         if opts.record {
             commands.extend(self.defines.iter().copied());

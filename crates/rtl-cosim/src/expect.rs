@@ -3,12 +3,12 @@
 //! which it leaves that processor (the timing model, `proof_timing`, systolic hand-over: buffer
 //! depth 0, the stream waiting at cycle 0). Files: `NAME.cmd` and `NAME.exp` (docs/rtl.md).
 
-use crate::words::{marker_flag, pack, Layout};
+use crate::words::{marker_flag, pack, BusLayout};
 use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
-use proof_shading::pipeline::{Pipeline as Golden, Step};
+use proof_shading::pipeline::{Pipeline, Step};
 use proof_stream::{Command, Object, ProcessorVersion, Stream};
-use proof_timing::{Cycles, Pipeline as Timing};
+use proof_timing::{Cycles, TimedPipeline};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -74,7 +74,7 @@ fn prepare_inner(
         bail!("the RTL carries new frame / scanline / pixel as flags: profile timing.marker must be 0");
     }
     std::fs::create_dir_all(dir)?;
-    let layout = Layout::new(profile);
+    let layout = BusLayout::new(profile);
     let header = &stream.header;
     let n = header.processors();
     let mut timing = profile.timing.clone();
@@ -82,10 +82,10 @@ fn prepare_inner(
         timing.directional_specular += 1;
     }
     let mut cycles = Cycles::new(header, &timing);
-    let mut check = Timing::new(cycles.handover(), 0);
+    let mut check = TimedPipeline::new(cycles.handover(), 0);
     let handover: Vec<u64> = cycles.handover().iter().map(|&h| h as u64).collect();
     let mut leave = vec![0u64; n];
-    let mut golden = Golden::new(header, profile);
+    let mut golden = Pipeline::new(header, profile);
     let mut steps: Vec<Step> = Vec::with_capacity(n);
 
     let version = match header.processor {
@@ -116,7 +116,7 @@ fn prepare_inner(
             base = leave[n - 1] + 1;
             frame_start = base;
             leave.iter_mut().for_each(|l| *l = base);
-            check = Timing::new(cycles.handover(), 0);
+            check = TimedPipeline::new(cycles.handover(), 0);
             let _ = writeln!(cmd, "D {base}");
         }
         // The golden model: every command, in order.
@@ -156,7 +156,7 @@ fn prepare_inner(
         assert_eq!(
             out + base,
             leave[n - 1],
-            "the leave times agree with proof_timing::Pipeline"
+            "the leave times agree with proof_timing::TimedPipeline"
         );
         if let (Some(s), Command::Object(Object::Surface(_))) = (shaded, c) {
             let _ = writeln!(

@@ -1,5 +1,5 @@
 //! The test bench's command words (docs/rtl.md "Command word"): one command per line, the
-//! packed bits of the RTL's command bus ([`Layout`], generated into proof_profile.vh) in hex, most significant digit first.
+//! packed bits of the RTL's command bus ([`BusLayout`], generated into proof_profile.vh) in hex, most significant digit first.
 //! *new frame*, *new scanline* and *new pixel* become flags on the next command (profile
 //! `timing.marker = 0`: they cost no cycles); markers after the last command are dropped.
 
@@ -30,12 +30,12 @@ pub const FLAG_PIXEL: u64 = 1;
 pub const FLAG_SCANLINE: u64 = 2;
 pub const FLAG_FRAME: u64 = 4;
 
-/// The command bus of the RTL for a profile: field widths and, in [`Layout::fields`], the one
+/// The command bus of the RTL for a profile: field widths and, in [`BusLayout::fields`], the one
 /// table of its fields in order (LSB first). This is the bus layout's one home: `proof tables`
 /// writes it into the generated `proof_profile.vh` (localparams `BOp` .. `BusBits`) that every
 /// RTL module includes, and [`pack`] fills the fields in the same order (a test checks both).
 #[derive(Debug, Clone, Copy)]
-pub struct Layout {
+pub struct BusLayout {
     pub coef: u32,
     pub light: u32,
     pub vec: u32,
@@ -43,10 +43,10 @@ pub struct Layout {
     pub intensity: u32,
 }
 
-impl Layout {
-    pub fn new(p: &Profile) -> Layout {
+impl BusLayout {
+    pub fn new(p: &Profile) -> BusLayout {
         let f = &p.formats;
-        Layout {
+        BusLayout {
             coef: f.coefficient_bits + 1,
             light: f.light_intensity_bits + 1,
             vec: 1 + f.vector_int_bits + f.vector_frac_bits,
@@ -74,7 +74,7 @@ impl Layout {
             ("BInt", 3 * self.intensity), // I_in / I_out, 3 channels
         ]
     }
-    /// The offset of field `name` (one of [`Layout::fields`]).
+    /// The offset of field `name` (one of [`BusLayout::fields`]).
     pub fn offset(&self, name: &str) -> u32 {
         let mut at = 0;
         for (n, w) in self.fields() {
@@ -136,7 +136,7 @@ impl Bits {
 
 /// The command word of one non-marker command with the marker `flags` folded into it; `None`
 /// for a marker.
-pub fn pack(c: &Command, flags: u64, l: &Layout) -> Option<String> {
+pub fn pack(c: &Command, flags: u64, l: &BusLayout) -> Option<String> {
     let n = l.cmd_bits();
     let mut b = Bits::new(n);
     let vec3 = |b: &mut Bits, v: proof_fixed::Vector| {
@@ -232,7 +232,7 @@ pub fn marker_flag(c: &Command) -> u64 {
 mod tests {
     use super::*;
     use proof_fixed::{Coefficient, Vector};
-    use proof_stream::{Material, ShadowPolygon, Surface};
+    use proof_stream::{MaterialData, ShadowPolygon, Surface};
 
     /// Bits [lo, lo + w) of a hex word, most significant digit first.
     fn field(hex: &str, lo: u32, w: u32) -> u64 {
@@ -248,14 +248,14 @@ mod tests {
     }
 
     /// The Rust packing and the generated Verilog layout agree: every field `pack` writes lies
-    /// at the offset of its name in [`Layout::fields`] (the offsets proof_profile.vh gives the
+    /// at the offset of its name in [`BusLayout::fields`] (the offsets proof_profile.vh gives the
     /// RTL), and the word is `CmdBits` long.
     #[test]
     fn pack_puts_every_field_at_its_layout_offset() {
         let p = Profile::default_profile();
-        let l = Layout::new(&p);
+        let l = BusLayout::new(&p);
         let at = |n| l.offset(n);
-        let material = Material {
+        let material = MaterialData {
             ka: [Coefficient(1), Coefficient(2), Coefficient(3)],
             kd: [Coefficient(4), Coefficient(5), Coefficient(6)],
             ks: [Coefficient(7), Coefficient(8), Coefficient(9)],

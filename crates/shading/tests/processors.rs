@@ -6,7 +6,7 @@
 use proof_fixed::{Coefficient, Intensity, LightIntensity, Profile, Vector};
 use proof_shading::Pipeline;
 use proof_stream::{
-    Command, Header, Highlight, LightData, Material, Object, ProcessorVersion, ShadowPolygon,
+    Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
     Surface, FORMAT_VERSION,
 };
 
@@ -35,7 +35,7 @@ fn surface(normal: Vector, point: Vector, ka: u16, kd: u16, ks: u16, m: u16) -> 
     Command::Object(Object::Surface(Surface {
         normal,
         point,
-        material: Material {
+        material: MaterialData {
             ka: co(ka),
             kd: co(kd),
             ks: co(ks),

@@ -6,7 +6,7 @@
 //! ordering rules of [`Order`], so a consumer never sees a value its formats cannot hold.
 
 use crate::command::{
-    Command, Header, Highlight, LightData, Material, Object, ProcessorVersion, ShadowPolygon,
+    Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
     Stream, Surface, FORMAT_VERSION,
 };
 use crate::error::StreamError;
@@ -645,7 +645,7 @@ impl<R: Read> Reader<R> {
         let mut f = Fields { b: &buf, at: 0 };
         let normal = f.vector();
         let point = f.vector();
-        let material = Material {
+        let material = MaterialData {
             ka: f.coefficients(),
             kd: f.coefficients(),
             ks: f.coefficients(),

@@ -102,9 +102,10 @@ impl LightData {
     }
 }
 
-/// A surface's material: `k_a`, `k_d`, `k_s` (RGB) and the highlight exponent `m`.
+/// A surface's material as a stream carries it (raw fixed point, as [`LightData`] a light's):
+/// `k_a`, `k_d`, `k_s` (RGB) and the highlight exponent `m`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub struct Material {
+pub struct MaterialData {
     pub ka: Rgb<Coefficient>,
     pub kd: Rgb<Coefficient>,
     pub ks: Rgb<Coefficient>,
@@ -117,7 +118,7 @@ pub struct Material {
 pub struct Surface {
     pub normal: Vector,
     pub point: Vector,
-    pub material: Material,
+    pub material: MaterialData,
     pub tag: u64,
 }
 

@@ -5,11 +5,11 @@
 use crate::command::{Command, Object, Stream};
 use std::fmt;
 
-/// Counts of a stream, built at once with [`Stats::of`] or command by command with
-/// [`Stats::add`] while streaming. The per-pixel maxima and `pixels_covered` are kept up to
+/// Counts of a stream, built at once with [`StreamStats::of`] or command by command with
+/// [`StreamStats::add`] while streaming. The per-pixel maxima and `pixels_covered` are kept up to
 /// date at every object, so the counts are complete after any command.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct Stats {
+pub struct StreamStats {
     pub frames: u64,
     pub scanlines: u64,
     pub pixels: u64,
@@ -42,13 +42,13 @@ fn mean(n: u64, d: u64) -> f64 {
     }
 }
 
-impl Stats {
-    pub fn new() -> Stats {
-        Stats::default()
+impl StreamStats {
+    pub fn new() -> StreamStats {
+        StreamStats::default()
     }
 
-    pub fn of(s: &Stream) -> Stats {
-        let mut st = Stats::new();
+    pub fn of(s: &Stream) -> StreamStats {
+        let mut st = StreamStats::new();
         for c in &s.commands {
             st.add(c);
         }
@@ -163,7 +163,7 @@ impl Stats {
     }
 }
 
-impl fmt::Display for Stats {
+impl fmt::Display for StreamStats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let row = |f: &mut fmt::Formatter<'_>, k: &str, v: u64| writeln!(f, "{k:<20} {v:>12}");
         row(f, "frames", self.frames)?;

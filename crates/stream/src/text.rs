@@ -6,7 +6,7 @@
 
 use crate::binary::{check_header, check_profile_name, load_profile};
 use crate::command::{
-    Command, Header, Highlight, LightData, Material, Object, ProcessorVersion, ShadowPolygon,
+    Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
     Stream, Surface, FORMAT_VERSION,
 };
 use crate::error::StreamError;
@@ -303,7 +303,7 @@ fn command(tokens: &[&str]) -> Result<Command, String> {
         },
         "surface" => {
             let f = Fields::parse(name, args, &["N", "P", "ka", "kd", "ks", "m", "tag"], &[])?;
-            let material = Material {
+            let material = MaterialData {
                 ka: f.triple("ka", "0..=65535")?.map(Coefficient),
                 kd: f.triple("kd", "0..=65535")?.map(Coefficient),
                 ks: f.triple("ks", "0..=65535")?.map(Coefficient),

@@ -7,7 +7,7 @@
 //! processor then computes `(E + P_p - P) / extent`, which has the direction of the world-unit
 //! vector of equation (3).
 
-use crate::command::{Highlight, LightData, Material, ProcessorVersion, Surface};
+use crate::command::{Highlight, LightData, MaterialData, ProcessorVersion, Surface};
 use proof_fixed::format::RangeError;
 use proof_fixed::{Coefficient, LightIntensity, Profile, Vector};
 
@@ -245,7 +245,7 @@ impl Encoder {
         kd: [f64; 3],
         ks: [f64; 3],
         m: f64,
-    ) -> Result<Material, EncodeError> {
+    ) -> Result<MaterialData, EncodeError> {
         let f = &self.profile.formats;
         let m_max = (1u64 << f.exponent_bits) - 1;
         if !(m.is_finite() && m >= 0.0 && m.fract() == 0.0 && m <= m_max as f64) {
@@ -254,7 +254,7 @@ impl Encoder {
                 format!("{m} must be an integer in [0, {m_max}] (section 3.1: the highlight exponent is an integer of {} bits)", f.exponent_bits),
             ));
         }
-        Ok(Material {
+        Ok(MaterialData {
             ka: self.rgb_coef("ka", ka)?,
             kd: self.rgb_coef("kd", kd)?,
             ks: self.rgb_coef("ks", ks)?,
@@ -268,7 +268,7 @@ impl Encoder {
         &self,
         normal: [f64; 3],
         point: [f64; 3],
-        material: Material,
+        material: MaterialData,
         tag: u64,
     ) -> Result<Surface, EncodeError> {
         Ok(Surface {

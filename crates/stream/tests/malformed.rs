@@ -3,7 +3,7 @@
 use proof_fixed::{Coefficient, LightIntensity, Profile, Vector};
 use proof_stream::binary::{self, Reader, Writer};
 use proof_stream::{
-    text, Command, Header, Highlight, LightData, Location, Material, Object, ProcessorVersion,
+    text, Command, Header, Highlight, LightData, Location, MaterialData, Object, ProcessorVersion,
     ShadowPolygon, Stream, StreamError, Surface, FORMAT_VERSION,
 };
 
@@ -44,7 +44,7 @@ fn surface() -> Surface {
     Surface {
         normal: Vector::from_raw([0, 0, 8192]),
         point: Vector::ZERO,
-        material: Material {
+        material: MaterialData {
             ka: [Coefficient(25); 3],
             kd: [Coefficient(200), Coefficient(100), Coefficient(50)],
             ks: [Coefficient(256); 3],

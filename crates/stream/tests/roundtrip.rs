@@ -97,7 +97,7 @@ fn random_stream_has_the_configured_shape() {
         ..RandomConfig::default()
     };
     let s = random_stream(3, &cfg);
-    let st = proof_stream::stats::Stats::of(&s);
+    let st = proof_stream::stats::StreamStats::of(&s);
     assert_eq!((st.frames, st.scanlines, st.pixels), (1, 2, 6));
     assert_eq!(st.defines, 4, "one define per slot, ambient included");
     assert_eq!(st.redefines, 0);

@@ -1,7 +1,7 @@
 //! Stats on a small hand-built stream, every expected value counted by hand.
 
 use proof_fixed::{LightIntensity, Vector};
-use proof_stream::stats::Stats;
+use proof_stream::stats::StreamStats;
 use proof_stream::{
     Command, Header, LightData, Object, ProcessorVersion, ShadowPolygon, Stream, Surface,
     FORMAT_VERSION,
@@ -63,7 +63,7 @@ fn stream() -> Stream {
 
 #[test]
 fn hand_counted_stats() {
-    let st = Stats::of(&stream());
+    let st = StreamStats::of(&stream());
     assert_eq!((st.frames, st.scanlines, st.pixels), (1, 2, 4));
     assert_eq!(
         (st.surfaces, st.shadows, st.shadow_opens, st.shadow_closes),
@@ -89,24 +89,24 @@ fn hand_counted_stats() {
 #[test]
 fn incremental_stats_match_at_every_step() {
     let s = stream();
-    let mut st = Stats::new();
+    let mut st = StreamStats::new();
     for (k, c) in s.commands.iter().enumerate() {
         st.add(c);
         let prefix = Stream {
             header: s.header.clone(),
             commands: s.commands[..=k].to_vec(),
         };
-        assert_eq!(st, Stats::of(&prefix), "after command {k}");
+        assert_eq!(st, StreamStats::of(&prefix), "after command {k}");
     }
     // The stream is valid: the readers take it, so stats of a read stream are these.
     let (read, _) =
         proof_stream::binary::read(&proof_stream::binary::to_bytes(&s)[..], "s").unwrap();
-    assert_eq!(Stats::of(&read), st);
+    assert_eq!(StreamStats::of(&read), st);
 }
 
 #[test]
 fn json_and_table() {
-    let st = Stats::of(&stream());
+    let st = StreamStats::of(&stream());
     assert_eq!(
         st.to_json(),
         "{\"frames\": 1, \"scanlines\": 2, \"pixels\": 4, \"pixels_covered\": 2, \"surfaces\": 3, \
@@ -136,7 +136,7 @@ fn empty_stream_has_zero_means() {
         header: stream().header,
         commands: vec![],
     };
-    let st = Stats::of(&s);
+    let st = StreamStats::of(&s);
     assert_eq!(st.mean_objects_per_pixel(), 0.0);
     assert!(st.to_json().contains("\"mean_objects_per_pixel\": 0}"));
 }

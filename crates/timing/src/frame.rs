@@ -15,7 +15,7 @@
 //! objects; see `docs/timing.md`).
 
 use crate::cycles::{command_error, Cycles};
-use crate::pipeline::{Feed, Pipeline, ProcessorStats};
+use crate::pipeline::{Feed, ProcessorStats, TimedPipeline};
 use crate::TimingError;
 use proof_fixed::profile::Timing;
 use proof_stream::{Command, Object, Stream};
@@ -254,7 +254,7 @@ struct OpenPixel {
 /// One frame on `p` pipelines, being fed.
 struct Run {
     report: FrameReport,
-    pipes: Vec<Pipeline>,
+    pipes: Vec<TimedPipeline>,
     /// Per pipeline: commands pushed and pixels begun (for the feed), and when its output last
     /// completed a pixel.
     fed: Vec<(u64, u64)>,
@@ -306,7 +306,7 @@ impl Run {
                 throughput_time: Summary::default(),
             },
             pipes: (0..p)
-                .map(|_| Pipeline::new(cycles.handover(), config.buffer_depth))
+                .map(|_| TimedPipeline::new(cycles.handover(), config.buffer_depth))
                 .collect(),
             fed: vec![(0, 0); p],
             done: vec![0; p],

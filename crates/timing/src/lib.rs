@@ -14,7 +14,7 @@ pub mod search;
 pub use cost::{table5, CostInput, CostModel};
 pub use cycles::Cycles;
 pub use frame::{simulate, Deal, FrameReport, PipelineReport, Report, SimConfig};
-pub use pipeline::{Feed, Pipeline, ProcessorStats};
+pub use pipeline::{Feed, ProcessorStats, TimedPipeline};
 pub use search::fewest_pipelines;
 
 /// Why a timing computation cannot be done: said in the paper's terms, never a panic.

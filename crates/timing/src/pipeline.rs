@@ -45,9 +45,10 @@ pub struct ProcessorStats {
     pub idle: u64,
 }
 
-/// The state of one pipeline between two commands.
+/// The timing of one pipeline (the golden `proof_shading::Pipeline` says what it computes, this
+/// when): its state between two commands.
 #[derive(Debug, Clone)]
-pub struct Pipeline {
+pub struct TimedPipeline {
     n: usize,
     /// `b + 1`: the commands between leaving processor `i` and leaving processor `i+1`.
     depth: usize,
@@ -62,13 +63,13 @@ pub struct Pipeline {
     out: u64,
 }
 
-impl Pipeline {
+impl TimedPipeline {
     /// An empty pipeline of `handover.len()` processors at time 0, with `buffer_depth`
     /// commands of room between two processors.
-    pub fn new(handover: &[u32], buffer_depth: usize) -> Pipeline {
+    pub fn new(handover: &[u32], buffer_depth: usize) -> TimedPipeline {
         let n = handover.len();
         let depth = buffer_depth + 1;
-        Pipeline {
+        TimedPipeline {
             n,
             depth,
             leave: vec![0; n * depth],
@@ -134,7 +135,7 @@ impl Pipeline {
         (first_start, leave)
     }
 
-    /// [`Pipeline::push`] for depth 0 (the systolic hand-over), where `leave[i]` holds just the
+    /// [`TimedPipeline::push`] for depth 0 (the systolic hand-over), where `leave[i]` holds just the
     /// previous command's time: the same recurrences, without ring indexing.
     #[inline]
     #[allow(clippy::needless_range_loop)]
@@ -192,8 +193,8 @@ mod tests {
     use super::*;
 
     /// Three processors of 4, 6 and 7 cycles, one hand-over cycle into the second (R = 1).
-    fn simple_r1(depth: usize) -> Pipeline {
-        Pipeline::new(&[0, 1, 0], depth)
+    fn simple_r1(depth: usize) -> TimedPipeline {
+        TimedPipeline::new(&[0, 1, 0], depth)
     }
 
     #[test]
@@ -252,7 +253,7 @@ mod tests {
     #[test]
     fn a_slow_processor_behind_a_fast_one_with_no_buffer() {
         // 2 then 10 cycles, no hand-over: p0 holds each command until p1 takes it.
-        let mut p = Pipeline::new(&[0, 0], 0);
+        let mut p = TimedPipeline::new(&[0, 0], 0);
         assert_eq!(p.push(&[2, 10], 0), (0, 12));
         assert_eq!(p.push(&[2, 10], 0), (2, 22)); // p0 2..4, waits to 12; p1 12..22
         assert_eq!(p.push(&[2, 10], 0), (12, 32)); // p0 12..14, waits to 22; p1 22..32
@@ -272,12 +273,12 @@ mod tests {
         let stream = [[1, 5], [1, 5], [5, 1], [5, 1]];
         // Depth 0: A0 p0 0..1, p1 1..6; A1 p0 1..2 waits to 6, p1 6..11; B2 p0 6..11, p1 11..12;
         // B3 p0 11..16, p1 16..17.
-        let mut p = Pipeline::new(&[0, 0], 0);
+        let mut p = TimedPipeline::new(&[0, 0], 0);
         let out: Vec<u64> = stream.iter().map(|c| p.push(c, 0).1).collect();
         assert_eq!(out, vec![6, 11, 12, 17]);
         // Depth 1: A1 waits in the buffer, so p0 goes on: B2 p0 2..7, p1 11..12; B3 p0 7..12,
         // p1 12..13.
-        let mut p = Pipeline::new(&[0, 0], 1);
+        let mut p = TimedPipeline::new(&[0, 0], 1);
         let out: Vec<u64> = stream.iter().map(|c| p.push(c, 0).1).collect();
         assert_eq!(out, vec![6, 11, 12, 13]);
     }

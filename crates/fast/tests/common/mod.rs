@@ -9,7 +9,7 @@ use proof_reference::accuracy::{random_lights, random_surface};
 use proof_reference::Model;
 use proof_stream::random::{random_stream, RandomConfig, Rng};
 use proof_stream::{
-    Command, Header, Highlight, LightData, Material, Object, ProcessorVersion, ShadowPolygon,
+    Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
     Stream, Surface, WorldLight, WorldSurface, FORMAT_VERSION,
 };
 
@@ -138,7 +138,7 @@ pub fn raw_stream(
                     commands.push(Command::Object(Object::Surface(Surface {
                         normal: raw_vector(&mut rng, p, 1.0),
                         point: raw_vector(&mut rng, p, pos_scale),
-                        material: Material {
+                        material: MaterialData {
                             ka: co(&mut rng),
                             kd: co(&mut rng),
                             ks: co(&mut rng),
