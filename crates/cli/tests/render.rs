@@ -275,6 +275,110 @@ fn float_agrees_with_an_independent_evaluation_at_pixel_centres() {
     assert!(checked > 400, "only {checked} pixels checked");
 }
 
+/// A triangle in y = 0 with non-unit, differing file normals, scaled non-uniformly: the
+/// renderer must take each vertex normal through the normal matrix and normalize it there
+/// (as OpenGL's `GL_NORMALIZE`), before the per-pixel interpolation (docs/render.md,
+/// "Conventions").
+const SCALED_OBJ: &str =
+    "v -1 0 -1\nv 0 0 1\nv 1 0 -1\nvn 1 2 0.5\nvn 0 3 -1\nvn -0.5 0.8 0\nf 1//1 2//2 3//3\n";
+const SCALE: V = [1.6, 0.5, 1.0];
+
+#[test]
+fn float_normalizes_vertex_normals_after_the_normal_matrix() {
+    let obj = tmp("scaled.obj");
+    std::fs::write(&obj, SCALED_OBJ).unwrap();
+    let scene = tmp("scaled.toml");
+    let text = FLOAT_SCENE.replace(
+        "mesh = \"builtin:plane\"",
+        &format!("mesh = {:?}\nscale = {SCALE:?}", obj.to_str().unwrap()),
+    );
+    std::fs::write(&scene, text).unwrap();
+    let out = tmp("scaled.png");
+    render(&scene, &out, &[]);
+    let img = image::open(&out).unwrap().to_rgb16();
+    let (eye, target, up) = ([0.7, 2.0, 3.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+    let e = norm(sub(eye, target));
+    // World vertices (the plane stays y = 0) and normals: the normal matrix of a scale is the
+    // inverse scale; `unit` normalizes each (GL_NORMALIZE), `raw` would not.
+    let file = [[1.0, 2.0, 0.5], [0.0, 3.0, -1.0], [-0.5, 0.8, 0.0]];
+    let raw: Vec<V> = file
+        .iter()
+        .map(|n| [n[0] / SCALE[0], n[1] / SCALE[1], n[2] / SCALE[2]])
+        .collect();
+    let unit: Vec<V> = raw.iter().map(|&n| norm(n)).collect();
+    let corner = [[-1.0, -1.0], [0.0, 1.0], [1.0, -1.0]].map(|c: [f64; 2]| [c[0] * SCALE[0], c[1]]);
+    // Barycentric weights of (x, z) in the triangle, perspective-correct by construction (the
+    // ray's world-space hit point).
+    let weights = |x: f64, z: f64| -> [f64; 3] {
+        let [a, b, c] = corner;
+        let area = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+            (q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1])
+        };
+        let t = area(a, b, c);
+        let p = [x, z];
+        [area(p, b, c) / t, area(a, p, c) / t, area(a, b, p) / t]
+    };
+    let hit = |x: f64, y: f64| -> Option<(V, [f64; 3])> {
+        let d = ray(eye, target, up, 50.0, 80, 60, x, y);
+        let t = -eye[1] / d[1];
+        let p = add(eye, [d[0] * t, d[1] * t, d[2] * t]);
+        let w = weights(p[0], p[2]);
+        (t > 0.0 && w.iter().all(|&w| w >= 0.0)).then_some((p, w))
+    };
+    let shade = |n: V, p: V| -> V {
+        let (ka, kd, ks, m) = ([0.5; 3], [0.6, 0.5, 0.4], [0.5; 3], 20.0);
+        let ld = norm([0.3, 1.0, 0.2]);
+        let hd = norm(add(ld, e));
+        let pp = [-0.5, 1.0, 0.5];
+        let lp = norm(sub(pp, p));
+        let hp = norm(add(e, sub(pp, p)));
+        let (id, ip) = ([0.4, 0.3, 0.2], [0.5, 0.5, 0.6]);
+        [0, 1, 2].map(|c| {
+            let v = ka[c] * 0.1
+                + kd[c] * id[c] * dot(n, ld).max(0.0)
+                + ks[c] * id[c] * dot(n, hd).max(0.0).powf(m)
+                + kd[c] * ip[c] * dot(n, lp).max(0.0)
+                + ks[c] * ip[c] * dot(n, hp).max(0.0).powf(m);
+            v.min(1.0)
+        })
+    };
+    let blend = |ns: &[V], w: [f64; 3]| -> V {
+        norm([0, 1, 2].map(|c| (0..3).map(|k| w[k] * ns[k][c]).sum::<f64>()))
+    };
+    let (mut checked, mut telling) = (0, 0);
+    for y in 0..60u32 {
+        for x in 0..80u32 {
+            let (fx, fy) = (x as f64, y as f64);
+            // Skip pixels at the triangle's border, where the fill rule decides.
+            let near = [(-0.6, 0.0), (0.6, 0.0), (0.0, -0.6), (0.0, 0.6)]
+                .map(|(dx, dy)| hit(fx + dx, fy + dy).is_some());
+            let Some((p, w)) = hit(fx, fy).filter(|_| near.iter().all(|&b| b)) else {
+                continue;
+            };
+            let got = img.get_pixel(x, y).0.map(|v| v as f64 / 65535.0);
+            let want = shade(blend(&unit, w), p);
+            for c in 0..3 {
+                assert!(
+                    (got[c] - want[c]).abs() < 1e-4,
+                    "pixel {x},{y} channel {c}: got {}, want {} (normals normalized after the normal matrix)",
+                    got[c],
+                    want[c]
+                );
+            }
+            // Where the normals left unnormalized would give another colour, the test tells
+            // the two conventions apart.
+            let other = shade(blend(&raw, w), p);
+            telling += (0..3).any(|c| (other[c] - want[c]).abs() > 1e-3) as u32;
+            checked += 1;
+        }
+    }
+    assert!(checked > 300, "only {checked} pixels checked");
+    assert!(
+        telling > checked / 2,
+        "only {telling} of {checked} pixels tell the conventions apart"
+    );
+}
+
 const SHADOW_SCENE: &str = r#"
 [camera]
 eye = [0.0, 6.0, 4.0]
