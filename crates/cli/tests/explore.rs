@@ -171,10 +171,8 @@ fn frames_equal_proof_render_byte_for_byte() {
         let (s, png) = ex.post("/api/frame", &json!({ "view": v }));
         assert_eq!(s, 200, "view {k}: {}", String::from_utf8_lossy(&png));
         let (want, _) = ex.render(&v, &format!("frame{k}"), None);
-        assert!(
-            png == want,
-            "view {k}: the explorer's PNG differs from proof render's"
-        );
+        // proof render's PNG is the expected one.
+        proof_filter::evidence::assert_png(&format!("explore-frame{k}"), &png, &want, None);
     }
 }
 
@@ -550,10 +548,7 @@ fn the_page_in_headless_chromium() {
             "{name}: the page shows an older view"
         );
         let (want, _) = ex.render(&view, name, None);
-        assert!(
-            c.shown() == want,
-            "{name}: the image shown differs from proof render's"
-        );
+        proof_filter::evidence::assert_png(&format!("explore-{name}"), &c.shown(), &want, None);
         view
     };
     check(&mut c, "e2e-load");

@@ -49,22 +49,10 @@ fn golden(name: &str, scene: &str, extra: &[&str], tolerance: u8) {
         std::fs::copy(&out, &gold).unwrap();
         return;
     }
-    let a = image::open(&out).unwrap().to_rgb8();
-    let b = image::open(&gold)
-        .unwrap_or_else(|e| panic!("{}: {e} (bless with PROOF_BLESS=1)", gold.display()))
-        .to_rgb8();
-    assert_eq!(a.dimensions(), b.dimensions());
-    for (x, y, p) in a.enumerate_pixels() {
-        let q = b.get_pixel(x, y);
-        for c in 0..3 {
-            assert!(
-                p.0[c].abs_diff(q.0[c]) <= tolerance,
-                "{name}: pixel {x},{y} is {:?}, golden {:?}",
-                p.0,
-                q.0
-            );
-        }
-    }
+    let want = std::fs::read(&gold)
+        .unwrap_or_else(|e| panic!("{}: {e} (bless with PROOF_BLESS=1)", gold.display()));
+    let got = std::fs::read(&out).unwrap();
+    proof_filter::evidence::assert_png(name, &got, &want, Some(tolerance));
 }
 
 #[test]

@@ -3,6 +3,8 @@
 //! object owns the subsamples of its coverage mask; the rest show the background), filter
 //! with a reconstruction filter, and encode a PNG. See docs/filter.md.
 
+pub mod evidence;
+
 use std::io::Write;
 
 /// The reconstruction filter, evaluated at each subsample's offset from the pixel centre.

@@ -56,15 +56,13 @@ fn every_level_renders_the_same_png() {
                 &mut bytes,
             )
             .unwrap();
-            assert_eq!(bytes, want, "exact, portable: not the golden model's image");
+            // The golden model's image is the expected one.
+            proof_filter::evidence::assert_png("levels-exact-portable", &want, &bytes, None);
         }
         for simd in Simd::available() {
             let got = png(&frame(simd), &scene);
-            assert!(
-                got == want,
-                "{choice:?} at {}: the PNG differs from the portable level's",
-                simd.level()
-            );
+            let name = format!("levels-{}-{}", choice.name(), simd.level());
+            proof_filter::evidence::assert_png(&name, &got, &want, None);
             println!(
                 "{choice:?}: {} gives the portable level's PNG ({} bytes)",
                 simd.level(),

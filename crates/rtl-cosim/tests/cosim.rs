@@ -165,10 +165,8 @@ fn rtl_matches_golden_and_timing_models() {
         v
     };
     let rtl = run.image(&frame, &sp);
-    assert!(
-        png(&rtl) == png(&shaded.image),
-        "the RTL's frame differs from the shading path's"
-    );
+    // The shading path's frame is the expected one.
+    proof_filter::evidence::assert_png("rtl-frame", &png(&rtl), &png(&shaded.image), None);
 
     // The checker can fail: a wrong cycle count (the model expects 8 cycles of a directional
     // specular term, the RTL has Table 4's 7) ...
