@@ -19,7 +19,7 @@ const FRAMES: u32 = 5;
 type RenderFn = Box<dyn FnMut() -> Vec<[f32; 3]>>;
 
 // ---------------------------------------------------------------------------------------------
-// HOOK (issue 6): PROOF's renderer. Return, for `samples` per pixel, a closure that renders one
+// HOOK (docs/bench.md, "The render benchmark"): PROOF's renderer. Return, for `samples` per pixel, a closure that renders one
 // full frame of `view` at `width × height` and returns the filtered image in linear RGB, top
 // row first, or `None` where it cannot. The bench times it like the peer's frames, then
 // converts it to sRGB 8-bit (untimed, as the peer's read-back) and compares the two images.

@@ -31,7 +31,7 @@ struct FastPath {
 }
 
 /// Both fast paths at every level the benchmark runs (`bench_levels`), with the targets of
-/// issue 10 where it sets them.
+/// docs/performance.md ("Every SIMD level") where it sets them.
 fn fast_paths() -> Vec<FastPath> {
     let mut paths = Vec::new();
     for simd in bench_levels() {

@@ -1,4 +1,4 @@
-//! Benchmarks of issue 6 (fast paths): the paper's shading workload ([`workload`]), the peer
+//! Benchmarks of the fast paths (docs/bench.md): the paper's shading workload ([`workload`]), the peer
 //! harness that runs the same work on Mesa's llvmpipe ([`peer`]), and what the two benchmarks
 //! (`benches/shading.rs`, `benches/render.rs`) share: timing ([`measure`]), image comparison
 //! ([`compare`]) and the mesh view ([`view`]). docs/bench.md tells how to run them.

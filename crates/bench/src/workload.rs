@@ -1,4 +1,4 @@
-//! The shading workload of issue 6: the paper's example of section 4 (1 M pixels, `o = 3`
+//! The shading workload of docs/bench.md: the paper's example of section 4 (1 M pixels, `o = 3`
 //! objects per pixel, `R = P = 5`), generated from a seed, as every face shades it: the golden
 //! model (through [`Workload::to_commands`]), the fast paths, and the peer harness (through the
 //! file [`Workload::write`] makes, docs/bench.md "The workload file").

@@ -1,4 +1,4 @@
-//! Issue 11 ("hostile input"): every finding of the bad-input campaign, each as the command
+//! Hostile input (docs/fuzzing.md): every finding of the bad-input campaign, each as the command
 //! that failed — exit 1 with a message naming the file, the line or offset and the cause; no
 //! panic (exit 101), no hang, no clobbered file.
 

@@ -45,7 +45,7 @@ fn float_path_matches_the_f64_reference() {
 
 #[test]
 fn any_number_of_lights_reaches_the_float_lanes() {
-    // 70 directional lights: a lit mask of more than 64 bits (issue 11, item 1). Each sample
+    // 70 directional lights: a lit mask of more than 64 bits (`FloatSurfaces::push_counters`). Each sample
     // is reached by one light only (every other counter non-zero), the 66th to the 70th
     // among them; the lanes must give the reference's term of exactly that light.
     let mut rng = Rng::new(70);

@@ -1,4 +1,4 @@
-//! An independent check of the shadow polygons (issue 13): for every covered pixel centre, the
+//! An independent check of the shadow polygons (docs/interpretations.md, "Shadow volumes"): for every covered pixel centre, the
 //! object stage's interpolated surface point `P` is ray-cast towards each light against the
 //! scene's triangles (a small BVH of its own, no code shared with the shadow-volume path), and
 //! the result is compared with the lit mask that the shading stage's counters give for that

@@ -100,6 +100,6 @@ fn render_is_shade_then_filter() {
 
 #[test]
 fn the_filter_and_the_object_stage_share_the_subpixel_unit() {
-    // The filter stage reads subsample offsets in the object stage's units (issue 14, item 7).
+    // The filter stage reads subsample offsets in the object stage's units (`proof_filter::SUBSAMPLE_UNIT`).
     assert_eq!(proof_filter::SUBSAMPLE_UNIT, proof_scene::samples::SUBPIXEL);
 }

@@ -74,7 +74,7 @@ fn every_level_renders_the_same_png() {
 
 #[test]
 fn float_and_gouraud_frames_take_more_than_64_lights() {
-    // 70 dim directional lights (issue 11, item 1: the float lit mask had 64 bits); the last
+    // 70 dim directional lights (the float lit mask once had 64 bits: `FloatSurfaces::push_counters`); the last
     // one, a bright one, must show in the image.
     use proof_stream::WorldLight;
     let mut scene = Scene::demo().unwrap();

@@ -1127,7 +1127,7 @@ mod tests {
         let e = obj(&[0xfe, 0xff, 0, b'v'], "t.obj", None).unwrap_err();
         assert_eq!(e.line, Some(1));
         assert!(e.message.contains("UTF-16"), "{}", e.message);
-        // In a material name it is a character (issue 11), with a warning.
+        // In a material name it is a character (docs/render.md, "Scene file"), with a warning.
         let m = obj(
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl caf\xe9\nf 1 2 3\n",
             "t.obj",
@@ -1196,7 +1196,7 @@ mod tests {
 
     #[test]
     fn mtl_colour_lines_with_one_or_no_number() {
-        // `Kd r`: g and b are r (the MTL specification); tobj panicked on it (issue 11).
+        // `Kd r`: g and b are r (the MTL specification); tobj panicked on it (docs/fuzzing.md).
         let m = with_mtl("one", b"newmtl a\nKd 0.5\nKa Inf\nKs\n");
         assert_eq!(m.materials[0].kd, [0.5; 3]);
         // `Ka Inf` and `Ks` cost their value only, with the MTL file and line.
@@ -1379,7 +1379,7 @@ mod tests {
     #[test]
     fn ply_header_counts_and_body_errors_name_their_lines() {
         let good = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
-        // 2^64 panicked inside ply-rs (issue 11), and so did a huge format version (fuzz).
+        // 2^64 panicked inside ply-rs (docs/fuzzing.md, "Runs"), and so did a huge format version (fuzz).
         let e = ply(
             good.replace("ascii 1.0", "ascii 11111111111111111111111.0")
                 .as_bytes(),

@@ -117,7 +117,7 @@ pub const DESIGNS: &[Design] = &[
             multipliers: 63.0,
         },
         fmax_mhz: 26.4,
-        measured: "issue 12's run of Yosys 0.71 / nextpnr-ecp5 0.11 on the LFE5U-85F, the flow of rtl/synth/run.sh (designs pipe-norm-r1, pipe-norm-r10)",
+        measured: "the run of Yosys 0.71 / nextpnr-ecp5 0.11 on the LFE5U-85F (docs/rtl.md, \"Chips for real time\"), the flow of rtl/synth/run.sh (designs pipe-norm-r1, pipe-norm-r10)",
         estimated: false,
     },
     Design {
