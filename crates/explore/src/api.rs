@@ -530,9 +530,7 @@ impl Explorer {
     pub fn cost(&self, v: &View) -> Result<Value, Refused> {
         // 1. The frame's stream.
         let (scene, frame) = self.frame(v)?;
-        let stream = frame
-            .record_stream()
-            .map_err(|e| Refused(e.to_string()))?;
+        let stream = frame.record_stream().map_err(|e| Refused(e.to_string()))?;
         // 2. The timing model on it.
         let timing = &frame.profile().timing;
         let report =
