@@ -8,7 +8,7 @@
 use proof_fixed::Profile;
 use proof_render::{Frame, Options, PixelTrace, TracedObject};
 use proof_scene::{Scene, ShadingChoice};
-use proof_stream::WorldLight;
+use proof_stream::{Stream, WorldLight};
 use proof_timing::{simulate, table5, CostInput, SimConfig};
 use serde::Deserialize;
 use serde_json::{json, Value};
@@ -530,7 +530,19 @@ impl Explorer {
     pub fn cost(&self, v: &View) -> Result<Value, Refused> {
         // 1. The frame's stream.
         let (scene, frame) = self.frame(v)?;
-        let stream = frame.record_stream().map_err(|e| Refused(e.to_string()))?;
+        let r = frame
+            .render(
+                Options {
+                    golden: false,
+                    record: true,
+                },
+                &|| {},
+            )
+            .map_err(|e| Refused(e.to_string()))?;
+        let stream = Stream {
+            header: frame.header().clone(),
+            commands: r.commands,
+        };
         // 2. The timing model on it.
         let timing = &frame.profile().timing;
         let report =
