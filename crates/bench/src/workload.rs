@@ -1,4 +1,4 @@
-//! The shading workload of issue 6: the paper's example of section 4 (1 M pixels, `o = 3`
+//! The shading workload of docs/bench.md: the paper's example of section 4 (1 M pixels, `o = 3`
 //! objects per pixel, `R = P = 5`), generated from a seed, as every face shades it: the golden
 //! model (through [`Workload::to_commands`]), the fast paths, and the peer harness (through the
 //! file [`Workload::write`] makes, docs/bench.md "The workload file").
@@ -21,14 +21,8 @@ use std::path::Path;
 /// The seed of the benchmarks' workload (printed with every figure).
 pub const PAPER_SEED: u64 = 1990;
 
-/// The material every object of the workload has (equations (1)-(3): `k_a`, `k_d`, `k_s`, `m`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    pub ka: [f64; 3],
-    pub kd: [f64; 3],
-    pub ks: [f64; 3],
-    pub m: f64,
-}
+/// The material every object of the workload has: the scene's (equations (1)-(3)).
+pub use proof_scene::Material;
 
 /// `width × height` pixels of `objects_per_pixel` surface samples each, lit by an ambient light
 /// and `lights` (the directional ones first, then the positional ones).
@@ -240,7 +234,7 @@ impl Workload {
                 }
             }
         }
-        Ok(Stream {
+        let stream = Stream {
             header: Header {
                 version: FORMAT_VERSION,
                 profile: profile.name.clone(),
@@ -248,7 +242,9 @@ impl Workload {
                 light_pairs,
             },
             commands,
-        })
+        };
+        stream.debug_check(&profile.formats);
+        Ok(stream)
     }
 
     /// The workload file (docs/bench.md): little-endian, header, lights, then the normals and
@@ -519,6 +515,7 @@ mod tests {
         let w = small();
         let profile = Profile::load("paper").unwrap();
         let s = w.to_commands(&profile).unwrap();
+        s.check(&profile.formats).unwrap();
         assert_eq!(s.header.light_pairs, 5);
         assert_eq!(s.header.processors(), 11);
         let count = |f: fn(&Command) -> bool| s.commands.iter().filter(|c| f(c)).count();
@@ -537,6 +534,7 @@ mod tests {
         }
         // A slice of rows: its fragments, with the whole frame's tags.
         let slice = w.to_commands_rows(&profile, 2..4).unwrap();
+        slice.check(&profile.formats).unwrap();
         let (part, _) = Pipeline::run(&slice, &profile);
         assert_eq!(part.len(), 42);
         assert_eq!(part[0].tag, 42);

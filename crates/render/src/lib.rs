@@ -12,24 +12,27 @@
 //! - `float` on the fast float path, `gouraud` from the terms at the vertices.
 
 mod maps;
+mod modes;
 mod trace;
 pub use maps::Maps;
 pub use trace::{PixelTrace, TracedObject};
 
-use proof_fast::encode::WorldSurfaces;
-use proof_fast::exact::Surfaces;
-use proof_fast::float::{FloatLights, FloatSurfaces};
-use proof_fast::pipeline::{lit_mask, Loaded};
+use modes::{float::Float, golden::Golden, gouraud::Gouraud, lanes::Lanes, Pixel, Shader};
+use proof_fast::float::FloatLights;
+use proof_fast::pipeline::Loaded;
 use proof_fast::{FastPipeline, Simd};
 use proof_filter::{BoxFilter, FilterStage, ReconstructionFilter, Resolved};
-use proof_fixed::{Intensity, Profile};
+use proof_fixed::Profile;
 use proof_object::stream::StreamEncoder;
 use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment, BAND_ROWS};
 use proof_reference::Model;
 use proof_scene::math::V3;
 use proof_scene::{Filter, Material, Scene, ShadingChoice};
 use proof_shading::{Pipeline, Saturations};
-use proof_stream::{Command, EncodeError, ProcessorVersion, WorldLight, WorldSurface};
+use proof_stream::{
+    Command, EncodeError, Header, ProcessorVersion, ShadowCounters, Stream, WorldLight,
+    WorldSurface, UNBOUNDED_COUNTER_BITS,
+};
 use rayon::prelude::*;
 
 /// Keep the memory that frames free for the next frames: glibc's allocator otherwise serves
@@ -78,7 +81,7 @@ pub struct Options {
 
 /// The stream's figures over a frame.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Stats {
+pub struct FrameStats {
     /// Pixels with at least one surface.
     pub covered: u64,
     pub surfaces: u64,
@@ -89,7 +92,7 @@ pub struct Stats {
     pub saturations: Saturations,
 }
 
-impl Stats {
+impl FrameStats {
     fn pixel(&mut self, surfaces: u32, shadows: u32) {
         self.covered += (surfaces > 0) as u64;
         self.surfaces += surfaces as u64;
@@ -98,7 +101,7 @@ impl Stats {
         self.max_shadows = self.max_shadows.max(shadows);
     }
 
-    fn add(&mut self, o: &Stats) {
+    fn add(&mut self, o: &FrameStats) {
         self.covered += o.covered;
         self.surfaces += o.surfaces;
         self.shadows += o.shadows;
@@ -114,7 +117,7 @@ pub struct Shaded {
     pub resolved: Resolved,
     /// With `Options::record`: the frame's command stream from its loading mode on.
     pub commands: Vec<Command>,
-    pub stats: Stats,
+    pub stats: FrameStats,
 }
 
 /// A frame's image (linear RGB, row-major, top row first) and its stream.
@@ -122,45 +125,20 @@ pub struct Rendered {
     pub image: Vec<[f32; 3]>,
     /// With `Options::record`: the frame's command stream from its loading mode on.
     pub commands: Vec<Command>,
-    pub stats: Stats,
-}
-
-/// Per-thread working vectors of [`Frame::band`] (the lanes' inputs and outputs).
-#[derive(Default)]
-struct Scratch {
-    world: WorldSurfaces,
-    lanes: Surfaces,
-    /// Each surface's index in the band's fragments (to name a refused one's pixel).
-    places: Vec<u32>,
-    masks: Vec<u64>,
-    rgb: Vec<[i32; 3]>,
-}
-
-impl Scratch {
-    fn clear(&mut self) {
-        self.world.clear();
-        self.lanes.clear();
-        self.places.clear();
-        self.masks.clear();
-        self.rgb.clear();
-    }
-}
-
-thread_local! {
-    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+    pub stats: FrameStats,
 }
 
 /// A frame prepared: the object stage set up, the stream encoding and loading mode fixed.
 pub struct Frame {
-    pub stage: ObjectStage,
-    pub enc: StreamEncoder,
+    stage: ObjectStage,
+    enc: StreamEncoder,
     /// Loading mode: a *define* per light, slot 0 the summed ambient light.
-    pub defines: Vec<Command>,
-    pub profile: Profile,
-    pub choice: ShadingChoice,
+    defines: Vec<Command>,
+    profile: Profile,
+    choice: ShadingChoice,
     /// The frame's light list as the f64 reference sees it: the ambient light, then slots 1...
-    pub lights: Vec<WorldLight>,
-    pub model: Model,
+    lights: Vec<WorldLight>,
+    model: Model,
     width: u32,
     height: u32,
     filter_stage: FilterStage,
@@ -174,21 +152,13 @@ pub struct Frame {
     simd: Simd,
 }
 
-/// How a band's surfaces are shaded.
-enum Mode<'a> {
-    Lanes(&'a Loaded<'a>),
-    Golden,
-    Float,
-    Gouraud,
-}
-
 /// What one band gives back.
 #[derive(Default)]
 struct BandOut {
     commands: Vec<Command>,
     entries: Vec<([f32; 3], u64)>,
     counts: Vec<u32>,
-    stats: Stats,
+    stats: FrameStats,
 }
 
 impl Frame {
@@ -262,6 +232,44 @@ impl Frame {
     /// The SIMD level the fast lanes run at.
     pub fn simd(&self) -> Simd {
         self.simd
+    }
+
+    /// The object stage, set up for the scene.
+    pub fn stage(&self) -> &ObjectStage {
+        &self.stage
+    }
+
+    /// The stream's header: profile, processor version, light pairs.
+    pub fn header(&self) -> &Header {
+        &self.enc.header
+    }
+
+    /// The loading mode: a *define* per light, slot 0 the summed ambient light.
+    pub fn defines(&self) -> &[Command] {
+        &self.defines
+    }
+
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+
+    /// The frame's lights as the f64 reference sees them: the ambient light, then slots 1...
+    pub fn lights(&self) -> &[WorldLight] {
+        &self.lights
+    }
+
+    /// The frame's command stream (section 3.2) made in memory, as `proof render --stream`
+    /// records it: the header, the loading mode, *new frame*, every scanline and pixel.
+    pub fn record_stream(&self) -> Result<Stream, FrameError> {
+        let opts = Options {
+            golden: false,
+            record: true,
+        };
+        let shaded = self.shade(opts, &|| {})?;
+        Ok(Stream {
+            header: self.enc.header.clone(),
+            commands: shaded.commands,
+        })
     }
 
     /// The golden pipeline after the loading mode and *new frame*.
@@ -364,7 +372,7 @@ impl Frame {
         }
     }
 
-    /// Band `b` through the object stage and the shading stage.
+    /// Band `b` through the object stage and the shading stage, in the frame's mode.
     fn shade_band(
         &self,
         b: u32,
@@ -372,18 +380,19 @@ impl Frame {
         base: &Option<Pipeline>,
         opts: Options,
     ) -> Result<BandOut, FrameError> {
-        let mode = match (lanes, self.choice) {
-            (Some(l), _) => Mode::Lanes(l),
-            (None, ShadingChoice::Exact | ShadingChoice::Simple) => Mode::Golden,
-            (None, ShadingChoice::Float) => Mode::Float,
-            (None, ShadingChoice::Gouraud) => Mode::Gouraud,
-        };
-        self.band(&self.stage.band(b), mode, base, opts.record)
+        let band = self.stage.band(b);
+        let record = opts.record;
+        match (lanes, base, self.choice) {
+            (Some(l), _, _) => self.band(&band, Lanes::new(l, band.fragments.len()), record),
+            (None, Some(base), _) => self.band(&band, Golden::new(base), record),
+            (None, None, ShadingChoice::Float) => self.band(&band, Float::default(), record),
+            (None, None, _) => self.band(&band, Gouraud, record),
+        }
     }
 
     /// The frame's figures and (recorded) command stream from its bands.
-    fn gather(&self, outs: &[BandOut], opts: Options) -> (Stats, Vec<Command>) {
-        let mut stats = Stats::default();
+    fn gather(&self, outs: &[BandOut], opts: Options) -> (FrameStats, Vec<Command>) {
+        let mut stats = FrameStats::default();
         let mut commands = Vec::new();
         if opts.record {
             commands.extend(self.defines.iter().copied());
@@ -393,62 +402,43 @@ impl Frame {
             stats.add(&o.stats);
             commands.extend_from_slice(&o.commands);
         }
+        if opts.record {
+            proof_stream::validate::debug_check_commands(
+                &self.enc.header,
+                &commands,
+                &self.profile.formats,
+            );
+        }
         (stats, commands)
     }
 
-    /// One band through the shading stage.
-    fn band(
+    /// One band through the shading stage in the mode `shader`: per row its *new scanline*,
+    /// per pixel its figures, its commands (where the mode shades them or the stream is
+    /// recorded) and its entries, then what the mode kept for the band's end.
+    fn band<S: Shader>(
         &self,
         band: &Band,
-        mode: Mode,
-        base: &Option<Pipeline>,
+        mut shader: S,
         record: bool,
     ) -> Result<BandOut, FrameError> {
         let mut out = BandOut::default();
-        let pixels = ((band.y1 - band.y0) * band.width) as usize;
-        out.counts.resize(pixels, 0);
-        let formats = &self.profile.formats;
-        let mut pipe = match mode {
-            Mode::Golden => base.clone(),
-            _ => None,
-        };
-        let commands = record || pipe.is_some();
+        out.counts
+            .resize(((band.y1 - band.y0) * band.width) as usize, 0);
+        let commands = record || shader.needs_commands();
         let mut cmds = Vec::new();
-        // The band's working vectors, kept per thread from band to band (no allocation per
-        // band); a band that fails leaves fresh ones to the next.
-        let mut scratch = SCRATCH.with(|s| std::mem::take(&mut *s.borrow_mut()));
-        scratch.clear();
-        let Scratch {
-            world,
-            lanes,
-            places,
-            masks,
-            rgb,
-        } = &mut scratch;
-        let mut floats = FloatSurfaces::default();
-        if let Mode::Lanes(_) = mode {
-            world.reserve(band.fragments.len());
-            masks.reserve(band.fragments.len());
-            places.reserve(band.fragments.len());
-        }
-        let mut counters = match &mode {
-            Mode::Lanes(l) => l.counters(),
-            _ => Vec::new(),
-        };
         for y in band.y0..band.y1 {
+            // 1. The row.
             if record {
                 out.commands.push(Command::NewScanline);
             }
-            if let Some(p) = &mut pipe {
-                p.command(&Command::NewScanline);
-            }
+            shader.scanline();
             let row = ((y - band.y0) * band.width) as usize;
             let offsets = &band.offsets[row..=row + band.width as usize];
             if !commands && offsets[0] == offsets[band.width as usize] {
                 continue; // a row without objects: nothing to shade, count or record
             }
             for x in 0..band.width {
-                let i = row + x as usize;
+                // 2. The pixel: its figures, its commands, its entries.
                 let (a, b) = (offsets[x as usize], offsets[x as usize + 1]);
                 if a == b && !commands {
                     continue; // most pixels: nothing to shade, count or record
@@ -459,102 +449,26 @@ impl Frame {
                     .filter(|f| matches!(f, Fragment::Surface(_)))
                     .count() as u32;
                 out.stats.pixel(surfaces, list.len() as u32 - surfaces);
-                let at = |source| FrameError::Pixel { x, y, source };
                 if commands {
                     cmds.clear();
-                    self.enc.pixel(&self.stage, list, &mut cmds).map_err(at)?;
+                    self.enc
+                        .pixel(&self.stage, list, &mut cmds)
+                        .map_err(|source| FrameError::Pixel { x, y, source })?;
                 }
-                let before = out.entries.len();
-                match &mode {
-                    // A pixel without surfaces gives no output, and its shadow polygons only
-                    // move counters that the next *new pixel* resets.
-                    Mode::Lanes(l) if surfaces > 0 => {
-                        counters.iter_mut().for_each(|c| *c = 0);
-                        for (k, f) in list.iter().enumerate() {
-                            match f {
-                                Fragment::Shadow(s) => l.shadow(&mut counters, s.light, s.opens),
-                                Fragment::Surface(s) => {
-                                    // What `enc.surface` encodes, encoded in bulk below.
-                                    let (n, p) = self.stage.interpolated(s);
-                                    let p = [0, 1, 2].map(|k| p[k] - self.enc.centre[k]);
-                                    let m = self.enc.material(s.tri);
-                                    world.push(n, p, m, lit_mask(&counters));
-                                    masks.push(s.mask);
-                                    places.push(band.offsets[i] + k as u32);
-                                }
-                            }
-                        }
-                    }
-                    Mode::Lanes(_) => {}
-                    Mode::Float => {
-                        lit_surfaces(self.lights.len(), list, |s, counters| {
-                            floats.push_counters(&self.world_surface(s), counters);
-                            masks.push(s.mask);
-                        });
-                    }
-                    Mode::Golden => {
-                        let p = pipe.as_mut().expect("the golden mode has a pipeline");
-                        for c in &cmds {
-                            if let Some(o) = p.command(c) {
-                                let rgb = o.intensity.map(|i| i.to_f64(formats) as f32);
-                                out.entries.push((rgb, o.tag));
-                            }
-                        }
-                    }
-                    Mode::Gouraud => self.gouraud_pixel(list, &mut out.entries),
-                }
-                let shaded = match mode {
-                    Mode::Lanes(_) | Mode::Float => surfaces,
-                    Mode::Golden | Mode::Gouraud => (out.entries.len() - before) as u32,
+                let pixel = Pixel {
+                    list,
+                    first: a,
+                    surfaces,
+                    commands: &cmds,
                 };
-                out.counts[i] = shaded;
+                out.counts[row + x as usize] = shader.pixel(self, &pixel, &mut out.entries);
                 if record {
                     out.commands.extend_from_slice(&cmds);
                 }
             }
         }
-        match &mode {
-            Mode::Lanes(l) => {
-                lanes.reserve(world.len());
-                if let Err(i) = world.encode_into(&self.enc.encoder, lanes) {
-                    // The encoder refuses surface i: it says why, of its pixel.
-                    let at = places[i];
-                    let pixel = band.offsets.partition_point(|&o| o <= at) as u32 - 1;
-                    let (x, y) = (pixel % band.width, band.y0 + pixel / band.width);
-                    let source = match band.fragments[at as usize] {
-                        Fragment::Surface(s) => self.enc.surface(&self.stage, &s).err(),
-                        Fragment::Shadow(_) => None,
-                    }
-                    .expect("the bulk encoding refuses a surface the encoder refuses");
-                    return Err(FrameError::Pixel { x, y, source });
-                }
-                rgb.resize(lanes.len(), [0; 3]);
-                l.shade(lanes, rgb);
-                out.entries = rgb
-                    .iter()
-                    .zip(masks.iter())
-                    .map(|(c, &m)| (c.map(|v| Intensity(v as u32).to_f64(formats) as f32), m))
-                    .collect();
-            }
-            Mode::Float => {
-                let mut rgb = vec![[0.0f32; 3]; floats.len()];
-                let lights = self
-                    .float_lights
-                    .as_ref()
-                    .expect("the float choice's lights");
-                proof_fast::float::shade_at(self.simd, lights, &floats, 0, &mut rgb);
-                out.entries = rgb
-                    .iter()
-                    .zip(masks.iter())
-                    .map(|(c, &m)| (c.map(|v| v.clamp(0.0, 1.0)), m))
-                    .collect();
-            }
-            Mode::Golden => {
-                out.stats.saturations = pipe.map(|p| p.saturations).unwrap_or_default();
-            }
-            Mode::Gouraud => {}
-        }
-        SCRATCH.with(|s| *s.borrow_mut() = scratch);
+        // 3. What the mode kept, shaded.
+        shader.finish(self, band, &mut out)?;
         Ok(out)
     }
 
@@ -563,26 +477,16 @@ impl Frame {
         let (n, p, m) = self.stage.surface(s);
         world_surface(n, p, &m)
     }
+}
 
-    /// Gouraud: per surface the vertices' terms of the lights that reach it, interpolated.
-    fn gouraud_pixel(&self, list: &[Fragment], entries: &mut Vec<([f32; 3], u64)>) {
-        let n = self.lights.len();
-        lit_surfaces(n, list, |s, counters| {
-            // Light 0 (ambient) always reaches; light l > 0 where its counter is 0.
-            let reaches = |li: usize| li == 0 || counters[li] == 0;
-            let base = s.tri as usize * 3 * n;
-            let mut c = [0.0f32; 3];
-            for li in (0..n).filter(|&li| reaches(li)) {
-                for (k, &w) in s.weights.iter().enumerate() {
-                    let v = self.gouraud[base + k * n + li];
-                    for ch in 0..3 {
-                        c[ch] += w as f32 * v[ch];
-                    }
-                }
-            }
-            entries.push((c.map(|c| c.clamp(0.0, 1.0)), s.mask));
-        });
-    }
+/// `scene`'s frame under `profile` (with `shadows` off, no shadow polygon) recorded as a
+/// command stream in memory ([`Frame::record_stream`]).
+pub fn record_stream(
+    scene: &Scene,
+    profile: &Profile,
+    shadows: bool,
+) -> Result<Stream, FrameError> {
+    Frame::new(scene, profile, shadows)?.record_stream()
 }
 
 /// A surface sample with normal `n`, point `p` and material `m`, as the reference takes it.
@@ -616,20 +520,19 @@ fn vertex_terms(stage: &ObjectStage, lights: &[WorldLight], model: &Model) -> Ve
 }
 
 /// `f` of a pixel's surfaces front to back, each with the shadow counters it arrives with
-/// (one per light of the list: light `l` reaches it where `counters[l]` is 0), kept unbounded
-/// (the float and Gouraud paths; the exact paths count as the processors do).
+/// (one per light of the list: light `l` reaches it where its counter is 0), never saturating
+/// (the float and Gouraud paths; the exact paths count at the profile's width, as the
+/// processors do).
 fn lit_surfaces<'a>(
     lights: usize,
     list: &'a [Fragment],
-    mut f: impl FnMut(&'a SurfaceFragment, &[i32]),
+    mut f: impl FnMut(&'a SurfaceFragment, &ShadowCounters),
 ) {
-    let mut counters = vec![0i32; lights];
+    let mut counters = ShadowCounters::new(lights.saturating_sub(1), UNBOUNDED_COUNTER_BITS);
     for frag in list {
         match frag {
             Fragment::Shadow(s) => {
-                if let Some(k) = counters.get_mut(s.light as usize) {
-                    *k += if s.opens { 1 } else { -1 };
-                }
+                counters.count(s.light, s.opens);
             }
             Fragment::Surface(s) => f(s, &counters),
         }

@@ -65,7 +65,9 @@ fn the_recorded_stream_shades_to_the_frames_entries() {
             shaded.commands.len() > shaded.resolved.entries.len(),
             "{name}"
         );
-        let mut golden = Pipeline::new(&frame.enc.header, &p);
+        proof_stream::validate::check_commands(frame.header(), &shaded.commands, &p.formats)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut golden = Pipeline::new(frame.header(), &p);
         let out: Vec<([u32; 3], u64)> = shaded
             .commands
             .iter()
@@ -98,6 +100,6 @@ fn render_is_shade_then_filter() {
 
 #[test]
 fn the_filter_and_the_object_stage_share_the_subpixel_unit() {
-    // The filter stage reads subsample offsets in the object stage's units (issue 14, item 7).
+    // The filter stage reads subsample offsets in the object stage's units (`proof_filter::SUBSAMPLE_UNIT`).
     assert_eq!(proof_filter::SUBSAMPLE_UNIT, proof_scene::samples::SUBPIXEL);
 }

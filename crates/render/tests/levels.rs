@@ -56,15 +56,13 @@ fn every_level_renders_the_same_png() {
                 &mut bytes,
             )
             .unwrap();
-            assert_eq!(bytes, want, "exact, portable: not the golden model's image");
+            // The golden model's image is the expected one.
+            proof_filter::evidence::assert_png("levels-exact-portable", &want, &bytes, None);
         }
         for simd in Simd::available() {
             let got = png(&frame(simd), &scene);
-            assert!(
-                got == want,
-                "{choice:?} at {}: the PNG differs from the portable level's",
-                simd.level()
-            );
+            let name = format!("levels-{}-{}", choice.name(), simd.level());
+            proof_filter::evidence::assert_png(&name, &got, &want, None);
             println!(
                 "{choice:?}: {} gives the portable level's PNG ({} bytes)",
                 simd.level(),
@@ -76,7 +74,7 @@ fn every_level_renders_the_same_png() {
 
 #[test]
 fn float_and_gouraud_frames_take_more_than_64_lights() {
-    // 70 dim directional lights (issue 11, item 1: the float lit mask had 64 bits); the last
+    // 70 dim directional lights (the float lit mask once had 64 bits: `FloatSurfaces::push_counters`); the last
     // one, a bright one, must show in the image.
     use proof_stream::WorldLight;
     let mut scene = Scene::demo().unwrap();
