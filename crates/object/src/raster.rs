@@ -661,113 +661,170 @@ impl ObjectStage {
         SCRATCH.with(|s| self.band_with(b, &mut s.borrow_mut()))
     }
 
+    /// `band` on this thread's buffers, phase by phase (each phase kept out of line, so that
+    /// a profile names it).
     fn band_with(&self, b: u32, sc: &mut Scratch) -> Band {
         let y0 = b * BAND_ROWS;
         let y1 = (y0 + BAND_ROWS).min(self.height);
-        let (w, n) = (self.width as usize, self.samples as usize);
-        let pixels = w * (y1 - y0) as usize;
+        let pixels = self.width as usize * (y1 - y0) as usize;
         let words = pixels.div_ceil(64);
-        // The z-buffer, its owners and the touched bits are left clear by every band (phase 2
-        // resets what phase 1 wrote), so only a new size, or a band that panicked part-way,
-        // needs the whole of them filled.
+        self.begin(sc, pixels, words);
+        // 1. The surfaces' depth test per subsample.
+        self.rasterize(b, y0, y1, sc);
+        // (Without walls in the band every count is 0, unless the eye is inside a volume.)
+        let walls = !self.shadow_bins[b as usize].is_empty();
+        let band = if walls || self.casting.as_ref().is_some_and(|c| c.any_eye) {
+            // 2. The surfaces per touched pixel, and which groups show there.
+            self.surfaces_for_shadows(y0, pixels, words, sc);
+            self.groups_shown(pixels, sc);
+            // 3. The shadow polygons on the pixel centres' rays, in front of the last surfaces.
+            sc.shadows.clear();
+            if walls {
+                self.tile_depths(y1 - y0, sc);
+                self.shadow_hits(b, y0, y1, sc);
+            }
+            // 4. Each pixel's surfaces and shadow polygons merged front to back, the shadow
+            // runs netted.
+            self.bucket_shadows(pixels, sc);
+            self.merge(y0, y1, pixels, sc)
+        } else {
+            // 2–4 with no shadow polygon: each list is its surfaces sorted by depth.
+            self.lists_without_shadows(y0, y1, pixels, words, sc)
+        };
+        sc.dirty = false;
+        band
+    }
+
+    /// Before a band: the z-buffer, its owners and the touched bits are left clear by every
+    /// band (phase 2 resets what phase 1 wrote), so only a new size, or a band that panicked
+    /// part-way, needs the whole of them filled.
+    #[inline(never)]
+    fn begin(&self, sc: &mut Scratch, pixels: usize, words: usize) {
+        let n = self.samples as usize;
         if sc.dirty || sc.zbuf.len() < pixels * n || sc.touched.len() < words {
             refill(&mut sc.zbuf, pixels * n, f64::INFINITY);
             refill(&mut sc.owner, pixels * n, u32::MAX);
             refill(&mut sc.touched, words, 0);
         }
         sc.dirty = true;
-        self.rasterize(b, y0, y1, sc);
-        // (Without walls in the band every count is 0, unless the eye is inside a volume.)
-        let has_shadows = !self.shadow_bins[b as usize].is_empty()
-            || self.casting.as_ref().is_some_and(|c| c.any_eye);
-        // 2. Per touched pixel (in order): the surviving surfaces, their masks, representative
-        // points, depths. A pixel no subsample of which any surface won has an empty list and,
-        // its last depth being -inf, takes no shadow polygon either, so only the touched
-        // pixels are visited; the others' offsets are filled in runs.
+    }
+
+    /// Phases 2–4 of a band without shadow polygons: each touched pixel's surfaces sorted
+    /// stably by depth (what `merge` makes of a list without shadow polygons), written
+    /// straight into the band.
+    #[inline(never)]
+    fn lists_without_shadows(
+        &self,
+        y0: u32,
+        y1: u32,
+        pixels: usize,
+        words: usize,
+        sc: &mut Scratch,
+    ) -> Band {
         let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
-        let mut fragments: Vec<Fragment> = Vec::new();
-        if has_shadows {
-            refill(&mut sc.last_depth, pixels, f64::NEG_INFINITY);
-            sc.surfaces.clear();
-            sc.touched_pixels.clear();
-            let mut surfaces = std::mem::take(&mut sc.surfaces);
-            self.resolve(
-                y0,
-                words,
-                sc,
-                &mut surfaces,
-                false,
-                |sc, pix, start, depth| {
-                    sc.touched_pixels.push((pix as u32, start as u32));
-                    sc.last_depth[pix] = depth;
-                },
-            );
-            // Per pixel, the groups (mod 64) of its surfaces seen from their front: the
-            // tagged walls of other groups are not collected there (no surface would see
-            // them).
-            refill(&mut sc.groups, pixels, 0);
-            if let Some(c) = &self.casting {
-                for (i, &(pix, first)) in sc.touched_pixels.iter().enumerate() {
-                    let end = sc
-                        .touched_pixels
-                        .get(i + 1)
-                        .map_or(surfaces.len(), |t| t.1 as usize);
-                    for f in &surfaces[first as usize..end] {
-                        if let Fragment::Surface(sf) = f {
-                            let tri = sf.tri as usize;
-                            if c.spares(tri) {
-                                sc.groups[pix as usize] |= 1 << (c.group[tri] % 64);
-                            }
-                        }
+        let touched: usize = sc.touched[..words]
+            .iter()
+            .map(|t| t.count_ones() as usize)
+            .sum();
+        let mut fragments: Vec<Fragment> = Vec::with_capacity(touched);
+        self.resolve(y0, words, sc, &mut fragments, true, |_, pix, start, _| {
+            offsets.resize(pix, start as u32);
+            offsets.push(start as u32);
+        });
+        offsets.resize(pixels + 1, fragments.len() as u32);
+        Band {
+            y0,
+            y1,
+            width: self.width,
+            offsets,
+            fragments,
+        }
+    }
+
+    /// Phase 2 of a band with shadow polygons: per touched pixel (in order) its surviving
+    /// surfaces, their masks, representative points and depths into `sc.surfaces`, where each
+    /// begins into `sc.touched_pixels`, and its last surface's depth into `sc.last_depth`. A
+    /// pixel no subsample of which any surface won has an empty list and, its last depth being
+    /// -inf, takes no shadow polygon either, so only the touched pixels are visited.
+    #[inline(never)]
+    fn surfaces_for_shadows(&self, y0: u32, pixels: usize, words: usize, sc: &mut Scratch) {
+        refill(&mut sc.last_depth, pixels, f64::NEG_INFINITY);
+        sc.surfaces.clear();
+        sc.touched_pixels.clear();
+        let mut surfaces = std::mem::take(&mut sc.surfaces);
+        self.resolve(
+            y0,
+            words,
+            sc,
+            &mut surfaces,
+            false,
+            |sc, pix, start, depth| {
+                sc.touched_pixels.push((pix as u32, start as u32));
+                sc.last_depth[pix] = depth;
+            },
+        );
+        sc.surfaces = surfaces;
+    }
+
+    /// Phase 2, last: per pixel the groups (mod 64) of its surfaces seen from their front, into
+    /// `sc.groups`. The tagged walls of other groups are not collected there (no surface would
+    /// see them).
+    #[inline(never)]
+    fn groups_shown(&self, pixels: usize, sc: &mut Scratch) {
+        refill(&mut sc.groups, pixels, 0);
+        let Some(c) = &self.casting else {
+            return;
+        };
+        let (touched, surfaces) = (&sc.touched_pixels, &sc.surfaces);
+        for (i, &(pix, first)) in touched.iter().enumerate() {
+            let end = touched.get(i + 1).map_or(surfaces.len(), |t| t.1 as usize);
+            for f in &surfaces[first as usize..end] {
+                if let Fragment::Surface(sf) = f {
+                    let tri = sf.tri as usize;
+                    if c.spares(tri) {
+                        sc.groups[pix as usize] |= 1 << (c.group[tri] % 64);
                     }
                 }
             }
-            sc.surfaces = surfaces;
-        } else {
-            // No shadow polygon: each list is its surfaces sorted stably by depth (phase 4
-            // below with no shadow polygon), written straight into the band.
-            let touched: usize = sc.touched[..words]
-                .iter()
-                .map(|t| t.count_ones() as usize)
-                .sum();
-            fragments.reserve(touched);
-            self.resolve(y0, words, sc, &mut fragments, true, |_, pix, start, _| {
-                offsets.resize(pix, start as u32);
-                offsets.push(start as u32);
-            });
-            offsets.resize(pixels + 1, fragments.len() as u32);
-            sc.dirty = false;
-            return Band {
-                y0,
-                y1,
-                width: self.width,
-                offsets,
-                fragments,
-            };
         }
-        let last_depth = &mut sc.last_depth;
-        let groups = &sc.groups;
-        let s = SUBPIXEL as f64;
-        // 3. Shadow polygons on the pixel centre's ray, in front of the pixel's last surface.
-        // A polygon's computed depth `fl(fl(fl(a·X) + fl(b·Y)) + c)` is monotone in X and in Y
-        // (each rounding is), so over a rectangle of pixel centres its least value is at a
-        // corner: where that is no nearer than every last surface of the rectangle's tiles, no
-        // pixel would take it, and it is skipped whole (per band, then per row and tile).
-        let rows = (y1 - y0) as usize;
+    }
+
+    /// Phase 3, first: the farthest last surface per tile of `TILE` pixels of each row (rows
+    /// `1..=rows` of `sc.tile_max`) and of the whole band (row 0), for `shadow_hits` to skip
+    /// the polygons and tiles no pixel of which would take them.
+    #[inline(never)]
+    fn tile_depths(&self, rows: u32, sc: &mut Scratch) {
+        let w = self.width as usize;
         let tiles = w.div_ceil(TILE);
-        refill(&mut sc.tile_max, (rows + 1) * tiles, f64::NEG_INFINITY);
+        refill(
+            &mut sc.tile_max,
+            (rows as usize + 1) * tiles,
+            f64::NEG_INFINITY,
+        );
         let tile_max = &mut sc.tile_max;
-        if !self.shadow_bins[b as usize].is_empty() {
-            for (r, row) in last_depth.chunks(w).enumerate() {
-                for (tx, tile) in row.chunks(TILE).enumerate() {
-                    let far = tile.iter().fold(f64::NEG_INFINITY, |m, &d| m.max(d));
-                    tile_max[(r + 1) * tiles + tx] = far;
-                    tile_max[tx] = tile_max[tx].max(far); // row 0: the whole band's
-                }
+        for (r, row) in sc.last_depth[..rows as usize * w].chunks(w).enumerate() {
+            for (tx, tile) in row.chunks(TILE).enumerate() {
+                let far = tile.iter().fold(f64::NEG_INFINITY, |m, &d| m.max(d));
+                tile_max[(r + 1) * tiles + tx] = far;
+                tile_max[tx] = tile_max[tx].max(far); // row 0: the whole band's
             }
         }
+    }
+
+    /// Phase 3: the shadow polygons of band `b` on each pixel centre's ray in front of the
+    /// pixel's last surface, appended to `sc.shadows` with their pixel, polygon by polygon.
+    ///
+    /// A polygon's computed depth `fl(fl(fl(a·X) + fl(b·Y)) + c)` is monotone in X and in Y
+    /// (each rounding is), so over a rectangle of pixel centres its least value is at a
+    /// corner: where that is no nearer than every last surface of the rectangle's tiles, no
+    /// pixel would take it, and it is skipped whole (per band, then per row and tile).
+    #[inline(never)]
+    fn shadow_hits(&self, b: u32, y0: u32, y1: u32, sc: &mut Scratch) {
+        let w = self.width as usize;
+        let tiles = w.div_ceil(TILE);
+        let (last_depth, groups, tile_max) = (&sc.last_depth, &sc.groups, &sc.tile_max);
         let shadows = &mut sc.shadows;
-        shadows.clear();
+        let s = SUBPIXEL as f64;
         let centre = |v: i64| (v * SUBPIXEL + SUBPIXEL / 2) as f64 / s;
         let bin = &self.shadow_bins[b as usize];
         for (i, &ti) in bin.iter().enumerate() {
@@ -804,10 +861,10 @@ impl ObjectStage {
                 depth_at(xa, zb),
                 depth_at(xb, zb),
             ];
-            if corners.iter().all(|d| d.is_finite()) && corners.iter().all(|&d| d >= band_max) {
+            let finite = corners.iter().all(|d| d.is_finite());
+            if finite && corners.iter().all(|&d| d >= band_max) {
                 continue;
             }
-            let finite = corners.iter().all(|d| d.is_finite());
             // The rows' pixels whose centre the polygon covers: `centre_span`'s, carried from
             // row to row (the same edge tests at the centre's offset).
             let [p0, p1, p2] = t.v;
@@ -862,11 +919,15 @@ impl ObjectStage {
                 }
             }
         }
-        // 4. Front to back per pixel; at equal depth a surface precedes a shadow polygon.
-        // Shadow polygons bucketed by pixel (a stable counting sort); each pixel's list is its
-        // surfaces, then its shadow polygons, in the order found, sorted stably by depth.
+    }
+
+    /// Phase 4, first: `sc.shadows` bucketed by pixel (a stable counting sort) into
+    /// `sc.shadow_sorted`; `sc.shadow_start[i]` is then the end of pixel `i`'s shadow polygons
+    /// (the start of pixel `i + 1`'s).
+    #[inline(never)]
+    fn bucket_shadows(&self, pixels: usize, sc: &mut Scratch) {
         refill(&mut sc.shadow_start, pixels + 1, 0);
-        let start = &mut sc.shadow_start;
+        let (start, shadows) = (&mut sc.shadow_start, &sc.shadows);
         for it in shadows.iter() {
             start[it.0 as usize + 1] += 1;
         }
@@ -888,18 +949,26 @@ impl ObjectStage {
             sorted[*k as usize] = f;
             *k += 1;
         }
-        // `start[i]` is now the end of pixel i's shadow polygons (the start of pixel i + 1's).
-        // Every shadow polygon kept is on a touched pixel (the others' last depth is -inf).
+    }
+
+    /// Phase 4: per touched pixel, its surfaces and shadow polygons front to back (at equal
+    /// depth a surface before a shadow polygon: each list its surfaces, then its shadow
+    /// polygons in the order found, sorted stably by depth), walked with the shadow counts so
+    /// that before each surface only the shadow polygons that bring the counters to what it
+    /// must see are emitted (`Counts`). Every shadow polygon kept is on a touched pixel (the
+    /// others' last depth is -inf), and every touched pixel has a surface.
+    #[inline(never)]
+    fn merge(&self, y0: u32, y1: u32, pixels: usize, sc: &mut Scratch) -> Band {
         let shadow = |f: &Fragment| matches!(f, Fragment::Shadow(_));
-        let surfaces = &sc.surfaces;
-        fragments.reserve(surfaces.len());
-        let list = &mut sc.list;
+        let (start, sorted) = (&sc.shadow_start, &sc.shadow_sorted);
+        let (surfaces, touched, list) = (&sc.surfaces, &sc.touched_pixels, &mut sc.list);
+        let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
+        let mut fragments: Vec<Fragment> = Vec::with_capacity(surfaces.len());
         let casting = self
             .casting
             .as_ref()
             .expect("shadow polygons without casting data");
         let mut counts = Counts::new(casting.lights);
-        let touched = &sc.touched_pixels;
         for (i, &(pix, first)) in touched.iter().enumerate() {
             let pix = pix as usize;
             offsets.resize(pix, fragments.len() as u32);
@@ -908,14 +977,11 @@ impl ObjectStage {
             let surf = &surfaces[first as usize..end];
             let shadow_begin = if pix == 0 { 0 } else { start[pix - 1] as usize };
             let shad = &sorted[shadow_begin..start[pix] as usize];
-            if surf.is_empty() {
-                continue; // shadow polygons behind the last surface change nothing
-            }
             counts.clear();
-            if surf.len() == 1 {
+            if let [only] = surf {
                 // One surface (most pixels): every shadow polygon kept lies in front of it.
                 shad.iter().for_each(|s| counts.wall(s));
-                counts.surface(self, &surf[0], &mut fragments);
+                counts.surface(self, only, &mut fragments);
                 continue;
             }
             list.clear();
@@ -935,7 +1001,6 @@ impl ObjectStage {
             // (Shadow polygons behind the last surface change nothing.)
         }
         offsets.resize(pixels + 1, fragments.len() as u32);
-        sc.dirty = false;
         Band {
             y0,
             y1,
@@ -948,6 +1013,7 @@ impl ObjectStage {
     /// Phase 1 of `band`: the surfaces' depth test per subsample (a smaller `z_ndc` is
     /// nearer; at equal depth the earlier triangle keeps the subsample). Writes the nearest
     /// depth and its screen triangle per subsample, and marks the pixels touched.
+    #[inline(never)]
     fn rasterize(&self, b: u32, y0: u32, y1: u32, sc: &mut Scratch) {
         let (w, n) = (self.width as usize, self.samples as usize);
         let (zbuf, owner, touched) = (&mut sc.zbuf, &mut sc.owner, &mut sc.touched);
@@ -1053,6 +1119,7 @@ impl ObjectStage {
     /// depth (a surface-only list of phase 4); `pixel(sc, pix, start, last)` is told where
     /// the pixel's begin and the farthest depth among them (-inf if none is greater). Resets
     /// the z-buffer entries, owners and touched bits it reads.
+    #[inline(never)]
     fn resolve(
         &self,
         y0: u32,
