@@ -654,6 +654,59 @@ impl ScreenTri {
     }
 }
 
+impl ScreenTri {
+    /// The pixel columns, within `0..width`, that hold every pixel centre of rows `ya..=yb`
+    /// the triangle covers: the x extent of the triangle cut to the strip between the first
+    /// and the last row's centres (the vertices inside the strip and the edges' crossings of
+    /// its two lines), a pixel wider each side; empty (`lo > hi`) where no centre line meets
+    /// it. (A long thin triangle's extent within a band's rows, not its whole box.)
+    #[inline(always)]
+    fn slab_columns(&self, ya: i64, yb: i64, width: usize) -> (i64, i64) {
+        let (lo_y, hi_y) = (
+            (ya * SUBPIXEL + SUBPIXEL / 2) as f64,
+            (yb * SUBPIXEL + SUBPIXEL / 2) as f64,
+        );
+        // (Comparisons, not `min`/`max`: every value here is finite.)
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..3 {
+            let (p, q) = (self.v[i], self.v[(i + 1) % 3]);
+            let ([px, py], [qx, qy]) = (p.map(|c| c as f64), q.map(|c| c as f64));
+            // The edge's part within the strip: its ends' x.
+            let (e0, e1) = if py < qy { (py, qy) } else { (qy, py) };
+            let (a, b) = (
+                if e0 > lo_y { e0 } else { lo_y },
+                if e1 < hi_y { e1 } else { hi_y },
+            );
+            if a > b {
+                continue;
+            }
+            let (xa, xb) = if py == qy {
+                (px, qx)
+            } else {
+                let k = (qx - px) / (qy - py);
+                (px + k * (a - py), px + k * (b - py))
+            };
+            let (l, h) = if xa < xb { (xa, xb) } else { (xb, xa) };
+            lo = if l < lo { l } else { lo };
+            hi = if h > hi { h } else { hi };
+        }
+        if lo > hi {
+            return (1, 0);
+        }
+        // Within a pixel of the computed extent (rounding is far below a pixel): a covered
+        // centre `(x + 1/2)·S` in `[lo, hi]` has `x` in `[lo/S - 1/2, hi/S - 1/2]`. (The floor
+        // as truncation less one where it went up: no call to `floor`.)
+        let floor = |v: f64| {
+            let t = v as i64;
+            t - ((t as f64) > v) as i64
+        };
+        let s = SUBPIXEL as f64;
+        let xa = (floor(lo / s) - 1).max(0);
+        let xb = (floor(hi / s) + 1).min(width as i64 - 1);
+        (xa, xb)
+    }
+}
+
 impl ObjectStage {
     /// Rasterize band `b` (rows `b·BAND_ROWS ..`): z-resolve per subsample, then the shadow
     /// polygons on each pixel centre's ray.
@@ -840,20 +893,13 @@ impl ObjectStage {
             if ya > yb {
                 continue;
             }
-            // The band: the triangle's pixel box, a pixel wider each side.
-            let xs = t.v.map(|p| p[0].div_euclid(SUBPIXEL));
-            let xa = (xs.iter().min().copied().unwrap_or(0) - 1).max(0);
-            let xb = (xs.iter().max().copied().unwrap_or(0) + 1).min(w as i64 - 1);
+            // The columns of the pixels whose centre it may cover in these rows.
+            let (xa, xb) = t.slab_columns(ya, yb, w);
             if xa > xb {
                 continue;
             }
-            let (ta, tb) = (xa as usize / TILE, xb as usize / TILE);
-            let band_max = tile_max[ta..=tb]
-                .iter()
-                .fold(f64::NEG_INFINITY, |m, &d| m.max(d));
-            if band_max == f64::NEG_INFINITY {
-                continue;
-            }
+            // Skipped where every tile's farthest last surface is no farther than the nearest
+            // corner (where a corner is not finite, where every tile is empty).
             let (za, zb) = (t.zplane[1] * centre(ya), t.zplane[1] * centre(yb));
             let corners = [
                 depth_at(xa, za),
@@ -861,8 +907,45 @@ impl ObjectStage {
                 depth_at(xa, zb),
                 depth_at(xb, zb),
             ];
-            let finite = corners.iter().all(|d| d.is_finite());
-            if finite && corners.iter().all(|&d| d >= band_max) {
+            let finite = corners.iter().fold(true, |ok, d| ok & d.is_finite());
+            let near = if finite {
+                let [a, b, c, d] = corners;
+                let (ab, cd) = (if a < b { a } else { b }, if c < d { c } else { d });
+                if ab < cd {
+                    ab
+                } else {
+                    cd
+                }
+            } else {
+                f64::NEG_INFINITY
+            };
+            let (ta, tb) = (xa as usize / TILE, xb as usize / TILE);
+            if tile_max[ta..=tb].iter().all(|&far| far <= near) {
+                continue;
+            }
+            // The same per tile column of the box (its part of the box, against the column's
+            // farthest last surface in the band): only the columns from the first to the last
+            // that may take the polygon are scanned.
+            let mut cols = (i64::MAX, i64::MIN);
+            for (tx, &far) in tile_max.iter().enumerate().take(tb + 1).skip(ta) {
+                if far == f64::NEG_INFINITY {
+                    continue;
+                }
+                let x0 = ((tx * TILE) as i64).max(xa);
+                let x1 = ((tx * TILE + TILE - 1) as i64).min(xb);
+                let c = [
+                    depth_at(x0, za),
+                    depth_at(x1, za),
+                    depth_at(x0, zb),
+                    depth_at(x1, zb),
+                ];
+                let finite = c.iter().fold(true, |ok, d| ok & d.is_finite());
+                if finite && c.iter().fold(true, |ok, &d| ok & (d >= far)) {
+                    continue;
+                }
+                cols = (cols.0.min(x0), x1);
+            }
+            if cols.0 > cols.1 {
                 continue;
             }
             // The rows' pixels whose centre the polygon covers: `centre_span`'s, carried from
@@ -873,8 +956,8 @@ impl ObjectStage {
             let reach = map3(edges, |(u, v)| {
                 (v[0] - u[0]) * half - (v[1] - u[1]) * half - !owns_edge(u, v) as i64
             });
-            let mut spans = Spans::new(edges, reach, ya, (0, w as i64 - 1));
-            for y in ya..=yb {
+            let mut spans = Spans::new(edges, reach, ya, cols);
+            for y in ya..yb + 1 {
                 let (xa, xb) = spans.next();
                 if xa > xb {
                     continue;
@@ -1232,6 +1315,8 @@ struct Counts {
     depth: Vec<f64>,
     /// `(group, light, net)` of the walls of groups so far.
     groups: Vec<(u32, u16, i32)>,
+    /// Per light, a surface's own group's net count (`surface`'s working vector).
+    own: Vec<i32>,
 }
 
 impl Counts {
@@ -1241,6 +1326,7 @@ impl Counts {
             counter: vec![0; lights],
             depth: vec![f64::NEG_INFINITY; lights],
             groups: Vec::new(),
+            own: vec![0; lights],
         }
     }
 
@@ -1291,17 +1377,16 @@ impl Counts {
             0
         };
         let group = casting.group[tri];
+        // Per light, the net count of its own group's walls so far (one pass over them).
+        self.own.fill(0);
+        if group != EVERYONE {
+            for g in self.groups.iter().filter(|g| g.0 == group) {
+                self.own[g.1 as usize - 1] += g.2;
+            }
+        }
         let first = out.len();
         for l in 0..self.walls.len() {
-            let own = if group == EVERYONE || self.groups.is_empty() {
-                0
-            } else {
-                self.groups
-                    .iter()
-                    .filter(|g| g.0 == group && g.1 as usize == l + 1)
-                    .map(|g| g.2)
-                    .sum()
-            };
+            let own = self.own[l];
             // Only zero or not matters to the counter (section 3.3): a surface in several
             // volumes needs it at 1, not at their number (interpretation 23).
             let want = casting
