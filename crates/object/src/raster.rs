@@ -1528,6 +1528,7 @@ fn sort_stable<T: Copy>(v: &mut [T], cmp: impl Fn(&T, &T) -> std::cmp::Ordering)
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proof_stream::WorldLight;
 
     /// A fixed-seed generator (printed by the test on failure through the triangle).
     fn lcg(state: &mut u64) -> i64 {
@@ -1576,6 +1577,206 @@ mod tests {
         })
     }
 
+    /// A screen triangle of the vertices `v` (1/256 pixel) at the constant depth `z`, set up as
+    /// `fan_triangle` sets one up; `None` where it is degenerate.
+    fn flat_tri(mut v: [[i64; 2]; 3], z: f64, src: u32) -> Option<ScreenTri> {
+        let area2 = edge(v[0], v[1], v[2]);
+        if area2 == 0 {
+            return None;
+        }
+        if area2 < 0 {
+            v.swap(1, 2);
+        }
+        let ys = v.map(|p| p[1].div_euclid(SUBPIXEL));
+        Some(ScreenTri {
+            v,
+            area2: area2.abs(),
+            z: [z; 3],
+            inv_w: [1.0; 3],
+            bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            src,
+            shadow: None,
+            rows: (*ys.iter().min().unwrap(), *ys.iter().max().unwrap()),
+            zplane: [0.0, 0.0, z],
+        })
+    }
+
+    /// An object stage of the screen triangles `tris` alone (no sources, lights or shadows).
+    fn stage_of(width: u32, height: u32, samples: u32, tris: &[ScreenTri]) -> ObjectStage {
+        let bands = height.div_ceil(BAND_ROWS) as usize;
+        let mut stage = ObjectStage {
+            width,
+            height,
+            samples,
+            pattern: proof_scene::samples::pattern(samples),
+            interpolation: Interpolation::Linear,
+            sources: Vec::new(),
+            lights: Vec::new(),
+            ambient: None,
+            surfaces: crate::Tris::default(),
+            shadows: crate::Tris::default(),
+            surface_bins: vec![Vec::new(); bands],
+            shadow_bins: vec![Vec::new(); bands],
+            shadow_triangles: 0,
+            casting: None,
+        };
+        let mut chunk = crate::Chunk::with_capacity(tris.len());
+        chunk.tris.extend_from_slice(tris);
+        chunk.bin_from(0, bands);
+        stage
+            .surfaces
+            .push(chunk, &mut stage.surface_bins, "surfaces")
+            .unwrap();
+        stage
+    }
+
+    /// Per subsample (`(y · width + x) · samples + s`), the source triangles whose fragments
+    /// hold it in the stage's bands, and each pixel's list checked in depth order.
+    fn owners(stage: &ObjectStage) -> Vec<Vec<u32>> {
+        let (w, n) = (stage.width as usize, stage.samples as usize);
+        let mut out = vec![Vec::new(); w * stage.height as usize * n];
+        for b in 0..stage.bands() {
+            let band = stage.band(b);
+            for y in band.y0..band.y1 {
+                for x in 0..stage.width {
+                    let list = band.pixel(x, y);
+                    for pair in list.windows(2) {
+                        assert!(pair[0].depth() <= pair[1].depth(), "({x}, {y}): {list:?}");
+                    }
+                    for f in list {
+                        let Fragment::Surface(f) = f else {
+                            panic!("a shadow polygon without shadows");
+                        };
+                        for s in (0..n).filter(|&s| (f.mask >> s) & 1 == 1) {
+                            out[(y as usize * w + x as usize) * n + s].push(f.tri);
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// A mesh of triangles sharing their edges, tiling a rectangle (its inner vertices moved
+    /// off the grid, many onto subsample positions, so that edges pass through subsamples),
+    /// covers each subsample inside the rectangle exactly once and none outside, one triangle
+    /// at a time as all together.
+    #[test]
+    fn shared_edges_neither_gap_nor_double() {
+        let (w, h, mut seed) = (40u32, 32u32, 0xed9e_u64);
+        for samples in [1u32, 4, 16] {
+            // Every vertex on a multiple of 8, the subsamples' offsets odd multiples of 8 (16
+            // subsamples): many edges pass through subsamples.
+            let (cols, rows, cell) = (6usize, 5usize, 5 * SUBPIXEL + 48);
+            let (x0, y0) = (3 * SUBPIXEL + 16, 2 * SUBPIXEL + 32);
+            let (x1, y1) = (x0 + cols as i64 * cell, y0 + rows as i64 * cell);
+            // Jitter in multiples of 8, up to a quarter cell (every quad stays convex), none
+            // for half the coordinates (vertical and horizontal edges).
+            let mut jitter = || (lcg(&mut seed) % 2) * (lcg(&mut seed) % 81 - 40) * 8;
+            let mut p = vec![[0i64; 2]; (cols + 1) * (rows + 1)];
+            for j in 0..=rows {
+                for i in 0..=cols {
+                    let mut q = [x0 + i as i64 * cell, y0 + j as i64 * cell];
+                    if i > 0 && i < cols {
+                        q[0] += jitter();
+                    }
+                    if j > 0 && j < rows {
+                        q[1] += jitter();
+                    }
+                    p[j * (cols + 1) + i] = q;
+                }
+            }
+            let mut tris = Vec::new();
+            for j in 0..rows {
+                for i in 0..cols {
+                    let at = |di: usize, dj: usize| p[(j + dj) * (cols + 1) + i + di];
+                    let (a, b, c, d) = (at(0, 0), at(1, 0), at(1, 1), at(0, 1));
+                    // The quad's diagonals alternate.
+                    let halves = if (i + j) % 2 == 0 {
+                        [[a, b, c], [a, c, d]]
+                    } else {
+                        [[a, b, d], [b, c, d]]
+                    };
+                    for v in halves {
+                        let z = 0.1 + 0.001 * tris.len() as f64;
+                        tris.push(flat_tri(v, z, tris.len() as u32).expect("a proper triangle"));
+                    }
+                }
+            }
+            let mut alone = vec![Vec::new(); (w * h * samples) as usize];
+            for t in &tris {
+                for (k, o) in owners(&stage_of(w, h, samples, &[*t]))
+                    .into_iter()
+                    .enumerate()
+                {
+                    alone[k].extend(o);
+                }
+            }
+            let together = owners(&stage_of(w, h, samples, &tris));
+            let pattern = proof_scene::samples::pattern(samples);
+            let mut on_edges = 0;
+            for (k, (a, t)) in alone.iter().zip(&together).enumerate() {
+                let (pix, s) = (k / samples as usize, k % samples as usize);
+                let (x, y) = ((pix % w as usize) as i64, (pix / w as usize) as i64);
+                let q = [x * SUBPIXEL + pattern[s].0, y * SUBPIXEL + pattern[s].1];
+                let inside = q[0] > x0 && q[0] < x1 && q[1] > y0 && q[1] < y1;
+                let outside = q[0] < x0 || q[0] > x1 || q[1] < y0 || q[1] > y1;
+                if inside {
+                    on_edges += tris.iter().any(|t| {
+                        let [a, b, c] = t.v;
+                        [(a, b), (b, c), (c, a)].iter().any(|&(u, v)| edge(u, v, q) == 0)
+                    }) as usize;
+                    assert_eq!(a.len(), 1, "{samples} samples, subsample {q:?}: {a:?}");
+                    assert_eq!(t, a, "{samples} samples, subsample {q:?}");
+                } else if outside {
+                    assert!(a.is_empty() && t.is_empty(), "{samples} samples, {q:?}");
+                }
+            }
+            // (The top-left rule was put to the test.)
+            assert!(on_edges > samples as usize, "{samples} samples: {on_edges} on edges");
+        }
+    }
+
+    /// Overlapping triangles at different depths: each subsample goes to the nearest of the
+    /// triangles that cover it (each rasterized alone), each list is in depth order (checked
+    /// by `owners`), a pixel's masks are disjoint.
+    #[test]
+    fn depth_order() {
+        let (w, h, mut seed) = (64u32, 24u32, 0xde97_u64);
+        for samples in [1u32, 4, 16] {
+            let mut tris = Vec::new();
+            while tris.len() < 24 {
+                let Some(t) = random_tri(&mut seed, true) else {
+                    continue;
+                };
+                let z = (lcg(&mut seed) % 1000) as f64 / 1000.0 + tris.len() as f64 * 1e-6;
+                // (Within the image's rows, as `fan_triangle` keeps them.)
+                match flat_tri(t.v, z, tris.len() as u32) {
+                    Some(t) if t.rows.1 >= 0 && t.rows.0 < h as i64 => tris.push(t),
+                    _ => {}
+                }
+            }
+            let mut alone = vec![Vec::new(); (w * h * samples) as usize];
+            for t in &tris {
+                for (k, o) in owners(&stage_of(w, h, samples, &[*t]))
+                    .into_iter()
+                    .enumerate()
+                {
+                    alone[k].extend(o);
+                }
+            }
+            let together = owners(&stage_of(w, h, samples, &tris));
+            for (k, (a, t)) in alone.iter().zip(&together).enumerate() {
+                let nearest = a
+                    .iter()
+                    .copied()
+                    .min_by(|&i, &j| tris[i as usize].z[0].total_cmp(&tris[j as usize].z[0]));
+                assert_eq!(t.len(), nearest.is_some() as usize, "subsample {k}: {t:?}");
+                assert_eq!(t.first().copied(), nearest, "subsample {k}: {a:?}");
+            }
+        }
+    }
+
     /// The columns a band's shadow-polygon scan starts from hold every pixel of those rows
     /// whose centre the triangle covers.
     #[test]
@@ -1593,6 +1794,99 @@ mod tests {
                     let centre = [x * SUBPIXEL + SUBPIXEL / 2, y * SUBPIXEL + SUBPIXEL / 2];
                     if t.covers(centre) {
                         assert!(x >= lo && x <= hi, "{:?} rows {ya}..={yb}: {x}", t.v);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The merge nets each pixel's run of shadow polygons in front of each surface: walking a
+    /// list's shadow polygons (+1 opens, −1 closes) brings every light's counter, at each
+    /// surface, to 1 where the walls in front of it (all of them, counted one by one) leave a
+    /// positive count and to 0 where they do not.
+    #[test]
+    fn netting_shadow_runs_leaves_every_surfaces_count() {
+        let (w, lights, mut seed) = (8u32, 3usize, 0x9e77_u64);
+        let mut stage = stage_of(w, BAND_ROWS, 1, &[]);
+        let light = WorldLight::Directional {
+            direction: [0.0, 1.0, 0.0],
+            intensity: [0.1; 3],
+        };
+        stage.lights = vec![light; lights];
+        stage.casting = Some(crate::Casting {
+            front_seen: vec![false; 8],
+            group: vec![EVERYONE; 8],
+            back: vec![0; 8],
+            words: 1,
+            eye_total: vec![0; lights],
+            eye_group: Vec::new(),
+            lights,
+            any_eye: false,
+        });
+        let pixels = (w * BAND_ROWS) as usize;
+        for _ in 0..300 {
+            let mut sc = Scratch::default();
+            // Per pixel 1 to 4 surfaces (some at equal depths), walls in front of the last.
+            let mut walls: Vec<Vec<ShadowFragment>> = vec![Vec::new(); pixels];
+            for (pix, walls) in walls.iter_mut().enumerate() {
+                if lcg(&mut seed) % 5 == 0 {
+                    continue; // untouched
+                }
+                sc.touched_pixels
+                    .push((pix as u32, sc.surfaces.len() as u32));
+                let mut far = 0.0f64;
+                for tri in 0..1 + lcg(&mut seed) % 4 {
+                    let depth = (lcg(&mut seed) % 16) as f64 / 16.0;
+                    far = far.max(depth);
+                    sc.surfaces.push(Fragment::Surface(SurfaceFragment {
+                        tri: tri as u32,
+                        weights: [1.0, 0.0, 0.0],
+                        mask: 1,
+                        depth,
+                    }));
+                }
+                for _ in 0..lcg(&mut seed) % 12 {
+                    let depth = (lcg(&mut seed) % 64) as f64 / 64.0;
+                    if depth < far {
+                        let light = (1 + lcg(&mut seed) % lights as i64) as u16;
+                        let opens = lcg(&mut seed) % 2 == 0;
+                        let group = EVERYONE;
+                        let f = ShadowFragment {
+                            light,
+                            opens,
+                            depth,
+                            group,
+                        };
+                        walls.push(f);
+                        sc.shadows.push((pix as u32, f));
+                    }
+                }
+            }
+            stage.bucket_shadows(pixels, &mut sc);
+            let band = stage.merge(0, BAND_ROWS, pixels, &mut sc);
+            for (pix, walls) in walls.iter().enumerate() {
+                let (x, y) = (pix as u32 % w, pix as u32 / w);
+                let list = band.pixel(x, y);
+                let mut counter = vec![0i32; lights];
+                for f in list {
+                    match f {
+                        Fragment::Shadow(s) => {
+                            counter[s.light as usize - 1] += if s.opens { 1 } else { -1 };
+                        }
+                        Fragment::Surface(sf) => {
+                            for (l, &c) in counter.iter().enumerate() {
+                                let net: i32 = walls
+                                    .iter()
+                                    .filter(|s| s.light as usize == l + 1 && s.depth < sf.depth)
+                                    .map(|s| if s.opens { 1 } else { -1 })
+                                    .sum();
+                                let want = (net > 0) as i32;
+                                assert_eq!(
+                                    c, want,
+                                    "pixel {pix}, light {l}: {list:?} from {walls:?}"
+                                );
+                            }
+                        }
                     }
                 }
             }
