@@ -254,13 +254,19 @@ impl ObjectStage {
                     tris: Vec::with_capacity(walls.len()),
                     spans: Vec::new(),
                 };
+                let slot = Some((li as u16 + 1, true));
                 for wall in &walls {
-                    let slot = Some((li as u16 + 1, true));
-                    let from = out.tris.len();
                     raster::setup_into(&clip, wall.tri, w, h, wall.group, slot, &mut out.tris);
-                    for (i, t) in out.tris.iter().enumerate().skip(from) {
-                        t.wall_spans(w, h, |band, span| out.spans.push((i as u32, band, span)));
-                    }
+                }
+                // (At most one entry per band each touches, reserved: no copy as they grow.)
+                let most: i64 = out
+                    .tris
+                    .iter()
+                    .map(|t| 2 + (t.rows.1 - t.rows.0) / BAND_ROWS as i64)
+                    .sum();
+                out.spans.reserve(most.max(0) as usize);
+                for (i, t) in out.tris.iter().enumerate() {
+                    t.wall_spans(w, h, |band, span| out.spans.push((i as u32, band, span)));
                 }
                 let eye = c.containing(light, cam.eye);
                 let back: Vec<bool> = (0..c.tris.len())
@@ -469,6 +475,11 @@ impl Tris {
         kind: &'static str,
     ) -> Result<(), TooManyTriangles> {
         let ids = self.append(walls.tris, kind)?;
+        let mut count = vec![0usize; bins.len()];
+        walls.spans.iter().for_each(|s| count[s.1 as usize] += 1);
+        for (bin, n) in bins.iter_mut().zip(count) {
+            bin.reserve(n);
+        }
         for &(i, band, mut span) in &walls.spans {
             span.id = ids[i as usize];
             bins[band as usize].push(span);

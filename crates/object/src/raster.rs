@@ -790,16 +790,11 @@ fn strip_columns(edges: &[StripEdge; 3], ya: i64, yb: i64, width: usize) -> (i64
         }
         let (l, h) = if e.x1.is_nan() {
             let (xa, xb) = (e.x + e.k * (a - e.y), e.x + e.k * (b - e.y));
-            if xa < xb {
-                (xa, xb)
-            } else {
-                (xb, xa)
-            }
+            (xa.min(xb), xa.max(xb))
         } else {
             (e.x, e.x1)
         };
-        lo = if l < lo { l } else { lo };
-        hi = if h > hi { h } else { hi };
+        (lo, hi) = (lo.min(l), hi.max(h));
     }
     if lo > hi {
         return (1, 0);
@@ -1012,9 +1007,10 @@ impl ObjectStage {
             let (xa, xb, tb) = (e.xa as i64, e.xb as i64, e.xb as usize / TILE);
             let (za, zb) = (t.zplane[1] * centre(ya), t.zplane[1] * centre(yb));
             let finite = e.near != f64::NEG_INFINITY; // (its corners' depths are)
-                                                      // The same per tile column of the box (its part of the box, against the column's
-                                                      // farthest last surface in the band): only the columns from the first to the last
-                                                      // that may take the polygon are scanned.
+            let everyone = t.src == EVERYONE;
+            // The same per tile column of the box (its part of the box, against the column's
+            // farthest last surface in the band): only the columns from the first to the last
+            // that may take the polygon are scanned.
             let mut cols = (i64::MAX, i64::MIN);
             let ta = xa as usize / TILE;
             for (tx, &far) in tile_max.iter().enumerate().take(tb + 1).skip(ta) {
@@ -1066,17 +1062,17 @@ impl ObjectStage {
                         x = end + 1;
                         continue;
                     }
-                    for x in x..=end {
-                        let pix = r + x as usize;
-                        let last = last_depth[pix];
-                        if last == f64::NEG_INFINITY {
-                            continue;
-                        }
-                        if t.src != EVERYONE && (groups[pix] >> (t.src % 64)) & 1 == 0 {
-                            continue; // a tagged wall where its group does not show
-                        }
-                        let depth = depth_at(x, zy);
-                        if depth < last {
+                    // The pixel centres' x, `centre(x)` (a half-integer: exact), stepped by 1.
+                    let mut cx = x as f64 + 0.5;
+                    let (lo, hi) = (r + x as usize, r + end as usize + 1);
+                    for (pix, (&last, &shown)) in
+                        (lo..hi).zip(last_depth[lo..hi].iter().zip(&groups[lo..hi]))
+                    {
+                        let depth = t.zplane[0] * cx + zy + t.zplane[2];
+                        cx += 1.0;
+                        // (No depth is nearer than a pixel without surfaces' -inf.) A tagged
+                        // wall counts only where its group shows.
+                        if depth < last && (everyone || (shown >> (t.src % 64)) & 1 == 1) {
                             shadows.push((
                                 pix as u32,
                                 ShadowFragment {
@@ -1724,7 +1720,9 @@ mod tests {
                 if inside {
                     on_edges += tris.iter().any(|t| {
                         let [a, b, c] = t.v;
-                        [(a, b), (b, c), (c, a)].iter().any(|&(u, v)| edge(u, v, q) == 0)
+                        [(a, b), (b, c), (c, a)]
+                            .iter()
+                            .any(|&(u, v)| edge(u, v, q) == 0)
                     }) as usize;
                     assert_eq!(a.len(), 1, "{samples} samples, subsample {q:?}: {a:?}");
                     assert_eq!(t, a, "{samples} samples, subsample {q:?}");
@@ -1733,7 +1731,10 @@ mod tests {
                 }
             }
             // (The top-left rule was put to the test.)
-            assert!(on_edges > samples as usize, "{samples} samples: {on_edges} on edges");
+            assert!(
+                on_edges > samples as usize,
+                "{samples} samples: {on_edges} on edges"
+            );
         }
     }
 
