@@ -1478,12 +1478,13 @@ impl Counts {
             let want = casting
                 .count(tri, l, self.walls[l], own, (faces >> l) & 1 == 1)
                 .min(1);
+            // (The counter and `want` are 0 or 1: one shadow polygon at most.)
             let step = want - self.counter[l];
-            let depth = match self.depth[l] {
-                d if d == f64::NEG_INFINITY => sf.depth,
-                d => d,
-            };
-            for _ in 0..step.unsigned_abs() {
+            if step != 0 {
+                let depth = match self.depth[l] {
+                    d if d == f64::NEG_INFINITY => sf.depth,
+                    d => d,
+                };
                 out.push(Fragment::Shadow(ShadowFragment {
                     light: l as u16 + 1,
                     opens: step > 0,
