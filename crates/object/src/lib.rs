@@ -15,8 +15,8 @@ pub mod stream;
 use proof_scene::math::{self, V3};
 use proof_scene::{Interpolation, Material, Scene};
 use proof_stream::WorldLight;
+use raster::ScreenTri;
 pub use raster::{Band, Fragment, ShadowFragment, SurfaceFragment};
-use raster::{ScreenTri, WallSpan};
 
 /// Rows per band: the unit of work of one thread.
 pub const BAND_ROWS: u32 = 8;
@@ -48,7 +48,7 @@ pub struct ObjectStage {
     pub(crate) surfaces: Tris,
     pub(crate) shadows: Tris,
     pub(crate) surface_bins: Vec<Vec<u32>>,
-    pub(crate) shadow_bins: Vec<Vec<WallSpan>>,
+    pub(crate) shadow_bins: Vec<Vec<u32>>,
     /// Shadow triangles before clipping (for statistics).
     pub shadow_triangles: usize,
     /// What the lists need of the casting triangles (with shadows on).
@@ -250,23 +250,12 @@ impl ObjectStage {
             let walls = par_map(&pairs, |&(li, ci)| {
                 let (light, c) = (&stage.lights[li], &casters[ci]);
                 let walls = c.walls(light, length);
-                let mut out = WallChunk {
-                    tris: Vec::with_capacity(walls.len()),
-                    spans: Vec::new(),
-                };
-                let slot = Some((li as u16 + 1, true));
+                let mut out = Chunk::with_capacity(walls.len());
                 for wall in &walls {
+                    let slot = Some((li as u16 + 1, true));
+                    let from = out.tris.len();
                     raster::setup_into(&clip, wall.tri, w, h, wall.group, slot, &mut out.tris);
-                }
-                // (At most one entry per band each touches, reserved: no copy as they grow.)
-                let most: i64 = out
-                    .tris
-                    .iter()
-                    .map(|t| 2 + (t.rows.1 - t.rows.0) / BAND_ROWS as i64)
-                    .sum();
-                out.spans.reserve(most.max(0) as usize);
-                for (i, t) in out.tris.iter().enumerate() {
-                    t.wall_spans(w, h, |band, span| out.spans.push((i as u32, band, span)));
+                    out.bin_from(from, bands);
                 }
                 let eye = c.containing(light, cam.eye);
                 let back: Vec<bool> = (0..c.tris.len())
@@ -303,7 +292,7 @@ impl ObjectStage {
                 stage.shadow_triangles += count;
                 stage
                     .shadows
-                    .push_walls(sts, &mut stage.shadow_bins, "shadow polygons")?;
+                    .push(sts, &mut stage.shadow_bins, "shadow polygons")?;
                 cast.eye_total[li] += back + front.iter().map(|f| f.1).sum::<i32>();
                 for (g, k) in front {
                     cast.eye_group[g as usize * nl + li] += k;
@@ -450,89 +439,48 @@ impl Tris {
         self.len
     }
 
-    /// Append `chunk`'s triangles (in order), each id in its bands' bins.
+    /// Append `chunk`'s triangles (in order), each id in its bands' bins: into the last
+    /// chunk while it has room (many small objects, or lights × objects shadow volumes, would
+    /// otherwise use up the chunk ids), else as chunks of their own.
     fn push(
         &mut self,
         chunk: Chunk,
         bins: &mut [Vec<u32>],
         kind: &'static str,
     ) -> Result<(), TooManyTriangles> {
-        let ids = self.append(chunk.tris, kind)?;
-        for (&id, &(first, end)) in ids.iter().zip(&chunk.bands) {
-            for b in &mut bins[first as usize..=end as usize] {
-                b.push(id);
-            }
-        }
-        Ok(())
-    }
-
-    /// Append the shadow polygons `walls.tris` (in order), each of `walls.spans` in its band's
-    /// bin with its polygon's id.
-    fn push_walls(
-        &mut self,
-        walls: WallChunk,
-        bins: &mut [Vec<WallSpan>],
-        kind: &'static str,
-    ) -> Result<(), TooManyTriangles> {
-        let ids = self.append(walls.tris, kind)?;
-        let mut count = vec![0usize; bins.len()];
-        walls.spans.iter().for_each(|s| count[s.1 as usize] += 1);
-        for (bin, n) in bins.iter_mut().zip(count) {
-            bin.reserve(n);
-        }
-        for &(i, band, mut span) in &walls.spans {
-            span.id = ids[i as usize];
-            bins[band as usize].push(span);
-        }
-        Ok(())
-    }
-
-    /// Append `tris` (in order) and give their ids: into the last chunk while it has room
-    /// (many small objects, or lights × objects shadow volumes, would otherwise use up the
-    /// chunk ids), else as chunks of their own.
-    fn append(
-        &mut self,
-        tris: Vec<ScreenTri>,
-        kind: &'static str,
-    ) -> Result<Vec<u32>, TooManyTriangles> {
         const MAX: usize = 1 << CHUNK_BITS;
-        if tris.len() > MAX {
-            let mut ids = Vec::with_capacity(tris.len());
-            for part in tris.chunks(MAX) {
-                ids.extend(self.append(part.to_vec(), kind)?);
+        if chunk.tris.len() > MAX {
+            for (tris, bands) in chunk.tris.chunks(MAX).zip(chunk.bands.chunks(MAX)) {
+                let (tris, bands) = (tris.to_vec(), bands.to_vec());
+                self.push(Chunk { tris, bands }, bins, kind)?;
             }
-            return Ok(ids);
+            return Ok(());
         }
         let fits = self
             .chunks
             .last()
-            .is_some_and(|last| last.len() + tris.len() <= MAX);
+            .is_some_and(|last| last.len() + chunk.tris.len() <= MAX);
         if !fits {
             if self.chunks.len() as u64 >= MAX_CHUNKS as u64 {
                 return Err(TooManyTriangles {
                     kind,
-                    count: (self.len + tris.len()) as u64,
+                    count: (self.len + chunk.tris.len()) as u64,
                 });
             }
-            self.chunks.push(Vec::with_capacity(tris.len()));
+            self.chunks.push(Vec::with_capacity(chunk.tris.len()));
         }
         let c = (self.chunks.len() - 1) as u32;
         let last = self.chunks.last_mut().expect("a chunk was just ensured");
         let base = last.len() as u32;
-        let ids = (0..tris.len() as u32)
-            .map(|i| c << CHUNK_BITS | (base + i))
-            .collect();
-        self.len += tris.len();
-        last.extend(tris);
-        Ok(ids)
+        for (i, &(first, end)) in chunk.bands.iter().enumerate() {
+            for b in &mut bins[first as usize..=end as usize] {
+                b.push(c << CHUNK_BITS | (base + i as u32));
+            }
+        }
+        self.len += chunk.tris.len();
+        last.extend(chunk.tris);
+        Ok(())
     }
-}
-
-/// The shadow polygons of a set-up job and, per band each touches on screen, its entry in
-/// that band's bin (`(index in tris, band, entry)`, the id filled in when they are appended).
-struct WallChunk {
-    tris: Vec<ScreenTri>,
-    spans: Vec<(u32, u32, WallSpan)>,
 }
 
 /// `items.iter().map(f).collect()`, the items shared among the threads of rayon's pool one at

@@ -422,8 +422,6 @@ struct Scratch {
     /// Phase 2's surfaces, pixel after pixel, and each touched pixel with where its begin.
     surfaces: Vec<Fragment>,
     touched_pixels: Vec<(u32, u32)>,
-    /// Phase 3's entries of the bin that its first test lets through.
-    passing: Vec<WallSpan>,
     /// Phase 3's shadow polygons in the order found, then bucketed by pixel.
     shadows: Vec<(u32, ShadowFragment)>,
     shadow_start: Vec<u32>,
@@ -656,160 +654,57 @@ impl ScreenTri {
     }
 }
 
-/// A shadow polygon in the bin of a band it touches: its id, the columns within the image
-/// that hold every pixel centre it covers in the band's rows (`ScreenTri::slab_columns`), and
-/// its nearest depth over them (the least of the depths at the corners of those columns and
-/// rows, the depth being monotone in x and y; -inf where a corner's is not finite), found at
-/// set-up, so that a band skips most polygons without reading them.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct WallSpan {
-    pub(crate) id: u32,
-    pub(crate) xa: u32,
-    pub(crate) xb: u32,
-    pub(crate) near: f64,
-}
-
 impl ScreenTri {
-    /// Per band of the image (`width × height`) with pixel centres the shadow polygon may
-    /// cover, `f(band, entry)` (the entry's id left 0).
-    pub(crate) fn wall_spans(&self, width: u32, height: u32, mut f: impl FnMut(u32, WallSpan)) {
-        let bands = height.div_ceil(BAND_ROWS) as i64;
-        let first = (self.rows.0 / BAND_ROWS as i64).max(0);
-        let last = (self.rows.1 / BAND_ROWS as i64).min(bands - 1);
-        let s = SUBPIXEL as f64;
-        let centre = |v: i64| (v * SUBPIXEL + SUBPIXEL / 2) as f64 / s;
-        let depth_at = |x: i64, zy: f64| self.zplane[0] * centre(x) + zy + self.zplane[2];
-        let edges = self.strip_edges();
-        for band in first..=last {
-            // The band's rows, as `ObjectStage::band` takes them.
-            let y0 = band * BAND_ROWS as i64;
-            let y1 = (y0 + BAND_ROWS as i64).min(height as i64);
-            let (ya, yb) = (self.rows.0.max(y0), self.rows.1.min(y1 - 1));
-            if ya > yb {
-                continue;
-            }
-            let (xa, xb) = strip_columns(&edges, ya, yb, width as usize);
-            if xa > xb {
-                continue;
-            }
-            let (za, zb) = (self.zplane[1] * centre(ya), self.zplane[1] * centre(yb));
-            let corners = [
-                depth_at(xa, za),
-                depth_at(xb, za),
-                depth_at(xa, zb),
-                depth_at(xb, zb),
-            ];
-            let finite = corners.iter().fold(true, |ok, d| ok & d.is_finite());
-            let near = if finite {
-                corners
-                    .iter()
-                    .fold(f64::INFINITY, |m, &d| if d < m { d } else { m })
-            } else {
-                f64::NEG_INFINITY
-            };
-            let (xa, xb) = (xa as u32, xb as u32);
-            f(
-                band as u32,
-                WallSpan {
-                    id: 0,
-                    xa,
-                    xb,
-                    near,
-                },
-            );
-        }
-    }
-
-    /// Per edge, what `strip_columns` needs of it: its y range, a point, its dx/dy (1/256
-    /// pixel; a horizontal edge's x range in place of the point and the slope).
-    #[inline]
-    fn strip_edges(&self) -> [StripEdge; 3] {
-        map3([0, 1, 2], |i| {
+    /// The pixel columns, within `0..width`, that hold every pixel centre of rows `ya..=yb`
+    /// the triangle covers: the x extent of the triangle cut to the strip between the first
+    /// and the last row's centres (the vertices inside the strip and the edges' crossings of
+    /// its two lines), a pixel wider each side; empty (`lo > hi`) where no centre line meets
+    /// it. (A long thin triangle's extent within a band's rows, not its whole box.)
+    #[inline(always)]
+    fn slab_columns(&self, ya: i64, yb: i64, width: usize) -> (i64, i64) {
+        let (lo_y, hi_y) = (
+            (ya * SUBPIXEL + SUBPIXEL / 2) as f64,
+            (yb * SUBPIXEL + SUBPIXEL / 2) as f64,
+        );
+        // (Comparisons, not `min`/`max`: every value here is finite.)
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..3 {
             let (p, q) = (self.v[i], self.v[(i + 1) % 3]);
             let ([px, py], [qx, qy]) = (p.map(|c| c as f64), q.map(|c| c as f64));
-            let ys = if py < qy { (py, qy) } else { (qy, py) };
-            if py == qy {
-                StripEdge {
-                    ys,
-                    x: px.min(qx),
-                    y: py,
-                    k: 0.0,
-                    x1: px.max(qx),
-                }
+            // The edge's part within the strip: its ends' x.
+            let (e0, e1) = if py < qy { (py, qy) } else { (qy, py) };
+            let (a, b) = (
+                if e0 > lo_y { e0 } else { lo_y },
+                if e1 < hi_y { e1 } else { hi_y },
+            );
+            if a > b {
+                continue;
+            }
+            let (xa, xb) = if py == qy {
+                (px, qx)
             } else {
                 let k = (qx - px) / (qy - py);
-                StripEdge {
-                    ys,
-                    x: px,
-                    y: py,
-                    k,
-                    x1: f64::NAN,
-                }
-            }
-        })
-    }
-
-    /// The pixel columns of rows `ya..=yb` (`strip_columns` of its edges).
-    #[cfg(test)]
-    fn slab_columns(&self, ya: i64, yb: i64, width: usize) -> (i64, i64) {
-        strip_columns(&self.strip_edges(), ya, yb, width)
-    }
-}
-
-/// An edge of a screen triangle as `strip_columns` takes it.
-#[derive(Clone, Copy)]
-struct StripEdge {
-    ys: (f64, f64),
-    x: f64,
-    y: f64,
-    k: f64,
-    /// A horizontal edge's other end (NaN: not horizontal).
-    x1: f64,
-}
-
-/// The pixel columns, within `0..width`, that hold every pixel centre of rows `ya..=yb` that
-/// the triangle with `edges` covers: the x extent of the triangle cut to the strip between the
-/// first and the last row's centres (the ends of each edge's part within the strip), a pixel
-/// wider each side; empty (`lo > hi`) where no centre line meets it. (A long thin triangle's
-/// extent within a band's rows, not its whole box.)
-#[inline(always)]
-fn strip_columns(edges: &[StripEdge; 3], ya: i64, yb: i64, width: usize) -> (i64, i64) {
-    let (lo_y, hi_y) = (
-        (ya * SUBPIXEL + SUBPIXEL / 2) as f64,
-        (yb * SUBPIXEL + SUBPIXEL / 2) as f64,
-    );
-    // (Comparisons, not `min`/`max`: every value here is finite.)
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for e in edges {
-        let (a, b) = (
-            if e.ys.0 > lo_y { e.ys.0 } else { lo_y },
-            if e.ys.1 < hi_y { e.ys.1 } else { hi_y },
-        );
-        if a > b {
-            continue;
+                (px + k * (a - py), px + k * (b - py))
+            };
+            let (l, h) = if xa < xb { (xa, xb) } else { (xb, xa) };
+            lo = if l < lo { l } else { lo };
+            hi = if h > hi { h } else { hi };
         }
-        let (l, h) = if e.x1.is_nan() {
-            let (xa, xb) = (e.x + e.k * (a - e.y), e.x + e.k * (b - e.y));
-            (xa.min(xb), xa.max(xb))
-        } else {
-            (e.x, e.x1)
+        if lo > hi {
+            return (1, 0);
+        }
+        // Within a pixel of the computed extent (rounding is far below a pixel): a covered
+        // centre `(x + 1/2)·S` in `[lo, hi]` has `x` in `[lo/S - 1/2, hi/S - 1/2]`. (The floor
+        // as truncation less one where it went up: no call to `floor`.)
+        let floor = |v: f64| {
+            let t = v as i64;
+            t - ((t as f64) > v) as i64
         };
-        (lo, hi) = (lo.min(l), hi.max(h));
+        let s = SUBPIXEL as f64;
+        let xa = (floor(lo / s) - 1).max(0);
+        let xb = (floor(hi / s) + 1).min(width as i64 - 1);
+        (xa, xb)
     }
-    if lo > hi {
-        return (1, 0);
-    }
-    // Within a pixel of the computed extent (rounding is far below a pixel): a covered centre
-    // `(x + 1/2)·S` in `[lo, hi]` has `x` in `[lo/S - 1/2, hi/S - 1/2]`. (The floor as
-    // truncation less one where it went up: no call to `floor`.)
-    let floor = |v: f64| {
-        let t = v as i64;
-        t - ((t as f64) > v) as i64
-    };
-    let s = SUBPIXEL as f64;
-    let xa = (floor(lo / s) - 1).max(0);
-    let xb = (floor(hi / s) + 1).min(width as i64 - 1);
-    (xa, xb)
 }
 
 impl ObjectStage {
@@ -984,35 +879,55 @@ impl ObjectStage {
         let shadows = &mut sc.shadows;
         let s = SUBPIXEL as f64;
         let centre = |v: i64| (v * SUBPIXEL + SUBPIXEL / 2) as f64 / s;
-        // First from the bin alone (no polygon read): a polygon is skipped where every tile of
-        // its columns holds no last surface farther than its nearest depth there (where that
-        // is not finite, where every tile is empty).
         let bin = &self.shadow_bins[b as usize];
-        let passing = &mut sc.passing;
-        passing.clear();
-        passing.extend(bin.iter().filter(|e| {
-            let (ta, tb) = (e.xa as usize / TILE, e.xb as usize / TILE);
-            !tile_max[ta..=tb].iter().all(|&far| far <= e.near)
-        }));
-        for (i, e) in passing.iter().enumerate() {
-            if let Some(next) = passing.get(i + PREFETCH) {
-                prefetch(self.shadows.get(next.id));
+        for (i, &ti) in bin.iter().enumerate() {
+            if let Some(&next) = bin.get(i + PREFETCH) {
+                prefetch(self.shadows.get(next));
             }
-            let t = self.shadows.get(e.id);
+            let t = self.shadows.get(ti);
             let Some((light, opens)) = t.shadow else {
                 continue;
             };
             let depth_at = |x: i64, zy: f64| t.zplane[0] * centre(x) + zy + t.zplane[2];
             let (ya, yb) = (t.rows.0.max(y0 as i64), t.rows.1.min(y1 as i64 - 1));
-            let (xa, xb, tb) = (e.xa as i64, e.xb as i64, e.xb as usize / TILE);
+            if ya > yb {
+                continue;
+            }
+            // The columns of the pixels whose centre it may cover in these rows.
+            let (xa, xb) = t.slab_columns(ya, yb, w);
+            if xa > xb {
+                continue;
+            }
+            // Skipped where every tile's farthest last surface is no farther than the nearest
+            // corner (where a corner is not finite, where every tile is empty).
             let (za, zb) = (t.zplane[1] * centre(ya), t.zplane[1] * centre(yb));
-            let finite = e.near != f64::NEG_INFINITY; // (its corners' depths are)
+            let corners = [
+                depth_at(xa, za),
+                depth_at(xb, za),
+                depth_at(xa, zb),
+                depth_at(xb, zb),
+            ];
+            let finite = corners.iter().fold(true, |ok, d| ok & d.is_finite());
             let everyone = t.src == EVERYONE;
+            let near = if finite {
+                let [a, b, c, d] = corners;
+                let (ab, cd) = (if a < b { a } else { b }, if c < d { c } else { d });
+                if ab < cd {
+                    ab
+                } else {
+                    cd
+                }
+            } else {
+                f64::NEG_INFINITY
+            };
+            let (ta, tb) = (xa as usize / TILE, xb as usize / TILE);
+            if tile_max[ta..=tb].iter().all(|&far| far <= near) {
+                continue;
+            }
             // The same per tile column of the box (its part of the box, against the column's
             // farthest last surface in the band): only the columns from the first to the last
             // that may take the polygon are scanned.
             let mut cols = (i64::MAX, i64::MIN);
-            let ta = xa as usize / TILE;
             for (tx, &far) in tile_max.iter().enumerate().take(tb + 1).skip(ta) {
                 if far == f64::NEG_INFINITY {
                     continue;
