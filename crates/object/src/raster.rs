@@ -654,6 +654,59 @@ impl ScreenTri {
     }
 }
 
+impl ScreenTri {
+    /// The pixel columns, within `0..width`, that hold every pixel centre of rows `ya..=yb`
+    /// the triangle covers: the x extent of the triangle cut to the strip between the first
+    /// and the last row's centres (the vertices inside the strip and the edges' crossings of
+    /// its two lines), a pixel wider each side; empty (`lo > hi`) where no centre line meets
+    /// it. (A long thin triangle's extent within a band's rows, not its whole box.)
+    #[inline(always)]
+    fn slab_columns(&self, ya: i64, yb: i64, width: usize) -> (i64, i64) {
+        let (lo_y, hi_y) = (
+            (ya * SUBPIXEL + SUBPIXEL / 2) as f64,
+            (yb * SUBPIXEL + SUBPIXEL / 2) as f64,
+        );
+        // (Comparisons, not `min`/`max`: every value here is finite.)
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..3 {
+            let (p, q) = (self.v[i], self.v[(i + 1) % 3]);
+            let ([px, py], [qx, qy]) = (p.map(|c| c as f64), q.map(|c| c as f64));
+            // The edge's part within the strip: its ends' x.
+            let (e0, e1) = if py < qy { (py, qy) } else { (qy, py) };
+            let (a, b) = (
+                if e0 > lo_y { e0 } else { lo_y },
+                if e1 < hi_y { e1 } else { hi_y },
+            );
+            if a > b {
+                continue;
+            }
+            let (xa, xb) = if py == qy {
+                (px, qx)
+            } else {
+                let k = (qx - px) / (qy - py);
+                (px + k * (a - py), px + k * (b - py))
+            };
+            let (l, h) = if xa < xb { (xa, xb) } else { (xb, xa) };
+            lo = if l < lo { l } else { lo };
+            hi = if h > hi { h } else { hi };
+        }
+        if lo > hi {
+            return (1, 0);
+        }
+        // Within a pixel of the computed extent (rounding is far below a pixel): a covered
+        // centre `(x + 1/2)·S` in `[lo, hi]` has `x` in `[lo/S - 1/2, hi/S - 1/2]`. (The floor
+        // as truncation less one where it went up: no call to `floor`.)
+        let floor = |v: f64| {
+            let t = v as i64;
+            t - ((t as f64) > v) as i64
+        };
+        let s = SUBPIXEL as f64;
+        let xa = (floor(lo / s) - 1).max(0);
+        let xb = (floor(hi / s) + 1).min(width as i64 - 1);
+        (xa, xb)
+    }
+}
+
 impl ObjectStage {
     /// Rasterize band `b` (rows `b·BAND_ROWS ..`): z-resolve per subsample, then the shadow
     /// polygons on each pixel centre's ray.
@@ -661,113 +714,170 @@ impl ObjectStage {
         SCRATCH.with(|s| self.band_with(b, &mut s.borrow_mut()))
     }
 
+    /// `band` on this thread's buffers, phase by phase (each phase kept out of line, so that
+    /// a profile names it).
     fn band_with(&self, b: u32, sc: &mut Scratch) -> Band {
         let y0 = b * BAND_ROWS;
         let y1 = (y0 + BAND_ROWS).min(self.height);
-        let (w, n) = (self.width as usize, self.samples as usize);
-        let pixels = w * (y1 - y0) as usize;
+        let pixels = self.width as usize * (y1 - y0) as usize;
         let words = pixels.div_ceil(64);
-        // The z-buffer, its owners and the touched bits are left clear by every band (phase 2
-        // resets what phase 1 wrote), so only a new size, or a band that panicked part-way,
-        // needs the whole of them filled.
+        self.begin(sc, pixels, words);
+        // 1. The surfaces' depth test per subsample.
+        self.rasterize(b, y0, y1, sc);
+        // (Without walls in the band every count is 0, unless the eye is inside a volume.)
+        let walls = !self.shadow_bins[b as usize].is_empty();
+        let band = if walls || self.casting.as_ref().is_some_and(|c| c.any_eye) {
+            // 2. The surfaces per touched pixel, and which groups show there.
+            self.surfaces_for_shadows(y0, pixels, words, sc);
+            self.groups_shown(pixels, sc);
+            // 3. The shadow polygons on the pixel centres' rays, in front of the last surfaces.
+            sc.shadows.clear();
+            if walls {
+                self.tile_depths(y1 - y0, sc);
+                self.shadow_hits(b, y0, y1, sc);
+            }
+            // 4. Each pixel's surfaces and shadow polygons merged front to back, the shadow
+            // runs netted.
+            self.bucket_shadows(pixels, sc);
+            self.merge(y0, y1, pixels, sc)
+        } else {
+            // 2–4 with no shadow polygon: each list is its surfaces sorted by depth.
+            self.lists_without_shadows(y0, y1, pixels, words, sc)
+        };
+        sc.dirty = false;
+        band
+    }
+
+    /// Before a band: the z-buffer, its owners and the touched bits are left clear by every
+    /// band (phase 2 resets what phase 1 wrote), so only a new size, or a band that panicked
+    /// part-way, needs the whole of them filled.
+    #[inline(never)]
+    fn begin(&self, sc: &mut Scratch, pixels: usize, words: usize) {
+        let n = self.samples as usize;
         if sc.dirty || sc.zbuf.len() < pixels * n || sc.touched.len() < words {
             refill(&mut sc.zbuf, pixels * n, f64::INFINITY);
             refill(&mut sc.owner, pixels * n, u32::MAX);
             refill(&mut sc.touched, words, 0);
         }
         sc.dirty = true;
-        self.rasterize(b, y0, y1, sc);
-        // (Without walls in the band every count is 0, unless the eye is inside a volume.)
-        let has_shadows = !self.shadow_bins[b as usize].is_empty()
-            || self.casting.as_ref().is_some_and(|c| c.any_eye);
-        // 2. Per touched pixel (in order): the surviving surfaces, their masks, representative
-        // points, depths. A pixel no subsample of which any surface won has an empty list and,
-        // its last depth being -inf, takes no shadow polygon either, so only the touched
-        // pixels are visited; the others' offsets are filled in runs.
+    }
+
+    /// Phases 2–4 of a band without shadow polygons: each touched pixel's surfaces sorted
+    /// stably by depth (what `merge` makes of a list without shadow polygons), written
+    /// straight into the band.
+    #[inline(never)]
+    fn lists_without_shadows(
+        &self,
+        y0: u32,
+        y1: u32,
+        pixels: usize,
+        words: usize,
+        sc: &mut Scratch,
+    ) -> Band {
         let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
-        let mut fragments: Vec<Fragment> = Vec::new();
-        if has_shadows {
-            refill(&mut sc.last_depth, pixels, f64::NEG_INFINITY);
-            sc.surfaces.clear();
-            sc.touched_pixels.clear();
-            let mut surfaces = std::mem::take(&mut sc.surfaces);
-            self.resolve(
-                y0,
-                words,
-                sc,
-                &mut surfaces,
-                false,
-                |sc, pix, start, depth| {
-                    sc.touched_pixels.push((pix as u32, start as u32));
-                    sc.last_depth[pix] = depth;
-                },
-            );
-            // Per pixel, the groups (mod 64) of its surfaces seen from their front: the
-            // tagged walls of other groups are not collected there (no surface would see
-            // them).
-            refill(&mut sc.groups, pixels, 0);
-            if let Some(c) = &self.casting {
-                for (i, &(pix, first)) in sc.touched_pixels.iter().enumerate() {
-                    let end = sc
-                        .touched_pixels
-                        .get(i + 1)
-                        .map_or(surfaces.len(), |t| t.1 as usize);
-                    for f in &surfaces[first as usize..end] {
-                        if let Fragment::Surface(sf) = f {
-                            let tri = sf.tri as usize;
-                            if c.spares(tri) {
-                                sc.groups[pix as usize] |= 1 << (c.group[tri] % 64);
-                            }
-                        }
+        let touched: usize = sc.touched[..words]
+            .iter()
+            .map(|t| t.count_ones() as usize)
+            .sum();
+        let mut fragments: Vec<Fragment> = Vec::with_capacity(touched);
+        self.resolve(y0, words, sc, &mut fragments, true, |_, pix, start, _| {
+            offsets.resize(pix, start as u32);
+            offsets.push(start as u32);
+        });
+        offsets.resize(pixels + 1, fragments.len() as u32);
+        Band {
+            y0,
+            y1,
+            width: self.width,
+            offsets,
+            fragments,
+        }
+    }
+
+    /// Phase 2 of a band with shadow polygons: per touched pixel (in order) its surviving
+    /// surfaces, their masks, representative points and depths into `sc.surfaces`, where each
+    /// begins into `sc.touched_pixels`, and its last surface's depth into `sc.last_depth`. A
+    /// pixel no subsample of which any surface won has an empty list and, its last depth being
+    /// -inf, takes no shadow polygon either, so only the touched pixels are visited.
+    #[inline(never)]
+    fn surfaces_for_shadows(&self, y0: u32, pixels: usize, words: usize, sc: &mut Scratch) {
+        refill(&mut sc.last_depth, pixels, f64::NEG_INFINITY);
+        sc.surfaces.clear();
+        sc.touched_pixels.clear();
+        let mut surfaces = std::mem::take(&mut sc.surfaces);
+        self.resolve(
+            y0,
+            words,
+            sc,
+            &mut surfaces,
+            false,
+            |sc, pix, start, depth| {
+                sc.touched_pixels.push((pix as u32, start as u32));
+                sc.last_depth[pix] = depth;
+            },
+        );
+        sc.surfaces = surfaces;
+    }
+
+    /// Phase 2, last: per pixel the groups (mod 64) of its surfaces seen from their front, into
+    /// `sc.groups`. The tagged walls of other groups are not collected there (no surface would
+    /// see them).
+    #[inline(never)]
+    fn groups_shown(&self, pixels: usize, sc: &mut Scratch) {
+        refill(&mut sc.groups, pixels, 0);
+        let Some(c) = &self.casting else {
+            return;
+        };
+        let (touched, surfaces) = (&sc.touched_pixels, &sc.surfaces);
+        for (i, &(pix, first)) in touched.iter().enumerate() {
+            let end = touched.get(i + 1).map_or(surfaces.len(), |t| t.1 as usize);
+            for f in &surfaces[first as usize..end] {
+                if let Fragment::Surface(sf) = f {
+                    let tri = sf.tri as usize;
+                    if c.spares(tri) {
+                        sc.groups[pix as usize] |= 1 << (c.group[tri] % 64);
                     }
                 }
             }
-            sc.surfaces = surfaces;
-        } else {
-            // No shadow polygon: each list is its surfaces sorted stably by depth (phase 4
-            // below with no shadow polygon), written straight into the band.
-            let touched: usize = sc.touched[..words]
-                .iter()
-                .map(|t| t.count_ones() as usize)
-                .sum();
-            fragments.reserve(touched);
-            self.resolve(y0, words, sc, &mut fragments, true, |_, pix, start, _| {
-                offsets.resize(pix, start as u32);
-                offsets.push(start as u32);
-            });
-            offsets.resize(pixels + 1, fragments.len() as u32);
-            sc.dirty = false;
-            return Band {
-                y0,
-                y1,
-                width: self.width,
-                offsets,
-                fragments,
-            };
         }
-        let last_depth = &mut sc.last_depth;
-        let groups = &sc.groups;
-        let s = SUBPIXEL as f64;
-        // 3. Shadow polygons on the pixel centre's ray, in front of the pixel's last surface.
-        // A polygon's computed depth `fl(fl(fl(a·X) + fl(b·Y)) + c)` is monotone in X and in Y
-        // (each rounding is), so over a rectangle of pixel centres its least value is at a
-        // corner: where that is no nearer than every last surface of the rectangle's tiles, no
-        // pixel would take it, and it is skipped whole (per band, then per row and tile).
-        let rows = (y1 - y0) as usize;
+    }
+
+    /// Phase 3, first: the farthest last surface per tile of `TILE` pixels of each row (rows
+    /// `1..=rows` of `sc.tile_max`) and of the whole band (row 0), for `shadow_hits` to skip
+    /// the polygons and tiles no pixel of which would take them.
+    #[inline(never)]
+    fn tile_depths(&self, rows: u32, sc: &mut Scratch) {
+        let w = self.width as usize;
         let tiles = w.div_ceil(TILE);
-        refill(&mut sc.tile_max, (rows + 1) * tiles, f64::NEG_INFINITY);
+        refill(
+            &mut sc.tile_max,
+            (rows as usize + 1) * tiles,
+            f64::NEG_INFINITY,
+        );
         let tile_max = &mut sc.tile_max;
-        if !self.shadow_bins[b as usize].is_empty() {
-            for (r, row) in last_depth.chunks(w).enumerate() {
-                for (tx, tile) in row.chunks(TILE).enumerate() {
-                    let far = tile.iter().fold(f64::NEG_INFINITY, |m, &d| m.max(d));
-                    tile_max[(r + 1) * tiles + tx] = far;
-                    tile_max[tx] = tile_max[tx].max(far); // row 0: the whole band's
-                }
+        for (r, row) in sc.last_depth[..rows as usize * w].chunks(w).enumerate() {
+            for (tx, tile) in row.chunks(TILE).enumerate() {
+                let far = tile.iter().fold(f64::NEG_INFINITY, |m, &d| m.max(d));
+                tile_max[(r + 1) * tiles + tx] = far;
+                tile_max[tx] = tile_max[tx].max(far); // row 0: the whole band's
             }
         }
+    }
+
+    /// Phase 3: the shadow polygons of band `b` on each pixel centre's ray in front of the
+    /// pixel's last surface, appended to `sc.shadows` with their pixel, polygon by polygon.
+    ///
+    /// A polygon's computed depth `fl(fl(fl(a·X) + fl(b·Y)) + c)` is monotone in X and in Y
+    /// (each rounding is), so over a rectangle of pixel centres its least value is at a
+    /// corner: where that is no nearer than every last surface of the rectangle's tiles, no
+    /// pixel would take it, and it is skipped whole (per band, then per row and tile).
+    #[inline(never)]
+    fn shadow_hits(&self, b: u32, y0: u32, y1: u32, sc: &mut Scratch) {
+        let w = self.width as usize;
+        let tiles = w.div_ceil(TILE);
+        let (last_depth, groups, tile_max) = (&sc.last_depth, &sc.groups, &sc.tile_max);
         let shadows = &mut sc.shadows;
-        shadows.clear();
+        let s = SUBPIXEL as f64;
         let centre = |v: i64| (v * SUBPIXEL + SUBPIXEL / 2) as f64 / s;
         let bin = &self.shadow_bins[b as usize];
         for (i, &ti) in bin.iter().enumerate() {
@@ -783,20 +893,13 @@ impl ObjectStage {
             if ya > yb {
                 continue;
             }
-            // The band: the triangle's pixel box, a pixel wider each side.
-            let xs = t.v.map(|p| p[0].div_euclid(SUBPIXEL));
-            let xa = (xs.iter().min().copied().unwrap_or(0) - 1).max(0);
-            let xb = (xs.iter().max().copied().unwrap_or(0) + 1).min(w as i64 - 1);
+            // The columns of the pixels whose centre it may cover in these rows.
+            let (xa, xb) = t.slab_columns(ya, yb, w);
             if xa > xb {
                 continue;
             }
-            let (ta, tb) = (xa as usize / TILE, xb as usize / TILE);
-            let band_max = tile_max[ta..=tb]
-                .iter()
-                .fold(f64::NEG_INFINITY, |m, &d| m.max(d));
-            if band_max == f64::NEG_INFINITY {
-                continue;
-            }
+            // Skipped where every tile's farthest last surface is no farther than the nearest
+            // corner (where a corner is not finite, where every tile is empty).
             let (za, zb) = (t.zplane[1] * centre(ya), t.zplane[1] * centre(yb));
             let corners = [
                 depth_at(xa, za),
@@ -804,10 +907,48 @@ impl ObjectStage {
                 depth_at(xa, zb),
                 depth_at(xb, zb),
             ];
-            if corners.iter().all(|d| d.is_finite()) && corners.iter().all(|&d| d >= band_max) {
+            let finite = corners.iter().fold(true, |ok, d| ok & d.is_finite());
+            let everyone = t.src == EVERYONE;
+            let near = if finite {
+                let [a, b, c, d] = corners;
+                let (ab, cd) = (if a < b { a } else { b }, if c < d { c } else { d });
+                if ab < cd {
+                    ab
+                } else {
+                    cd
+                }
+            } else {
+                f64::NEG_INFINITY
+            };
+            let (ta, tb) = (xa as usize / TILE, xb as usize / TILE);
+            if tile_max[ta..=tb].iter().all(|&far| far <= near) {
                 continue;
             }
-            let finite = corners.iter().all(|d| d.is_finite());
+            // The same per tile column of the box (its part of the box, against the column's
+            // farthest last surface in the band): only the columns from the first to the last
+            // that may take the polygon are scanned.
+            let mut cols = (i64::MAX, i64::MIN);
+            for (tx, &far) in tile_max.iter().enumerate().take(tb + 1).skip(ta) {
+                if far == f64::NEG_INFINITY {
+                    continue;
+                }
+                let x0 = ((tx * TILE) as i64).max(xa);
+                let x1 = ((tx * TILE + TILE - 1) as i64).min(xb);
+                let c = [
+                    depth_at(x0, za),
+                    depth_at(x1, za),
+                    depth_at(x0, zb),
+                    depth_at(x1, zb),
+                ];
+                let finite = c.iter().fold(true, |ok, d| ok & d.is_finite());
+                if finite && c.iter().fold(true, |ok, &d| ok & (d >= far)) {
+                    continue;
+                }
+                cols = (cols.0.min(x0), x1);
+            }
+            if cols.0 > cols.1 {
+                continue;
+            }
             // The rows' pixels whose centre the polygon covers: `centre_span`'s, carried from
             // row to row (the same edge tests at the centre's offset).
             let [p0, p1, p2] = t.v;
@@ -816,8 +957,8 @@ impl ObjectStage {
             let reach = map3(edges, |(u, v)| {
                 (v[0] - u[0]) * half - (v[1] - u[1]) * half - !owns_edge(u, v) as i64
             });
-            let mut spans = Spans::new(edges, reach, ya, (0, w as i64 - 1));
-            for y in ya..=yb {
+            let mut spans = Spans::new(edges, reach, ya, cols);
+            for y in ya..yb + 1 {
                 let (xa, xb) = spans.next();
                 if xa > xb {
                     continue;
@@ -836,17 +977,17 @@ impl ObjectStage {
                         x = end + 1;
                         continue;
                     }
-                    for x in x..=end {
-                        let pix = r + x as usize;
-                        let last = last_depth[pix];
-                        if last == f64::NEG_INFINITY {
-                            continue;
-                        }
-                        if t.src != EVERYONE && (groups[pix] >> (t.src % 64)) & 1 == 0 {
-                            continue; // a tagged wall where its group does not show
-                        }
-                        let depth = depth_at(x, zy);
-                        if depth < last {
+                    // The pixel centres' x, `centre(x)` (a half-integer: exact), stepped by 1.
+                    let mut cx = x as f64 + 0.5;
+                    let (lo, hi) = (r + x as usize, r + end as usize + 1);
+                    for (pix, (&last, &shown)) in
+                        (lo..hi).zip(last_depth[lo..hi].iter().zip(&groups[lo..hi]))
+                    {
+                        let depth = t.zplane[0] * cx + zy + t.zplane[2];
+                        cx += 1.0;
+                        // (No depth is nearer than a pixel without surfaces' -inf.) A tagged
+                        // wall counts only where its group shows.
+                        if depth < last && (everyone || (shown >> (t.src % 64)) & 1 == 1) {
                             shadows.push((
                                 pix as u32,
                                 ShadowFragment {
@@ -862,11 +1003,15 @@ impl ObjectStage {
                 }
             }
         }
-        // 4. Front to back per pixel; at equal depth a surface precedes a shadow polygon.
-        // Shadow polygons bucketed by pixel (a stable counting sort); each pixel's list is its
-        // surfaces, then its shadow polygons, in the order found, sorted stably by depth.
+    }
+
+    /// Phase 4, first: `sc.shadows` bucketed by pixel (a stable counting sort) into
+    /// `sc.shadow_sorted`; `sc.shadow_start[i]` is then the end of pixel `i`'s shadow polygons
+    /// (the start of pixel `i + 1`'s).
+    #[inline(never)]
+    fn bucket_shadows(&self, pixels: usize, sc: &mut Scratch) {
         refill(&mut sc.shadow_start, pixels + 1, 0);
-        let start = &mut sc.shadow_start;
+        let (start, shadows) = (&mut sc.shadow_start, &sc.shadows);
         for it in shadows.iter() {
             start[it.0 as usize + 1] += 1;
         }
@@ -888,18 +1033,26 @@ impl ObjectStage {
             sorted[*k as usize] = f;
             *k += 1;
         }
-        // `start[i]` is now the end of pixel i's shadow polygons (the start of pixel i + 1's).
-        // Every shadow polygon kept is on a touched pixel (the others' last depth is -inf).
+    }
+
+    /// Phase 4: per touched pixel, its surfaces and shadow polygons front to back (at equal
+    /// depth a surface before a shadow polygon: each list its surfaces, then its shadow
+    /// polygons in the order found, sorted stably by depth), walked with the shadow counts so
+    /// that before each surface only the shadow polygons that bring the counters to what it
+    /// must see are emitted (`Counts`). Every shadow polygon kept is on a touched pixel (the
+    /// others' last depth is -inf), and every touched pixel has a surface.
+    #[inline(never)]
+    fn merge(&self, y0: u32, y1: u32, pixels: usize, sc: &mut Scratch) -> Band {
         let shadow = |f: &Fragment| matches!(f, Fragment::Shadow(_));
-        let surfaces = &sc.surfaces;
-        fragments.reserve(surfaces.len());
-        let list = &mut sc.list;
+        let (start, sorted) = (&sc.shadow_start, &sc.shadow_sorted);
+        let (surfaces, touched, list) = (&sc.surfaces, &sc.touched_pixels, &mut sc.list);
+        let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
+        let mut fragments: Vec<Fragment> = Vec::with_capacity(surfaces.len());
         let casting = self
             .casting
             .as_ref()
             .expect("shadow polygons without casting data");
         let mut counts = Counts::new(casting.lights);
-        let touched = &sc.touched_pixels;
         for (i, &(pix, first)) in touched.iter().enumerate() {
             let pix = pix as usize;
             offsets.resize(pix, fragments.len() as u32);
@@ -908,14 +1061,11 @@ impl ObjectStage {
             let surf = &surfaces[first as usize..end];
             let shadow_begin = if pix == 0 { 0 } else { start[pix - 1] as usize };
             let shad = &sorted[shadow_begin..start[pix] as usize];
-            if surf.is_empty() {
-                continue; // shadow polygons behind the last surface change nothing
-            }
             counts.clear();
-            if surf.len() == 1 {
+            if let [only] = surf {
                 // One surface (most pixels): every shadow polygon kept lies in front of it.
                 shad.iter().for_each(|s| counts.wall(s));
-                counts.surface(self, &surf[0], &mut fragments);
+                counts.surface(self, only, &mut fragments);
                 continue;
             }
             list.clear();
@@ -935,7 +1085,6 @@ impl ObjectStage {
             // (Shadow polygons behind the last surface change nothing.)
         }
         offsets.resize(pixels + 1, fragments.len() as u32);
-        sc.dirty = false;
         Band {
             y0,
             y1,
@@ -948,6 +1097,7 @@ impl ObjectStage {
     /// Phase 1 of `band`: the surfaces' depth test per subsample (a smaller `z_ndc` is
     /// nearer; at equal depth the earlier triangle keeps the subsample). Writes the nearest
     /// depth and its screen triangle per subsample, and marks the pixels touched.
+    #[inline(never)]
     fn rasterize(&self, b: u32, y0: u32, y1: u32, sc: &mut Scratch) {
         let (w, n) = (self.width as usize, self.samples as usize);
         let (zbuf, owner, touched) = (&mut sc.zbuf, &mut sc.owner, &mut sc.touched);
@@ -1053,6 +1203,7 @@ impl ObjectStage {
     /// depth (a surface-only list of phase 4); `pixel(sc, pix, start, last)` is told where
     /// the pixel's begin and the farthest depth among them (-inf if none is greater). Resets
     /// the z-buffer entries, owners and touched bits it reads.
+    #[inline(never)]
     fn resolve(
         &self,
         y0: u32,
@@ -1165,6 +1316,8 @@ struct Counts {
     depth: Vec<f64>,
     /// `(group, light, net)` of the walls of groups so far.
     groups: Vec<(u32, u16, i32)>,
+    /// Per light, a surface's own group's net count (`surface`'s working vector).
+    own: Vec<i32>,
 }
 
 impl Counts {
@@ -1174,6 +1327,7 @@ impl Counts {
             counter: vec![0; lights],
             depth: vec![f64::NEG_INFINITY; lights],
             groups: Vec::new(),
+            own: vec![0; lights],
         }
     }
 
@@ -1224,28 +1378,28 @@ impl Counts {
             0
         };
         let group = casting.group[tri];
+        // Per light, the net count of its own group's walls so far (one pass over them).
+        self.own.fill(0);
+        if group != EVERYONE {
+            for g in self.groups.iter().filter(|g| g.0 == group) {
+                self.own[g.1 as usize - 1] += g.2;
+            }
+        }
         let first = out.len();
         for l in 0..self.walls.len() {
-            let own = if group == EVERYONE || self.groups.is_empty() {
-                0
-            } else {
-                self.groups
-                    .iter()
-                    .filter(|g| g.0 == group && g.1 as usize == l + 1)
-                    .map(|g| g.2)
-                    .sum()
-            };
+            let own = self.own[l];
             // Only zero or not matters to the counter (section 3.3): a surface in several
             // volumes needs it at 1, not at their number (interpretation 23).
             let want = casting
                 .count(tri, l, self.walls[l], own, (faces >> l) & 1 == 1)
                 .min(1);
+            // (The counter and `want` are 0 or 1: one shadow polygon at most.)
             let step = want - self.counter[l];
-            let depth = match self.depth[l] {
-                d if d == f64::NEG_INFINITY => sf.depth,
-                d => d,
-            };
-            for _ in 0..step.unsigned_abs() {
+            if step != 0 {
+                let depth = match self.depth[l] {
+                    d if d == f64::NEG_INFINITY => sf.depth,
+                    d => d,
+                };
                 out.push(Fragment::Shadow(ShadowFragment {
                     light: l as u16 + 1,
                     opens: step > 0,
@@ -1286,6 +1440,7 @@ fn sort_stable<T: Copy>(v: &mut [T], cmp: impl Fn(&T, &T) -> std::cmp::Ordering)
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proof_stream::WorldLight;
 
     /// A fixed-seed generator (printed by the test on failure through the triangle).
     fn lcg(state: &mut u64) -> i64 {
@@ -1332,6 +1487,327 @@ mod tests {
             rows: (0, 0),
             zplane: [0.0; 3],
         })
+    }
+
+    /// A screen triangle of the vertices `v` (1/256 pixel) at the constant depth `z`, set up as
+    /// `fan_triangle` sets one up; `None` where it is degenerate.
+    fn flat_tri(mut v: [[i64; 2]; 3], z: f64, src: u32) -> Option<ScreenTri> {
+        let area2 = edge(v[0], v[1], v[2]);
+        if area2 == 0 {
+            return None;
+        }
+        if area2 < 0 {
+            v.swap(1, 2);
+        }
+        let ys = v.map(|p| p[1].div_euclid(SUBPIXEL));
+        Some(ScreenTri {
+            v,
+            area2: area2.abs(),
+            z: [z; 3],
+            inv_w: [1.0; 3],
+            bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            src,
+            shadow: None,
+            rows: (*ys.iter().min().unwrap(), *ys.iter().max().unwrap()),
+            zplane: [0.0, 0.0, z],
+        })
+    }
+
+    /// An object stage of the screen triangles `tris` alone (no sources, lights or shadows).
+    fn stage_of(width: u32, height: u32, samples: u32, tris: &[ScreenTri]) -> ObjectStage {
+        let bands = height.div_ceil(BAND_ROWS) as usize;
+        let mut stage = ObjectStage {
+            width,
+            height,
+            samples,
+            pattern: proof_scene::samples::pattern(samples),
+            interpolation: Interpolation::Linear,
+            sources: Vec::new(),
+            lights: Vec::new(),
+            ambient: None,
+            surfaces: crate::Tris::default(),
+            shadows: crate::Tris::default(),
+            surface_bins: vec![Vec::new(); bands],
+            shadow_bins: vec![Vec::new(); bands],
+            shadow_triangles: 0,
+            casting: None,
+        };
+        let mut chunk = crate::Chunk::with_capacity(tris.len());
+        chunk.tris.extend_from_slice(tris);
+        chunk.bin_from(0, bands);
+        stage
+            .surfaces
+            .push(chunk, &mut stage.surface_bins, "surfaces")
+            .unwrap();
+        stage
+    }
+
+    /// Per subsample (`(y · width + x) · samples + s`), the source triangles whose fragments
+    /// hold it in the stage's bands, and each pixel's list checked in depth order.
+    fn owners(stage: &ObjectStage) -> Vec<Vec<u32>> {
+        let (w, n) = (stage.width as usize, stage.samples as usize);
+        let mut out = vec![Vec::new(); w * stage.height as usize * n];
+        for b in 0..stage.bands() {
+            let band = stage.band(b);
+            for y in band.y0..band.y1 {
+                for x in 0..stage.width {
+                    let list = band.pixel(x, y);
+                    for pair in list.windows(2) {
+                        assert!(pair[0].depth() <= pair[1].depth(), "({x}, {y}): {list:?}");
+                    }
+                    for f in list {
+                        let Fragment::Surface(f) = f else {
+                            panic!("a shadow polygon without shadows");
+                        };
+                        for s in (0..n).filter(|&s| (f.mask >> s) & 1 == 1) {
+                            out[(y as usize * w + x as usize) * n + s].push(f.tri);
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// A mesh of triangles sharing their edges, tiling a rectangle (its inner vertices moved
+    /// off the grid, many onto subsample positions, so that edges pass through subsamples),
+    /// covers each subsample inside the rectangle exactly once and none outside, one triangle
+    /// at a time as all together.
+    #[test]
+    fn shared_edges_neither_gap_nor_double() {
+        let (w, h, mut seed) = (40u32, 32u32, 0xed9e_u64);
+        for samples in [1u32, 4, 16] {
+            // Every vertex on a multiple of 8, the subsamples' offsets odd multiples of 8 (16
+            // subsamples): many edges pass through subsamples.
+            let (cols, rows, cell) = (6usize, 5usize, 5 * SUBPIXEL + 48);
+            let (x0, y0) = (3 * SUBPIXEL + 16, 2 * SUBPIXEL + 32);
+            let (x1, y1) = (x0 + cols as i64 * cell, y0 + rows as i64 * cell);
+            // Jitter in multiples of 8, up to a quarter cell (every quad stays convex), none
+            // for half the coordinates (vertical and horizontal edges).
+            let mut jitter = || (lcg(&mut seed) % 2) * (lcg(&mut seed) % 81 - 40) * 8;
+            let mut p = vec![[0i64; 2]; (cols + 1) * (rows + 1)];
+            for j in 0..=rows {
+                for i in 0..=cols {
+                    let mut q = [x0 + i as i64 * cell, y0 + j as i64 * cell];
+                    if i > 0 && i < cols {
+                        q[0] += jitter();
+                    }
+                    if j > 0 && j < rows {
+                        q[1] += jitter();
+                    }
+                    p[j * (cols + 1) + i] = q;
+                }
+            }
+            let mut tris = Vec::new();
+            for j in 0..rows {
+                for i in 0..cols {
+                    let at = |di: usize, dj: usize| p[(j + dj) * (cols + 1) + i + di];
+                    let (a, b, c, d) = (at(0, 0), at(1, 0), at(1, 1), at(0, 1));
+                    // The quad's diagonals alternate.
+                    let halves = if (i + j) % 2 == 0 {
+                        [[a, b, c], [a, c, d]]
+                    } else {
+                        [[a, b, d], [b, c, d]]
+                    };
+                    for v in halves {
+                        let z = 0.1 + 0.001 * tris.len() as f64;
+                        tris.push(flat_tri(v, z, tris.len() as u32).expect("a proper triangle"));
+                    }
+                }
+            }
+            let mut alone = vec![Vec::new(); (w * h * samples) as usize];
+            for t in &tris {
+                for (k, o) in owners(&stage_of(w, h, samples, &[*t]))
+                    .into_iter()
+                    .enumerate()
+                {
+                    alone[k].extend(o);
+                }
+            }
+            let together = owners(&stage_of(w, h, samples, &tris));
+            let pattern = proof_scene::samples::pattern(samples);
+            let mut on_edges = 0;
+            for (k, (a, t)) in alone.iter().zip(&together).enumerate() {
+                let (pix, s) = (k / samples as usize, k % samples as usize);
+                let (x, y) = ((pix % w as usize) as i64, (pix / w as usize) as i64);
+                let q = [x * SUBPIXEL + pattern[s].0, y * SUBPIXEL + pattern[s].1];
+                let inside = q[0] > x0 && q[0] < x1 && q[1] > y0 && q[1] < y1;
+                let outside = q[0] < x0 || q[0] > x1 || q[1] < y0 || q[1] > y1;
+                if inside {
+                    on_edges += tris.iter().any(|t| {
+                        let [a, b, c] = t.v;
+                        [(a, b), (b, c), (c, a)]
+                            .iter()
+                            .any(|&(u, v)| edge(u, v, q) == 0)
+                    }) as usize;
+                    assert_eq!(a.len(), 1, "{samples} samples, subsample {q:?}: {a:?}");
+                    assert_eq!(t, a, "{samples} samples, subsample {q:?}");
+                } else if outside {
+                    assert!(a.is_empty() && t.is_empty(), "{samples} samples, {q:?}");
+                }
+            }
+            // (The top-left rule was put to the test.)
+            assert!(
+                on_edges > samples as usize,
+                "{samples} samples: {on_edges} on edges"
+            );
+        }
+    }
+
+    /// Overlapping triangles at different depths: each subsample goes to the nearest of the
+    /// triangles that cover it (each rasterized alone), each list is in depth order (checked
+    /// by `owners`), a pixel's masks are disjoint.
+    #[test]
+    fn depth_order() {
+        let (w, h, mut seed) = (64u32, 24u32, 0xde97_u64);
+        for samples in [1u32, 4, 16] {
+            let mut tris = Vec::new();
+            while tris.len() < 24 {
+                let Some(t) = random_tri(&mut seed, true) else {
+                    continue;
+                };
+                let z = (lcg(&mut seed) % 1000) as f64 / 1000.0 + tris.len() as f64 * 1e-6;
+                // (Within the image's rows, as `fan_triangle` keeps them.)
+                match flat_tri(t.v, z, tris.len() as u32) {
+                    Some(t) if t.rows.1 >= 0 && t.rows.0 < h as i64 => tris.push(t),
+                    _ => {}
+                }
+            }
+            let mut alone = vec![Vec::new(); (w * h * samples) as usize];
+            for t in &tris {
+                for (k, o) in owners(&stage_of(w, h, samples, &[*t]))
+                    .into_iter()
+                    .enumerate()
+                {
+                    alone[k].extend(o);
+                }
+            }
+            let together = owners(&stage_of(w, h, samples, &tris));
+            for (k, (a, t)) in alone.iter().zip(&together).enumerate() {
+                let nearest = a
+                    .iter()
+                    .copied()
+                    .min_by(|&i, &j| tris[i as usize].z[0].total_cmp(&tris[j as usize].z[0]));
+                assert_eq!(t.len(), nearest.is_some() as usize, "subsample {k}: {t:?}");
+                assert_eq!(t.first().copied(), nearest, "subsample {k}: {a:?}");
+            }
+        }
+    }
+
+    /// The columns a band's shadow-polygon scan starts from hold every pixel of those rows
+    /// whose centre the triangle covers.
+    #[test]
+    fn strip_columns_hold_every_covered_centre() {
+        let (width, mut seed) = (64u32, 0x5791_u64);
+        for _ in 0..4000 {
+            let Some(t) = random_tri(&mut seed, true) else {
+                continue;
+            };
+            let ya = lcg(&mut seed) % 80 - 10;
+            let yb = ya + lcg(&mut seed) % 9;
+            let (lo, hi) = t.slab_columns(ya, yb, width as usize);
+            for y in ya..=yb {
+                for x in 0..width as i64 {
+                    let centre = [x * SUBPIXEL + SUBPIXEL / 2, y * SUBPIXEL + SUBPIXEL / 2];
+                    if t.covers(centre) {
+                        assert!(x >= lo && x <= hi, "{:?} rows {ya}..={yb}: {x}", t.v);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The merge nets each pixel's run of shadow polygons in front of each surface: walking a
+    /// list's shadow polygons (+1 opens, −1 closes) brings every light's counter, at each
+    /// surface, to 1 where the walls in front of it (all of them, counted one by one) leave a
+    /// positive count and to 0 where they do not.
+    #[test]
+    fn netting_shadow_runs_leaves_every_surfaces_count() {
+        let (w, lights, mut seed) = (8u32, 3usize, 0x9e77_u64);
+        let mut stage = stage_of(w, BAND_ROWS, 1, &[]);
+        let light = WorldLight::Directional {
+            direction: [0.0, 1.0, 0.0],
+            intensity: [0.1; 3],
+        };
+        stage.lights = vec![light; lights];
+        stage.casting = Some(crate::Casting {
+            front_seen: vec![false; 8],
+            group: vec![EVERYONE; 8],
+            back: vec![0; 8],
+            words: 1,
+            eye_total: vec![0; lights],
+            eye_group: Vec::new(),
+            lights,
+            any_eye: false,
+        });
+        let pixels = (w * BAND_ROWS) as usize;
+        for _ in 0..300 {
+            let mut sc = Scratch::default();
+            // Per pixel 1 to 4 surfaces (some at equal depths), walls in front of the last.
+            let mut walls: Vec<Vec<ShadowFragment>> = vec![Vec::new(); pixels];
+            for (pix, walls) in walls.iter_mut().enumerate() {
+                if lcg(&mut seed) % 5 == 0 {
+                    continue; // untouched
+                }
+                sc.touched_pixels
+                    .push((pix as u32, sc.surfaces.len() as u32));
+                let mut far = 0.0f64;
+                for tri in 0..1 + lcg(&mut seed) % 4 {
+                    let depth = (lcg(&mut seed) % 16) as f64 / 16.0;
+                    far = far.max(depth);
+                    sc.surfaces.push(Fragment::Surface(SurfaceFragment {
+                        tri: tri as u32,
+                        weights: [1.0, 0.0, 0.0],
+                        mask: 1,
+                        depth,
+                    }));
+                }
+                for _ in 0..lcg(&mut seed) % 12 {
+                    let depth = (lcg(&mut seed) % 64) as f64 / 64.0;
+                    if depth < far {
+                        let light = (1 + lcg(&mut seed) % lights as i64) as u16;
+                        let opens = lcg(&mut seed) % 2 == 0;
+                        let group = EVERYONE;
+                        let f = ShadowFragment {
+                            light,
+                            opens,
+                            depth,
+                            group,
+                        };
+                        walls.push(f);
+                        sc.shadows.push((pix as u32, f));
+                    }
+                }
+            }
+            stage.bucket_shadows(pixels, &mut sc);
+            let band = stage.merge(0, BAND_ROWS, pixels, &mut sc);
+            for (pix, walls) in walls.iter().enumerate() {
+                let (x, y) = (pix as u32 % w, pix as u32 / w);
+                let list = band.pixel(x, y);
+                let mut counter = vec![0i32; lights];
+                for f in list {
+                    match f {
+                        Fragment::Shadow(s) => {
+                            counter[s.light as usize - 1] += if s.opens { 1 } else { -1 };
+                        }
+                        Fragment::Surface(sf) => {
+                            for (l, &c) in counter.iter().enumerate() {
+                                let net: i32 = walls
+                                    .iter()
+                                    .filter(|s| s.light as usize == l + 1 && s.depth < sf.depth)
+                                    .map(|s| if s.opens { 1 } else { -1 })
+                                    .sum();
+                                let want = (net > 0) as i32;
+                                assert_eq!(
+                                    c, want,
+                                    "pixel {pix}, light {l}: {list:?} from {walls:?}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]
