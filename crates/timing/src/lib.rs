@@ -9,11 +9,13 @@ pub mod cycles;
 pub mod device;
 pub mod frame;
 pub mod pipeline;
+pub mod pipelined;
 
 pub use cost::{table5, CostInput, CostModel};
 pub use cycles::{Cycles, Role};
 pub use frame::{simulate, Deal, FrameReport, PipelineReport, Report, SimConfig};
 pub use pipeline::{Feed, Pipeline, ProcessorStats};
+pub use pipelined::Pipelined;
 
 /// Why a timing computation cannot be done: said in the paper's terms, never a panic.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

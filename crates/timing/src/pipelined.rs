@@ -1,0 +1,147 @@
+//! The fully pipelined design point (docs/rtl.md "The fully pipelined processor";
+//! rtl/proof_pipelined_processor.sv): every processor takes a command in every cycle and hands
+//! each on exactly its latency later, whatever the command (a surface of any light, a shadow
+//! polygon, a load). Not the paper's multi-cycle processor of Table 4: the cycles per object are
+//! 1, the latency of a processor is its register stages.
+//!
+//! With one command taken per cycle and no stall (the end of the pipeline takes every result,
+//! as the last processor of [`crate::Pipeline`] does), command `k` enters processor 0 at
+//!
+//! ```text
+//! start[k]    = max(available[k], start[k-1] + 1)
+//! leave[i][k] = start[k] + latency[0] + ... + latency[i]
+//! ```
+//!
+//! The stages of each role (processor 0 ambient, `2l-1` diffuse, `2l` specular), as the RTL has
+//! them: the command registered (1), PREP (1), a normalization (9) where the version includes
+//! normalization, the half vector's addition and second normalization (1 + 9) in a specular
+//! processor including normalization, DOT (2) in a light processor, the exponent unit (10) in a
+//! specular processor, TERM (2).
+
+use crate::cycles::Role;
+use proof_stream::ProcessorVersion;
+
+/// Register stages of each part of a pipelined processor (rtl/proof_pipelined_processor.sv).
+pub mod stages {
+    /// The command's input register and PREP (`k·I`, the vector adders).
+    pub const INPUT_AND_PREP: u32 = 2;
+    /// proof_normalize_pipe.sv: squares, sum, leading one, mantissa, table read, its product,
+    /// `1/sqrt`, `v·T`, rounding.
+    pub const NORMALIZE: u32 = 9;
+    /// The half vector's addition `E + normalize(P_p − P)`.
+    pub const HALF_ADD: u32 = 1;
+    /// `N·A`: the products, then the sum, clamp and rounding.
+    pub const DOT: u32 = 2;
+    /// proof_exponent_pipe.sv: leading one, log table (read, product), `lambda`, `m·lambda`,
+    /// `y`, antilog table (read, product), value, shift.
+    pub const EXPONENT: u32 = 10;
+    /// TERM: `k I (N·A)^x`, then rounded, `+ I_in`, saturated.
+    pub const TERM: u32 = 2;
+}
+
+/// The latency in cycles of processor `role` of `version`: 4, 6, 16 without normalization
+/// (ambient, diffuse, specular), 13, 15, 35 including it.
+pub fn latency(role: Role, version: ProcessorVersion) -> u32 {
+    use stages::*;
+    let norm = version == ProcessorVersion::Normalizing;
+    let n = |b: bool| b as u32;
+    let (dot, exp, half) = match role {
+        Role::Ambient => (false, false, false),
+        Role::Diffuse(_) => (true, false, false),
+        Role::Specular(_) => (true, true, norm),
+    };
+    INPUT_AND_PREP
+        + n(norm) * NORMALIZE
+        + n(half) * (HALF_ADD + NORMALIZE)
+        + n(dot) * DOT
+        + n(exp) * EXPONENT
+        + TERM
+}
+
+/// The latency of every processor of a pipeline of `light_pairs` pairs.
+pub fn latencies(version: ProcessorVersion, light_pairs: u16) -> Vec<u32> {
+    (0..2 * light_pairs as usize + 1)
+        .map(|i| latency(Role::of(i), version))
+        .collect()
+}
+
+/// One pipeline of fully pipelined processors between two commands.
+#[derive(Debug, Clone)]
+pub struct Pipelined {
+    /// `latency[0] + ... + latency[i]`: when a command leaves processor `i` after entering.
+    prefix: Vec<u64>,
+    /// When the last command entered processor 0 (`None`: none yet).
+    last_start: Option<u64>,
+}
+
+impl Pipelined {
+    /// An empty pipeline of processors with these latencies.
+    pub fn new(latency: &[u32]) -> Pipelined {
+        let mut sum = 0u64;
+        let prefix = latency
+            .iter()
+            .map(|&l| {
+                sum += l as u64;
+                sum
+            })
+            .collect();
+        Pipelined {
+            prefix,
+            last_start: None,
+        }
+    }
+
+    /// Processors of the pipeline.
+    pub fn processors(&self) -> usize {
+        self.prefix.len()
+    }
+
+    /// The latency of the whole pipeline: a command's cycles from entering to leaving it.
+    pub fn latency(&self) -> u64 {
+        self.prefix.last().copied().unwrap_or(0)
+    }
+
+    /// Pass one command (any command that is not a marker) available at `available`: when it
+    /// enters processor 0, and when it leaves each processor (`leave[i]`, written into `leave`).
+    pub fn push(&mut self, available: u64, leave: &mut [u64]) -> u64 {
+        assert_eq!(leave.len(), self.prefix.len(), "a leave time per processor");
+        let start = match self.last_start {
+            Some(s) => available.max(s + 1),
+            None => available,
+        };
+        self.last_start = Some(start);
+        for (l, p) in leave.iter_mut().zip(&self.prefix) {
+            *l = start + p;
+        }
+        start
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn latencies_of_the_roles() {
+        let s = ProcessorVersion::Simple;
+        let n = ProcessorVersion::Normalizing;
+        assert_eq!(latencies(s, 1), vec![4, 6, 16]);
+        assert_eq!(latencies(n, 2), vec![13, 15, 35, 15, 35]);
+        // R = P = 5: 13 + 10 · 50 cycles from entering to leaving.
+        assert_eq!(Pipelined::new(&latencies(n, 10)).latency(), 513);
+    }
+
+    #[test]
+    fn one_command_per_cycle() {
+        let mut p = Pipelined::new(&[4, 6, 16]);
+        let mut leave = [0u64; 3];
+        // Three commands waiting at 0 enter in cycles 0, 1, 2.
+        for k in 0..3 {
+            assert_eq!(p.push(0, &mut leave), k);
+            assert_eq!(leave, [k + 4, k + 10, k + 26]);
+        }
+        // A command that arrives late enters when it arrives.
+        assert_eq!(p.push(100, &mut leave), 100);
+        assert_eq!(leave[2], 126);
+    }
+}
