@@ -8,5 +8,10 @@ proof_exponent.sv
 proof_dot.sv
 proof_shadow_counter.sv
 proof_processor.sv
+proof_delay.sv
+proof_table_pipe.sv
+proof_normalize_pipe.sv
+proof_exponent_pipe.sv
+proof_pipelined_processor.sv
 proof_decoder.sv
 proof_pipeline.sv

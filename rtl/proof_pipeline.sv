@@ -1,7 +1,8 @@
 // proof_pipeline: the shading stage of one pipeline (section 3.2): the command decoder and
 // 2 (P + R) + 1 = 2 LightPairs + 1 processors, processor 0 ambient, pair l = processors 2l-1
 // (diffuse) and 2l (specular); the hand-over into a pair is the diffuse processor's first cycle
-// (profile timing.handover). Shadow polygons and loads leave the stage at its end (section 3.3);
+// (profile timing.handover; with Pipelined, fully pipelined processors without a hand-over
+// cycle). Shadow polygons and loads leave the stage at its end (section 3.3);
 // surfaces come out with their intensity and tag. tap_* shows each processor's output transfers
 // of surfaces (for the co-simulation's per-processor check). The profile and the bus layout come
 // from the generated proof_profile.vh.
@@ -13,6 +14,10 @@ module proof_pipeline #(
   // 1: all of them at once by a parallel-prefix network over the processors' registered idle
   // and valid, ceil(log2(Processors + 1)) levels deep. The same function: the same cycles.
   parameter integer ReadyLookahead = 0,
+  // 1: fully pipelined processors (proof_pipelined_processor.sv): a command taken every cycle,
+  // each out a fixed latency later (proof_timing::pipelined); LookupMuls does not apply (every
+  // product has its multiplier) and the ready network is trivial (every processor is ready).
+  parameter integer Pipelined = 0,
   localparam integer Processors = 2 * LightPairs + 1,
   `include "proof_profile.vh"
 ) (
@@ -49,12 +54,21 @@ module proof_pipeline #(
       assign out_ready[i-1] = (ReadyLookahead != 0) ? lookahead[i] : in_ready[i];
       assign in_bus[i]      = out_bus[i-1];
     end
-    proof_processor #(.Index(i), .Normalize(Normalize), .LookupMuls(LookupMuls)) u_processor (
-      .clk_i, .rst_ni,
-      .in_valid_i(in_valid[i]), .in_ready_o(in_ready[i]), .in_bus_i(in_bus[i]),
-      .out_valid_o(out_valid[i]), .out_ready_i(out_ready[i]), .out_bus_o(out_bus[i]),
-      .idle_o(idle[i])
-    );
+    if (Pipelined != 0) begin : g_pipelined
+      proof_pipelined_processor #(.Index(i), .Normalize(Normalize)) u_processor (
+        .clk_i, .rst_ni,
+        .in_valid_i(in_valid[i]), .in_ready_o(in_ready[i]), .in_bus_i(in_bus[i]),
+        .out_valid_o(out_valid[i]), .out_ready_i(out_ready[i]), .out_bus_o(out_bus[i]),
+        .idle_o(idle[i])
+      );
+    end else begin : g_multicycle
+      proof_processor #(.Index(i), .Normalize(Normalize), .LookupMuls(LookupMuls)) u_processor (
+        .clk_i, .rst_ni,
+        .in_valid_i(in_valid[i]), .in_ready_o(in_ready[i]), .in_bus_i(in_bus[i]),
+        .out_valid_o(out_valid[i]), .out_ready_i(out_ready[i]), .out_bus_o(out_bus[i]),
+        .idle_o(idle[i])
+      );
+    end
     assign tap_valid_o[i] = out_valid[i] && out_ready[i] && (out_bus[i][BOp +: 3] == OpSurface);
     assign tap_intensity_o[i*3*IntW +: 3*IntW] = out_bus[i][BInt +: 3*IntW];
   end

@@ -10,6 +10,7 @@ module proof_synth_top #(
   parameter integer LightPairs = 1,
   parameter integer LookupMuls = 0,
   parameter integer ReadyLookahead = 0,
+  parameter integer Pipelined  = 0,
   `include "proof_profile.vh"
 ) (
   input  wire       clk_i,
@@ -32,12 +33,18 @@ module proof_synth_top #(
   wire [OutBits-1:0] result;
   generate
     if (Unit == 0) begin : g_processor
-      proof_processor #(.Index(Index), .Normalize(Normalize), .LookupMuls(LookupMuls)) u_unit (
-        .clk_i, .rst_ni, .in_valid_i, .in_ready_o, .in_bus_i(in_q),
-        .out_valid_o(valid), .out_ready_i, .out_bus_o(result), .idle_o());
+      if (Pipelined != 0) begin : g_pipelined
+        proof_pipelined_processor #(.Index(Index), .Normalize(Normalize)) u_unit (
+          .clk_i, .rst_ni, .in_valid_i, .in_ready_o, .in_bus_i(in_q),
+          .out_valid_o(valid), .out_ready_i, .out_bus_o(result), .idle_o());
+      end else begin : g_multicycle
+        proof_processor #(.Index(Index), .Normalize(Normalize), .LookupMuls(LookupMuls)) u_unit (
+          .clk_i, .rst_ni, .in_valid_i, .in_ready_o, .in_bus_i(in_q),
+          .out_valid_o(valid), .out_ready_i, .out_bus_o(result), .idle_o());
+      end
     end else begin : g_pipeline
       proof_pipeline #(.LightPairs(LightPairs), .Normalize(Normalize), .LookupMuls(LookupMuls),
-                       .ReadyLookahead(ReadyLookahead)) u_unit (
+                       .ReadyLookahead(ReadyLookahead), .Pipelined(Pipelined)) u_unit (
         .clk_i, .rst_ni, .cmd_valid_i(in_valid_i), .cmd_ready_o(in_ready_o), .cmd_i(in_q),
         .out_valid_o(valid), .out_ready_i, .out_intensity_o(result[3*IntW-1:0]),
         .out_tag_o(result[OutBits-1:3*IntW]), .tap_valid_o(), .tap_intensity_o());

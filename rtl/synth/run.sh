@@ -61,12 +61,15 @@ designs=(
   "pipe-norm-r10-fast|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10 -chparam LookupMuls 1 -chparam ReadyLookahead 1|pipeline R = P = 5 (21 processors), including normalization, LookupMuls and ReadyLookahead"
   "pipe-simple-r10|-chparam Unit 1 -chparam Normalize 0 -chparam LightPairs 10|pipeline R = 10 (21 processors), without normalization"
   "pipe-norm-r10|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10|pipeline R = P = 5 (21 processors), including normalization"
+  "spec-norm-pipelined|-chparam Unit 0 -chparam Normalize 1 -chparam Index 2 -chparam Pipelined 1|specular processor, including normalization, fully pipelined (a command per cycle, 35 stages)"
+  "pipe-norm-r1-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 1 -chparam Pipelined 1|pipeline P + R = 1 (3 processors), including normalization, fully pipelined"
+  "pipe-norm-r10-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10 -chparam Pipelined 1|pipeline R = P = 5 (21 processors), including normalization, fully pipelined"
 )
 # family | device | nextpnr flags | synthesis flags | designs (the R = 10 pipelines fit no iCE40)
 devices=(
   "ice40|hx8k|--hx8k --package ct256||spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
   "ice40|up5k|--up5k --package sg48|-dsp|spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
-  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-fast"
+  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined"
 )
 
 venv_bin=""
