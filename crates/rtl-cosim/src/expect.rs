@@ -8,7 +8,7 @@ use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
 use proof_shading::pipeline::{Pipeline as Golden, Step};
 use proof_stream::{Command, Object, ProcessorVersion, Stream};
-use proof_timing::{Cycles, Pipeline as Timing};
+use proof_timing::{Cycles, Pipeline as Timing, Pipelined};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -19,6 +19,18 @@ pub enum Mutation {
     None,
     /// Expect one cycle more of every directional specular term than the RTL's profile has.
     SpecularCycle,
+}
+
+/// Which processor design the expected cycles are of (docs/rtl.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Design {
+    /// The paper's multi-cycle processor: Table 4's cycles, the systolic hand-over
+    /// (`proof_timing::Pipeline`, buffer depth 0).
+    #[default]
+    Multicycle,
+    /// The fully pipelined processor: a command per cycle, each processor a fixed latency
+    /// (`proof_timing::Pipelined`; rtl/proof_pipelined_processor.sv).
+    Pipelined,
 }
 
 /// What was written.
@@ -48,7 +60,28 @@ pub fn prepare_drained(
     name: &str,
     drain: usize,
 ) -> Result<Prepared> {
-    prepare_inner(stream, profile, dir, name, Mutation::None, Some(drain))
+    prepare_inner(
+        stream,
+        profile,
+        dir,
+        name,
+        Mutation::None,
+        Some(drain),
+        Design::Multicycle,
+    )
+}
+
+/// [`prepare`] (with a drain before command `drain` where given) for the processors of `design`.
+pub fn prepare_design(
+    stream: &Stream,
+    profile: &Profile,
+    dir: &Path,
+    name: &str,
+    mutation: Mutation,
+    drain: Option<usize>,
+    design: Design,
+) -> Result<Prepared> {
+    prepare_inner(stream, profile, dir, name, mutation, drain, design)
 }
 
 /// Write `dir/NAME.cmd` and `dir/NAME.exp` for `stream`.
@@ -59,7 +92,15 @@ pub fn prepare(
     name: &str,
     mutation: Mutation,
 ) -> Result<Prepared> {
-    prepare_inner(stream, profile, dir, name, mutation, None)
+    prepare_inner(
+        stream,
+        profile,
+        dir,
+        name,
+        mutation,
+        None,
+        Design::Multicycle,
+    )
 }
 
 fn prepare_inner(
@@ -69,6 +110,7 @@ fn prepare_inner(
     name: &str,
     mutation: Mutation,
     drain: Option<usize>,
+    design: Design,
 ) -> Result<Prepared> {
     if profile.timing.marker != 0 {
         bail!("the RTL carries new frame / scanline / pixel as flags: profile timing.marker must be 0");
@@ -85,6 +127,17 @@ fn prepare_inner(
     let mut check = Timing::new(cycles.handover(), 0);
     let handover: Vec<u64> = cycles.handover().iter().map(|&h| h as u64).collect();
     let mut leave = vec![0u64; n];
+    // The pipelined design's latencies (the mutation: one cycle more in every specular one).
+    let latency: Vec<u32> =
+        proof_timing::pipelined::latencies(header.processor, header.light_pairs)
+            .into_iter()
+            .enumerate()
+            .map(|(i, l)| {
+                let specular = matches!(proof_timing::Role::of(i), proof_timing::Role::Specular(_));
+                l + (mutation == Mutation::SpecularCycle && specular) as u32
+            })
+            .collect();
+    let mut pipelined = Pipelined::new(&latency);
     let mut golden = Golden::new(header, profile);
     let mut steps: Vec<Step> = Vec::with_capacity(n);
 
@@ -117,6 +170,7 @@ fn prepare_inner(
             frame_start = base;
             leave.iter_mut().for_each(|l| *l = base);
             check = Timing::new(cycles.handover(), 0);
+            pipelined = Pipelined::new(&latency);
             let _ = writeln!(cmd, "D {base}");
         }
         // The golden model: every command, in order.
@@ -138,26 +192,31 @@ fn prepare_inner(
             .map_err(|m| anyhow::anyhow!("command {index} ({}): {m}", c.name()))?
             .with_context(|| format!("command {index} costs no cycles"))?
             .to_vec();
-        let mut arrive = base;
-        for i in 0..n {
-            let start = arrive.max(leave[i]);
-            let finish = start + cost[i] as u64;
-            leave[i] = if i + 1 < n {
-                finish.max(leave[i + 1])
-            } else {
-                finish
-            };
-            if i + 1 < n {
-                arrive = leave[i] + handover[i + 1];
+        if design == Design::Pipelined {
+            // One command per cycle, each processor its latency (proof_timing::Pipelined).
+            pipelined.push(base, &mut leave);
+        } else {
+            let mut arrive = base;
+            for i in 0..n {
+                let start = arrive.max(leave[i]);
+                let finish = start + cost[i] as u64;
+                leave[i] = if i + 1 < n {
+                    finish.max(leave[i + 1])
+                } else {
+                    finish
+                };
+                if i + 1 < n {
+                    arrive = leave[i] + handover[i + 1];
+                }
             }
+            let (_, out) = check.push(&cost, 0);
+            assert_eq!(
+                out + base,
+                leave[n - 1],
+                "the leave times agree with proof_timing::Pipeline"
+            );
         }
-        let (_, out) = check.push(&cost, 0);
         last_leave = leave[n - 1];
-        assert_eq!(
-            out + base,
-            leave[n - 1],
-            "the leave times agree with proof_timing::Pipeline"
-        );
         if let (Some(s), Command::Object(Object::Surface(_))) = (shaded, c) {
             let _ = writeln!(
                 exp,

@@ -48,6 +48,10 @@ pub struct Build {
     /// The pipelines' `ReadyLookahead` (rtl/proof_pipeline.sv): every processor's ready from a
     /// parallel-prefix network instead of a chain.
     pub ready_lookahead: bool,
+    /// The pipelines' `Pipelined` (rtl/proof_pipeline.sv): fully pipelined processors
+    /// (rtl/proof_pipelined_processor.sv), a command per cycle; its expectations come from
+    /// [`crate::expect::Design::Pipelined`].
+    pub pipelined: bool,
 }
 
 /// Generate the tables of `profile` into `dir/tables` and build the test bench into `dir/obj`
@@ -70,6 +74,44 @@ pub fn build_variant(
     normalizing_pairs: u16,
     lookup_muls: bool,
     ready_lookahead: bool,
+) -> Result<Build> {
+    build_inner(
+        profile,
+        dir,
+        simple_pairs,
+        normalizing_pairs,
+        lookup_muls,
+        ready_lookahead,
+        false,
+    )
+}
+
+/// [`build`] of the fully pipelined processors (`Pipelined` = 1 in both pipelines).
+pub fn build_pipelined(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+) -> Result<Build> {
+    build_inner(
+        profile,
+        dir,
+        simple_pairs,
+        normalizing_pairs,
+        false,
+        false,
+        true,
+    )
+}
+
+fn build_inner(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+    lookup_muls: bool,
+    ready_lookahead: bool,
+    pipelined: bool,
 ) -> Result<Build> {
     let root = repo_root();
     let tables = dir.join("tables");
@@ -94,6 +136,7 @@ pub fn build_variant(
     .arg(format!("-GNormalizingPairs={normalizing_pairs}"))
     .arg(format!("-GLookupMuls={}", lookup_muls as u8))
     .arg(format!("-GReadyLookahead={}", ready_lookahead as u8))
+    .arg(format!("-GPipelined={}", pipelined as u8))
     .arg(format!("+incdir+{}", root.join("rtl").display()))
     .arg(format!("+incdir+{}", tables.display()))
     .arg("-CFLAGS")
@@ -121,6 +164,7 @@ pub fn build_variant(
         normalizing_pairs,
         lookup_muls,
         ready_lookahead,
+        pipelined,
     })
 }
 
@@ -163,6 +207,7 @@ pub fn build_cached(
             normalizing_pairs,
             lookup_muls: false,
             ready_lookahead: false,
+            pipelined: false,
         });
     }
     let b = build(profile, dir, simple_pairs, normalizing_pairs)?;
@@ -217,8 +262,14 @@ pub fn run_to(
 /// `verilator --lint-only -Wall` of the design with its waiver file, with the generated profile
 /// include of `tables` (a [`Build`]'s); the messages, empty if clean.
 pub fn lint(root: &Path, tables: &Path) -> Result<String> {
+    lint_with(root, tables, &[])
+}
+
+/// [`lint`] of `proof_pipeline` with parameters (`-GName=value`), e.g. the pipelined processors.
+pub fn lint_with(root: &Path, tables: &Path, params: &[&str]) -> Result<String> {
     let out = Command::new("verilator")
         .args(["--lint-only", "-Wall", "--top-module", "proof_pipeline"])
+        .args(params)
         .arg(format!("+incdir+{}", root.join("rtl").display()))
         .arg(format!("+incdir+{}", tables.display()))
         .arg(root.join("rtl/lint.vlt"))

@@ -5,7 +5,7 @@
 //! Skips, saying so, where `verilator` is not installed (scripts/install-deps installs it).
 
 use proof_fixed::Profile;
-use proof_rtl_cosim::expect::{prepare, Mutation};
+use proof_rtl_cosim::expect::{prepare, prepare_design, Design, Mutation};
 use proof_rtl_cosim::verilator::{self, Build};
 use proof_stream::random::{random_stream, RandomConfig};
 use proof_stream::ProcessorVersion;
@@ -39,7 +39,12 @@ fn config(v: ProcessorVersion, side: u16) -> RandomConfig {
 
 fn check(b: &Build, name: &str, stream: &proof_stream::Stream, p: &Profile, min_surfaces: usize) {
     let normalizing = stream.header.processor == ProcessorVersion::Normalizing;
-    let prep = prepare(stream, p, &dir(), name, Mutation::None).unwrap();
+    let design = if b.pipelined {
+        Design::Pipelined
+    } else {
+        Design::Multicycle
+    };
+    let prep = prepare_design(stream, p, &dir(), name, Mutation::None, None, design).unwrap();
     assert!(
         prep.surfaces >= min_surfaces,
         "{name}: {} surfaces",
@@ -204,6 +209,70 @@ fn rtl_matches_golden_and_timing_models() {
     println!("wrong table entry: {}", r.output.trim());
     assert!(
         !r.passed && r.output.contains("MISMATCH") && r.output.contains("field=I_out"),
+        "{}",
+        r.output
+    );
+}
+
+/// The fully pipelined processors (rtl/proof_pipelined_processor.sv, `Pipelined = 1`): a command
+/// per cycle, each processor a fixed latency (`proof_timing::Pipelined`). Lint of both versions,
+/// the same random streams and the demo stream as the multi-cycle design, every processor's
+/// output and cycle checked; and a wrong latency in the model must be caught.
+#[test]
+fn pipelined_rtl_matches_golden_and_timing_models() {
+    if !verilator::available() {
+        eprintln!("NOTICE: verilator is not installed: the pipelined RTL co-simulation is SKIPPED (scripts/install-deps installs it)");
+        return;
+    }
+    let root = verilator::repo_root();
+    let p = Profile::default_profile();
+    let b = verilator::build_pipelined(
+        &p,
+        &dir().join("pipelined"),
+        SIMPLE_PAIRS,
+        NORMALIZING_PAIRS,
+    )
+    .unwrap();
+    for normalize in ["-GNormalize=0", "-GNormalize=1"] {
+        let lint = verilator::lint_with(
+            &root,
+            &b.tables,
+            &["-GPipelined=1", normalize, "-GLightPairs=2"],
+        )
+        .unwrap();
+        assert!(
+            lint.is_empty(),
+            "verilator --lint-only -Wall (Pipelined, {normalize}) is not clean:\n{lint}"
+        );
+    }
+    for (v, seed) in [
+        (ProcessorVersion::Simple, SEED_SIMPLE),
+        (ProcessorVersion::Normalizing, SEED_NORMALIZING),
+    ] {
+        let s = random_stream(seed, &config(v, 256));
+        check(&b, &format!("pipelined-{}", v.name()), &s, &p, 100_000);
+    }
+    let path = root.join("rtl/tb/streams/demo-48x36.proofstm");
+    let (scene, sp) = proof_stream::read_file(&path).unwrap();
+    check(&b, "pipelined-scene-demo", &scene, &sp, 1000);
+
+    // The checker can fail: the model expects one cycle more of latency in every specular
+    // processor than the RTL has.
+    let small = random_stream(7, &config(ProcessorVersion::Normalizing, 8));
+    let prep = prepare_design(
+        &small,
+        &p,
+        &dir(),
+        "pipelined-mutant-cycle",
+        Mutation::SpecularCycle,
+        None,
+        Design::Pipelined,
+    )
+    .unwrap();
+    let r = verilator::run(&b, &prep.cmd, &prep.exp, true).unwrap();
+    println!("pipelined, wrong latency: {}", r.output.trim());
+    assert!(
+        !r.passed && r.output.contains("MISMATCH") && r.output.contains("field=cycle"),
         "{}",
         r.output
     );
