@@ -6,10 +6,12 @@
 //! sizes, one and ten light pairs; a pipeline of `n = R + P` pairs is taken as the straight line
 //! through them, `base + n · pair` (every light pair is the same two processors; the base is
 //! the decoder, processor 0 and the synthesis wrapper). A chip holds
-//! `⌊min(fill · LUT4s / LUT4s per pipeline, multipliers / multipliers per pipeline)⌋` pipelines;
-//! where a pipeline does not fit one chip it is split at processor boundaries over
-//! `⌈max(LUT4s / (fill · chip LUT4s), multipliers / chip multipliers)⌉` chips (the bus between
-//! two processors crosses between chips). The clock is the design's measured fmax for the
+//! `⌊min(fill · LUT4s / LUT4s per pipeline, fill · FFs / FFs per pipeline, multipliers /
+//! multipliers per pipeline)⌋` pipelines; where a pipeline does not fit one chip it is split at
+//! processor boundaries over `⌈max(LUT4s / (fill · chip LUT4s), FFs / (fill · chip FFs),
+//! multipliers / chip multipliers)⌉` chips (the bus between two processors crosses between
+//! chips). A design's throughput is Table 4's cycles per object, or one object per cycle for
+//! the fully pipelined processor (crate::pipelined). The clock is the design's measured fmax for the
 //! full R = P = 5 pipeline at every pipeline size (the critical path lies inside a processor).
 
 use crate::cost::{table5, CostInput, CostModel};
@@ -82,6 +84,19 @@ pub struct Design {
     /// Whether the ten-pair figures (and so the fmax used) are an estimate, not a place and
     /// route of that pipeline.
     pub estimated: bool,
+    /// How fast its processors take objects: Table 4's cycles (the paper's multi-cycle
+    /// processor) or one per cycle (the fully pipelined processor, crate::pipelined).
+    pub throughput: Throughput,
+}
+
+/// Cycles per object of a design's processors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Throughput {
+    /// The profile's Table 4 cycles (and hand-over): Table 5 as the paper has it.
+    Table4,
+    /// One object per cycle in every processor: `Δt_pixel = o·Δt`
+    /// ([`crate::pipelined::one_per_cycle`]).
+    OnePerCycle,
 }
 
 impl Design {
@@ -119,6 +134,7 @@ pub const DESIGNS: &[Design] = &[
         fmax_mhz: 26.4,
         measured: "issue 12's run of Yosys 0.71 / nextpnr-ecp5 0.11 on the LFE5U-85F, the flow of rtl/synth/run.sh (designs pipe-norm-r1, pipe-norm-r10)",
         estimated: false,
+        throughput: Throughput::Table4,
     },
     Design {
         name: "multicycle-normalizing-lm",
@@ -143,8 +159,35 @@ pub const DESIGNS: &[Design] = &[
         fmax_mhz: 37.3,
         measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-lm); ten pairs synthesized only (pipe-norm-r10-fast): LUT4 and fmax ESTIMATED",
         estimated: true,
+        throughput: Throughput::Table4,
     },
+    PIPELINED_NORMALIZING,
 ];
+
+/// The fully pipelined processor including normalization (rtl/proof_pipelined_processor.sv,
+/// `Pipelined = 1`): one object per cycle, a multiplier per product, latency 13 / 15 / 35.
+pub const PIPELINED_NORMALIZING: Design = Design {
+    name: "pipelined-normalizing",
+    description: "the fully pipelined processor including normalization (one object per cycle, a multiplier per product, 50 stages a light pair)",
+    version: ProcessorVersion::Normalizing,
+    // Measured: rtl/synth/run.sh pipe-norm-r1-pipelined (commit 195fde8), placed and routed,
+    // 64.0 MHz.
+    one_pair: Resources {
+        lut4: 12_281.0,
+        ff: 22_028.0,
+        multipliers: 53.0,
+    },
+    // TEN_PAIRS
+    ten_pairs: Resources {
+        lut4: 100_500.0,
+        ff: 176_400.0,
+        multipliers: 440.0,
+    },
+    fmax_mhz: 64.0,
+    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs ESTIMATED",
+    estimated: true,
+    throughput: Throughput::OnePerCycle,
+};
 
 /// A design by name.
 pub fn design(name: &str) -> Option<&'static Design> {
@@ -188,15 +231,23 @@ pub fn chips(
             "fill {fill}: must lie in (0, 1]"
         )));
     }
-    let model = table5(input, timing)?;
+    let model = match design.throughput {
+        Throughput::Table4 => table5(input, timing)?,
+        Throughput::OnePerCycle => table5(input, &crate::pipelined::one_per_cycle(timing))?,
+    };
     let pipe = design.pipeline(input.directional + input.positional);
-    let luts = fill * device.lut4 as f64;
-    let fits = (luts / pipe.lut4).min(device.multipliers as f64 / pipe.multipliers);
+    // The share `fill` of the LUT4s and of the flip-flops (the pipelined design's registers
+    // are most of it), every multiplier.
+    let (luts, ffs) = (fill * device.lut4 as f64, fill * device.ff as f64);
+    let fits = (luts / pipe.lut4)
+        .min(ffs / pipe.ff)
+        .min(device.multipliers as f64 / pipe.multipliers);
     let per = per_chip.unwrap_or(fits.floor() as u32);
     let (per, split) = if per >= 1 {
         (per, 1)
     } else {
         let n = (pipe.lut4 / luts)
+            .max(pipe.ff / ffs)
             .max(pipe.multipliers / device.multipliers as f64)
             .ceil() as u32;
         (0, n.max(1))
@@ -241,6 +292,39 @@ mod tests {
         let c = chips(&input, &paper(), device("ecp5-25f").unwrap(), d, None, 0.9).unwrap();
         assert_eq!((c.per_chip, c.chips_per_pipeline), (0, 3));
         assert_eq!(c.chips, 45 * 3);
+    }
+
+    #[test]
+    fn the_paper_machine_fully_pipelined() {
+        // One object per cycle at 64.0 MHz: Δt_pixel = 3 cycles = 46.9 ns > 33.3 ns, so
+        // p = 3 · 30 · 10^6 / 64 · 10^6 = 1.41, 2 pipelines; a pipeline's 440 multipliers take
+        // 3 chips (156 each): 6 chips.
+        let d = design("pipelined-normalizing").unwrap();
+        assert_eq!(d.throughput, Throughput::OnePerCycle);
+        let input = CostInput {
+            clock_mhz: d.fmax_mhz,
+            ..CostInput::paper_example()
+        };
+        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        assert_eq!(c.model.beat, 1);
+        assert_eq!(c.model.pipelines_min, 2);
+        assert!((c.pipeline.multipliers - 440.0).abs() < 1e-6);
+        assert_eq!((c.per_chip, c.chips_per_pipeline, c.chips), (0, 3, 6));
+        // At 90 MHz one pipeline meets the due time: 3 chips (the issue's stretch).
+        let fast = CostInput {
+            clock_mhz: 90.0,
+            ..input
+        };
+        let c = chips(&fast, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        assert_eq!((c.model.pipelines_min, c.chips), (1, 3));
+        // One pair (53 multipliers, 22,028 FF): two pipelines a chip.
+        let one = CostInput {
+            directional: 1,
+            positional: 0,
+            ..input
+        };
+        let c = chips(&one, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        assert_eq!(c.per_chip, 2);
     }
 
     #[test]

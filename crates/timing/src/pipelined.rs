@@ -19,6 +19,7 @@
 //! specular processor, TERM (2).
 
 use crate::cycles::Role;
+use proof_fixed::profile::Timing;
 use proof_stream::ProcessorVersion;
 
 /// Register stages of each part of a pipelined processor (rtl/proof_pipelined_processor.sv).
@@ -63,6 +64,27 @@ pub fn latencies(version: ProcessorVersion, light_pairs: u16) -> Vec<u32> {
     (0..2 * light_pairs as usize + 1)
         .map(|i| latency(Role::of(i), version))
         .collect()
+}
+
+/// The cycles of Table 4 as the pipelined design has them for Table 5's throughput: every
+/// object one cycle in every processor and no hand-over, so that `table5` gives
+/// `Δt_pixel = 1·o·Δt` and the pipelines `p` at the design's clock. (Its `Δt_tp` then counts a
+/// cycle a processor, not the pipeline's latency, which is [`Pipelined::latency`]: latency is
+/// not throughput here.)
+pub fn one_per_cycle(timing: &Timing) -> Timing {
+    Timing {
+        ambient: 1,
+        ambient_normalize: 1,
+        directional_diffuse: 1,
+        directional_specular: 1,
+        positional_diffuse: 1,
+        positional_specular: 1,
+        shadow: 1,
+        handover: 0,
+        load_word: 1,
+        pass: 1,
+        ..timing.clone()
+    }
 }
 
 /// One pipeline of fully pipelined processors between two commands.
