@@ -177,14 +177,20 @@ pub const PIPELINED_NORMALIZING: Design = Design {
         ff: 22_028.0,
         multipliers: 53.0,
     },
-    // TEN_PAIRS
+    // Synthesized (Yosys 0.71, pipe-norm-r10-pipelined, not placed and routed): 75,111 LUT4 +
+    // 9,132 CCU2C, 229,631 TRELLIS_FF, 440 MULT18X18D; LUT4 after packing estimated as the
+    // one pair's ratio of packed to Yosys's LUT4 + 2 CCU2C (12,281 / 11,871) times 93,375.
+    // More flip-flops a pair than the one-pair pipeline has in all: there the last processor
+    // carries only the fields the end of the stage takes (Yosys removes the rest of its delay
+    // lines); every processor before the last carries the whole 335-bit bus. fmax the one
+    // pair's (every processor's output is a register: no path crosses a processor).
     ten_pairs: Resources {
-        lut4: 100_500.0,
-        ff: 176_400.0,
+        lut4: 96_600.0,
+        ff: 229_631.0,
         multipliers: 440.0,
     },
     fmax_mhz: 64.0,
-    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs ESTIMATED",
+    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined): packed LUT4 and fmax ESTIMATED",
     estimated: true,
     throughput: Throughput::OnePerCycle,
 };
@@ -297,8 +303,8 @@ mod tests {
     #[test]
     fn the_paper_machine_fully_pipelined() {
         // One object per cycle at 64.0 MHz: Δt_pixel = 3 cycles = 46.9 ns > 33.3 ns, so
-        // p = 3 · 30 · 10^6 / 64 · 10^6 = 1.41, 2 pipelines; a pipeline's 440 multipliers take
-        // 3 chips (156 each): 6 chips.
+        // p = 3 · 30 · 10^6 / 64 · 10^6 = 1.41, 2 pipelines; a pipeline's 229,631 flip-flops
+        // take 4 chips at 90 % (its 440 multipliers 3): 8 chips.
         let d = design("pipelined-normalizing").unwrap();
         assert_eq!(d.throughput, Throughput::OnePerCycle);
         let input = CostInput {
@@ -309,14 +315,14 @@ mod tests {
         assert_eq!(c.model.beat, 1);
         assert_eq!(c.model.pipelines_min, 2);
         assert!((c.pipeline.multipliers - 440.0).abs() < 1e-6);
-        assert_eq!((c.per_chip, c.chips_per_pipeline, c.chips), (0, 3, 6));
-        // At 90 MHz one pipeline meets the due time: 3 chips (the stretch).
+        assert_eq!((c.per_chip, c.chips_per_pipeline, c.chips), (0, 4, 8));
+        // At 90 MHz one pipeline meets the due time: 4 chips.
         let fast = CostInput {
             clock_mhz: 90.0,
             ..input
         };
         let c = chips(&fast, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
-        assert_eq!((c.model.pipelines_min, c.chips), (1, 3));
+        assert_eq!((c.model.pipelines_min, c.chips), (1, 4));
         // One pair (53 multipliers, 22,028 FF): two pipelines a chip.
         let one = CostInput {
             directional: 1,
