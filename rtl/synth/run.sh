@@ -15,6 +15,7 @@
 #   PROOF_SYNTH_ONLY=spec-norm,pipe-norm-r10 rtl/synth/run.sh   # some designs (rows kept)
 #   rtl/synth/run.sh smoke                             # CI: one processor, Yosys only (Debian's)
 #   PROOF_SYNTH_PARTIAL=1 PROOF_SYNTH_ONLY=none rtl/synth/run.sh   # tables from the rows there are
+#   PROOF_SYNTH_PNR=0 PROOF_SYNTH_FAMILY=ecp5 PROOF_SYNTH_ONLY=pipe-norm-r10-pipelined rtl/synth/run.sh   # Yosys only
 # Needs cargo (for the tables; or PROOF_CLI=path/to/proof); yosys, nextpnr-ice40, fpga-icestorm (scripts/install-deps);
 # python3 with venv and pip for the ECP5 tools.
 set -euo pipefail
@@ -90,6 +91,11 @@ run_one() {
   if ! $yosys -q -l "$base.yosys.log" -p "$read_rtl; hierarchy -top proof_synth_top $params;
       $synth -top proof_synth_top $synthflags; delete t:\$scopeinfo; write_json $base.json" >/dev/null 2>&1; then
     echo "| $what | $dname | synthesis failed | | | | |" >"$row.row"; : >"$row.path"; return
+  fi
+  # PROOF_SYNTH_PNR=0: Yosys only (the cell counts of its log, no place and route, no row).
+  if [[ ${PROOF_SYNTH_PNR:-1} == 0 ]]; then
+    echo "$what, $dname, Yosys only: $(grep -A40 '=== design hierarchy ===' "$base.yosys.log" | grep -E -o '[0-9]+ +(LUT4|CCU2C|TRELLIS_FF|MULT18X18D|DP16KD)$' | tr -s ' ' | paste -sd ',' -)"
+    return
   fi
   if timeout "${PROOF_SYNTH_TIMEOUT:-3600}" $pnr $dflags --json "$base.json" --freq 40 \
        --timing-allow-fail --seed 1 --report "$base.report.json" -l "$base.pnr.log" \
