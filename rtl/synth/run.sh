@@ -15,6 +15,7 @@
 #   PROOF_SYNTH_ONLY=spec-norm,pipe-norm-r10 rtl/synth/run.sh   # some designs (rows kept)
 #   rtl/synth/run.sh smoke                             # CI: one processor, Yosys only (Debian's)
 #   PROOF_SYNTH_PARTIAL=1 PROOF_SYNTH_ONLY=none rtl/synth/run.sh   # tables from the rows there are
+#   PROOF_SYNTH_PNR=0 PROOF_SYNTH_FAMILY=ecp5 PROOF_SYNTH_ONLY=pipe-norm-r10-pipelined rtl/synth/run.sh   # Yosys only
 # Needs cargo (for the tables; or PROOF_CLI=path/to/proof); yosys, nextpnr-ice40, fpga-icestorm (scripts/install-deps);
 # python3 with venv and pip for the ECP5 tools.
 set -euo pipefail
@@ -61,12 +62,15 @@ designs=(
   "pipe-norm-r10-fast|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10 -chparam LookupMuls 1 -chparam ReadyLookahead 1|pipeline R = P = 5 (21 processors), including normalization, LookupMuls and ReadyLookahead"
   "pipe-simple-r10|-chparam Unit 1 -chparam Normalize 0 -chparam LightPairs 10|pipeline R = 10 (21 processors), without normalization"
   "pipe-norm-r10|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10|pipeline R = P = 5 (21 processors), including normalization"
+  "spec-norm-pipelined|-chparam Unit 0 -chparam Normalize 1 -chparam Index 2 -chparam Pipelined 1|specular processor, including normalization, fully pipelined (a command per cycle, 35 stages)"
+  "pipe-norm-r1-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 1 -chparam Pipelined 1|pipeline P + R = 1 (3 processors), including normalization, fully pipelined"
+  "pipe-norm-r10-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10 -chparam Pipelined 1|pipeline R = P = 5 (21 processors), including normalization, fully pipelined"
 )
 # family | device | nextpnr flags | synthesis flags | designs (the R = 10 pipelines fit no iCE40)
 devices=(
   "ice40|hx8k|--hx8k --package ct256||spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
   "ice40|up5k|--up5k --package sg48|-dsp|spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
-  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-fast"
+  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined"
 )
 
 venv_bin=""
@@ -87,6 +91,11 @@ run_one() {
   if ! $yosys -q -l "$base.yosys.log" -p "$read_rtl; hierarchy -top proof_synth_top $params;
       $synth -top proof_synth_top $synthflags; delete t:\$scopeinfo; write_json $base.json" >/dev/null 2>&1; then
     echo "| $what | $dname | synthesis failed | | | | |" >"$row.row"; : >"$row.path"; return
+  fi
+  # PROOF_SYNTH_PNR=0: Yosys only (the cell counts of its log, no place and route, no row).
+  if [[ ${PROOF_SYNTH_PNR:-1} == 0 ]]; then
+    echo "$what, $dname, Yosys only: $(grep -A40 '=== design hierarchy ===' "$base.yosys.log" | grep -E -o '[0-9]+ +(LUT4|CCU2C|TRELLIS_FF|MULT18X18D|DP16KD)$' | tr -s ' ' | paste -sd ',' -)"
+    return
   fi
   if timeout "${PROOF_SYNTH_TIMEOUT:-3600}" $pnr $dflags --json "$base.json" --freq 40 \
        --timing-allow-fail --seed 1 --report "$base.report.json" -l "$base.pnr.log" \
