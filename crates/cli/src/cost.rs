@@ -153,8 +153,14 @@ pub fn run(a: Args) -> Result<()> {
         version,
     };
 
-    // Step 2: Table 5.
-    let m = table5(&input, &profile.timing)?;
+    // Step 2: Table 5, with one cycle an object for a fully pipelined design.
+    let timing = match design.map(|d| d.throughput) {
+        Some(proof_timing::device::Throughput::OnePerCycle) => {
+            proof_timing::pipelined::one_per_cycle(&profile.timing)
+        }
+        _ => profile.timing.clone(),
+    };
+    let m = table5(&input, &timing)?;
     // Step 3: with a device and a design, the chips.
     let chips = match (device, design) {
         (Some(dev), Some(d)) => Some(proof_timing::device::chips(

@@ -84,6 +84,37 @@ fn cost_in_chips_of_a_device() {
 }
 
 #[test]
+fn cost_of_the_fully_pipelined_design_counts_one_cycle_an_object() {
+    // One object per cycle at the design's 64 MHz (Δt = 15.625 ns): Δt_pixel = 3·15.625 =
+    // 46.875 ns, p = ⌈46.875 / 33⌉ = 2 (exact 46.875 / 33.333 = 1.406), L = 2·21 = 42.
+    let (code, out, err) = proof(&[
+        "cost",
+        "--device",
+        "ecp5-85f",
+        "--design",
+        "pipelined-normalizing",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(
+        (v["pixel"]["ns"].as_f64().unwrap() - 46.875).abs() < 1e-9,
+        "{out}"
+    );
+    assert_eq!(v["pipelines"]["paper"], 2, "{out}");
+    assert_eq!(v["processors"]["paper"], 42, "{out}");
+    let (code, out, err) = proof(&[
+        "cost",
+        "--device",
+        "ecp5-85f",
+        "--design",
+        "pipelined-normalizing",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("1·o·Δt"), "{out}");
+}
+
+#[test]
 fn cost_of_other_configurations() {
     // Simple, R = 2, o = 1, 1280x1024 at 60 fps, Δt = 25 ns: Δt_pixel = 7·25 = 175 ns;
     // Δt_tp = (28 + 4)·25 = 800 ns; p = 7·60·1310720 / 40e6 = 13.76256; L = 14·5 = 70.
