@@ -259,18 +259,19 @@ enum LaneLight<V> {
     Positional { p: [V; 3], half: bool },
 }
 
-/// [`FloatLights`] in lanes.
-struct LaneLights<V> {
+/// [`FloatLights`] in lanes: per pair, its lit mask's column and bit (as a lane mask), its
+/// intensity and its light.
+struct LaneLights<V: FloatLanes> {
     ambient: [V; 3],
     eye: [V; 3],
-    pairs: Vec<([V; 3], LaneLight<V>)>,
+    pairs: Vec<(usize, V::I, [V; 3], LaneLight<V>)>,
 }
 
 impl<V: FloatLanes> LaneLights<V> {
     #[inline(always)]
     fn new(l: &FloatLights) -> Self {
         let mut pairs = Vec::with_capacity(l.pairs.len());
-        for &(intensity, light) in &l.pairs {
+        for (bit, &(intensity, light)) in l.pairs.iter().enumerate() {
             let light = match light {
                 FloatLight::Directional { l, h } => LaneLight::Directional {
                     l: V::splat3(l),
@@ -281,7 +282,8 @@ impl<V: FloatLanes> LaneLights<V> {
                     half,
                 },
             };
-            pairs.push((V::splat3(intensity), light));
+            let mask = <V::I as Lanes>::splat(1 << (bit % 32));
+            pairs.push((bit / 32, mask, V::splat3(intensity), light));
         }
         LaneLights {
             ambient: V::splat3(l.ambient),
@@ -313,8 +315,12 @@ fn shade_lanes<V: FloatLanes>(
         V::load3(&s.ks, i),
     );
     let m = V::I::load(&s.m, i);
-    let m_bits = exponent_bits(m);
     let m_uniform = uniform(m);
+    let m_bits = if m_uniform.is_none() {
+        exponent_bits(m)
+    } else {
+        0
+    };
     let zero = V::splat(0.0);
     let mut acc = [
         ka[0].mul(ll.ambient[0]),
@@ -322,11 +328,11 @@ fn shade_lanes<V: FloatLanes>(
         ka[2].mul(ll.ambient[2]),
     ];
     let e = ll.eye;
-    for (bit, (intensity, light)) in ll.pairs.iter().enumerate() {
-        let Some(column) = s.lit.get(bit / 32) else {
+    for &(column, mask, ref intensity, ref light) in &ll.pairs {
+        let Some(column) = s.lit.get(column) else {
             break;
         };
-        let on = V::I::load(column, i).bit((bit % 32) as u32);
+        let on = V::I::load(column, i).and(mask).eq(mask);
         if !V::I::any(on) {
             continue;
         }
