@@ -259,12 +259,20 @@ enum LaneLight<V> {
     Positional { p: [V; 3], half: bool },
 }
 
-/// [`FloatLights`] in lanes: per pair, its lit mask's column and bit (as a lane mask), its
-/// intensity and its light.
+/// One pair of [`LaneLights`]: its lit mask's column and bit (as a lane mask), its intensity
+/// and its light.
+struct LanePair<V: FloatLanes> {
+    column: usize,
+    mask: V::I,
+    intensity: [V; 3],
+    light: LaneLight<V>,
+}
+
+/// [`FloatLights`] in lanes.
 struct LaneLights<V: FloatLanes> {
     ambient: [V; 3],
     eye: [V; 3],
-    pairs: Vec<(usize, V::I, [V; 3], LaneLight<V>)>,
+    pairs: Vec<LanePair<V>>,
 }
 
 impl<V: FloatLanes> LaneLights<V> {
@@ -283,7 +291,12 @@ impl<V: FloatLanes> LaneLights<V> {
                 },
             };
             let mask = <V::I as Lanes>::splat(1 << (bit % 32));
-            pairs.push((bit / 32, mask, V::splat3(intensity), light));
+            pairs.push(LanePair {
+                column: bit / 32,
+                mask,
+                intensity: V::splat3(intensity),
+                light,
+            });
         }
         LaneLights {
             ambient: V::splat3(l.ambient),
@@ -328,8 +341,9 @@ fn shade_lanes<V: FloatLanes>(
         ka[2].mul(ll.ambient[2]),
     ];
     let e = ll.eye;
-    for &(column, mask, ref intensity, ref light) in &ll.pairs {
-        let Some(column) = s.lit.get(column) else {
+    for pair in &ll.pairs {
+        let (intensity, light, mask) = (&pair.intensity, &pair.light, pair.mask);
+        let Some(column) = s.lit.get(pair.column) else {
             break;
         };
         let on = V::I::load(column, i).and(mask).eq(mask);
