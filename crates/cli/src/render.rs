@@ -214,33 +214,44 @@ pub fn frame_error(scene: &Scene, profile: &Profile, e: proof_render::FrameError
     }
 }
 
-pub fn run(a: Args) -> Result<()> {
-    let start = Instant::now();
-    let terminal = std::io::stderr().is_terminal();
-    // 1. The scene, with the command line's overrides.
-    let mut scene = match &a.scene {
+/// The scene at `path` (the built-in demo without one), its warnings printed, with `--size`
+/// and the other command-line `overrides` applied under the scene file's own checks.
+pub fn scene_with(
+    path: Option<&std::path::Path>,
+    size: Option<&str>,
+    overrides: Overrides,
+) -> Result<Scene> {
+    let mut scene = match path {
         Some(p) => Scene::load(p)?,
         None => Scene::demo()?,
     };
     for w in &scene.warnings {
         eprintln!("proof: warning: {w}");
     }
-    let size = a
-        .size
-        .as_deref()
-        .map(|s| parse_pair(s, 'x', "--size"))
-        .transpose()?;
+    let size = size.map(|s| parse_pair(s, 'x', "--size")).transpose()?;
     scene
-        .apply(&Overrides {
+        .apply(&Overrides { size, ..overrides })
+        .map_err(override_error)?;
+    Ok(scene)
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let start = Instant::now();
+    let terminal = std::io::stderr().is_terminal();
+    // 1. The scene, with the command line's overrides.
+    let scene = scene_with(
+        a.scene.as_deref(),
+        a.size.as_deref(),
+        Overrides {
             choice: a.shading,
-            size,
             samples: a.samples,
             filter: a.filter,
             linear16: a.linear16,
             perspective: a.perspective,
             profile: a.profile.clone(),
-        })
-        .map_err(override_error)?;
+            ..Overrides::default()
+        },
+    )?;
     let pixel = a
         .pixel
         .as_deref()

@@ -10,7 +10,7 @@ use crate::plot::{self, Labels};
 use crate::render;
 use anyhow::{bail, Context, Result};
 use proof_fixed::Profile;
-use proof_scene::{Overrides, Scene, ShadingChoice};
+use proof_scene::{Overrides, ShadingChoice};
 use proof_stream::{Processor, ProcessorVersion, Stream};
 use proof_timing::frame::Summary;
 use proof_timing::{
@@ -104,25 +104,15 @@ const MAX_BUFFER: usize = 4096;
 /// Record `a.scene`'s (or the built-in demo's) command stream in memory, with the scene
 /// options `proof render` takes and every other value the scene's.
 fn render_stream(a: &Args) -> Result<(Stream, Profile)> {
-    let mut scene = match &a.scene {
-        Some(p) => Scene::load(p)?,
-        None => Scene::demo()?,
-    };
-    for w in &scene.warnings {
-        eprintln!("proof: warning: {w}");
-    }
-    let size = a
-        .size
-        .as_deref()
-        .map(|s| render::parse_pair(s, 'x', "--size"))
-        .transpose()?;
-    let overrides = Overrides {
-        choice: a.shading,
-        size,
-        samples: a.samples,
-        ..Overrides::default()
-    };
-    scene.apply(&overrides).map_err(render::override_error)?;
+    let scene = render::scene_with(
+        a.scene.as_deref(),
+        a.size.as_deref(),
+        Overrides {
+            choice: a.shading,
+            samples: a.samples,
+            ..Overrides::default()
+        },
+    )?;
     render::check_memory(&scene, true, None)?;
     let profile = render::load_profile(&scene, false)?;
     let stream = proof_render::record_stream(&scene, &profile, !a.no_shadows)

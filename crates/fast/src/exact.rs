@@ -375,17 +375,12 @@ impl<'a, V: Lanes> Lane<'a, V> {
     /// level's target features).
     #[inline(always)]
     fn pow_table(&self, m: i32) -> PowTable {
-        let one_d = self.max_dot;
-        let n = one_d as usize + 1;
+        let n = self.max_dot as usize + 1;
         let mut powers = vec![0i32; n.next_multiple_of(V::N)];
-        let mut ds = [0i32; MAX_LANES];
         let mv = V::splat(m);
         let mut d = 0;
         while d < n {
-            for (j, x) in ds.iter_mut().take(V::N).enumerate() {
-                *x = Ord::min((d + j) as i32, one_d);
-            }
-            self.pow(V::load(&ds, 0), mv).store(&mut powers, d);
+            self.pow(self.dots_from(d), mv).store(&mut powers, d);
             d += V::N;
         }
         let zeros = powers[..n].iter().take_while(|&&p| p == 0).count() - 1;
@@ -394,6 +389,17 @@ impl<'a, V: Lanes> Lane<'a, V> {
             zeros: zeros as i32,
             table: Table16::new(&entries),
         }
+    }
+
+    /// The dot products `d..d + V::N` as lanes, those past `2^fd` held at `2^fd`: the
+    /// exponent tables' domain, a vector at a time.
+    #[inline(always)]
+    fn dots_from(&self, d: usize) -> V {
+        let mut ds = [0i32; MAX_LANES];
+        for (j, x) in ds.iter_mut().take(V::N).enumerate() {
+            *x = Ord::min((d + j) as i32, self.max_dot);
+        }
+        V::load(&ds, 0)
     }
 
     /// [`Lane::pow`] by the exponent's table.
@@ -1023,13 +1029,9 @@ pub fn table_powers_at(simd: Simd, lay: &Layout, m: u32) -> Option<Vec<i32>> {
             let t = ln.pow_tables?.get(&ln, i32::try_from(self.m).ok()?, true)?;
             let n = ln.max_dot as usize + 1;
             let mut out = vec![0; n.next_multiple_of(S::I::N)];
-            let mut ds = [0i32; MAX_LANES];
             let mut d = 0;
             while d < n {
-                for (j, x) in ds.iter_mut().take(S::I::N).enumerate() {
-                    *x = Ord::min((d + j) as i32, ln.max_dot);
-                }
-                ln.pow_by(S::I::load(&ds, 0), t).store(&mut out, d);
+                ln.pow_by(ln.dots_from(d), t).store(&mut out, d);
                 d += S::I::N;
             }
             out.truncate(n);
