@@ -168,6 +168,15 @@ fn dot3<V: FloatLanes>(a: &[V; 3], b: &[V; 3]) -> V {
     a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
 }
 
+/// A power or product below 2^-60 as 0, so that no operand of the powering is subnormal
+/// ([`pow`], [`pow_uniform`]). (A function, not a closure: a closure is compiled without the
+/// caller's target features.)
+#[inline(always)]
+fn flush<V: FloatLanes>(v: V) -> V {
+    let tiny = V::splat(f32::from_bits((127 - 60) << 23)); // 2^-60
+    V::keep(v.gt(tiny), v)
+}
+
 /// `x^m` for `x` in `[0, 1]` and the integer lanes `m >= 0` below `2^bits`, by binary
 /// powering: `x^(2^b)` by repeated squaring, multiplied in where bit `b` of `m` is set, for
 /// `b` from 0 up. `bits` comes from the whole vector, but a lane's result depends only on its
@@ -179,12 +188,6 @@ fn dot3<V: FloatLanes>(a: &[V; 3], b: &[V; 3]) -> V {
 /// hundred cycles) and results below 2^-60 — under 2^-36 of an 8-bit step — are 0.
 #[inline(always)]
 pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I, bits: u32) -> V {
-    // (A function, not a closure: a closure is compiled without the caller's target features.)
-    #[inline(always)]
-    fn flush<V: FloatLanes>(v: V) -> V {
-        let tiny = V::splat(f32::from_bits((127 - 60) << 23)); // 2^-60
-        V::keep(v.gt(tiny), v)
-    }
     let one_bit = V::I::splat(1);
     let mut r = V::splat(1.0);
     let mut p = flush(x);
@@ -205,11 +208,6 @@ pub(crate) fn pow<V: FloatLanes>(x: V, m: V::I, bits: u32) -> V {
 /// already flushed.
 #[inline(always)]
 fn pow_uniform<V: FloatLanes>(x: V, m: u32) -> V {
-    #[inline(always)]
-    fn flush<V: FloatLanes>(v: V) -> V {
-        let tiny = V::splat(f32::from_bits((127 - 60) << 23)); // 2^-60, as in `pow`
-        V::keep(v.gt(tiny), v)
-    }
     if m == 0 {
         return V::splat(1.0);
     }

@@ -60,7 +60,7 @@ pub fn prepare_drained(
     name: &str,
     drain: usize,
 ) -> Result<Prepared> {
-    prepare_inner(
+    prepare_design(
         stream,
         profile,
         dir,
@@ -71,19 +71,6 @@ pub fn prepare_drained(
     )
 }
 
-/// [`prepare`] (with a drain before command `drain` where given) for the processors of `design`.
-pub fn prepare_design(
-    stream: &Stream,
-    profile: &Profile,
-    dir: &Path,
-    name: &str,
-    mutation: Mutation,
-    drain: Option<usize>,
-    design: Design,
-) -> Result<Prepared> {
-    prepare_inner(stream, profile, dir, name, mutation, drain, design)
-}
-
 /// Write `dir/NAME.cmd` and `dir/NAME.exp` for `stream`.
 pub fn prepare(
     stream: &Stream,
@@ -92,7 +79,7 @@ pub fn prepare(
     name: &str,
     mutation: Mutation,
 ) -> Result<Prepared> {
-    prepare_inner(
+    prepare_design(
         stream,
         profile,
         dir,
@@ -103,7 +90,8 @@ pub fn prepare(
     )
 }
 
-fn prepare_inner(
+/// [`prepare`] (with a drain before command `drain` where given) for the processors of `design`.
+pub fn prepare_design(
     stream: &Stream,
     profile: &Profile,
     dir: &Path,
