@@ -104,10 +104,8 @@ impl Workload {
             });
         }
         for _ in 0..p {
-            lights.push(WorldLight::Positional {
-                position: point(&mut rng),
-                intensity: colour(&mut rng, 0.04, 0.16),
-            });
+            let position = point(&mut rng);
+            lights.push(WorldLight::point(position, colour(&mut rng, 0.04, 0.16)));
         }
         // 2. The fragments: a direction times a length in [0.5, 2], a point in the cube.
         let n = width as usize * height as usize * objects as usize;
@@ -285,6 +283,7 @@ impl Workload {
                 WorldLight::Positional {
                     position,
                     intensity,
+                    ..
                 } => {
                     f64s(&mut b, &position);
                     f64s(&mut b, &intensity);
@@ -357,10 +356,7 @@ impl Workload {
                     intensity,
                 }
             } else {
-                WorldLight::Positional {
-                    position: v,
-                    intensity,
-                }
+                WorldLight::point(v, intensity)
             });
         }
         let fragments = r.u64("the fragment count")?;

@@ -34,6 +34,8 @@ struct Document {
     eye: Option<[f64; 3]>,
     extent: Option<f64>,
     highlight: Option<String>,
+    /// Past the paper: a local viewer's eye point (`E = normalize(eye − P)` per object).
+    viewer: Option<[f64; 3]>,
     lights: Vec<Value>,
     pixels: Vec<Pixel>,
 }
@@ -57,6 +59,17 @@ enum JsonLight {
     Positional {
         position: [f64; 3],
         intensity: [f64; 3],
+        attenuation: Option<[f64; 3]>,
+    },
+    /// Past the paper: `direction` is the one the light shines along; `cutoff` in degrees
+    /// (default 180, no cone), `exponent` an integer (default 0), as OpenGL's.
+    Spot {
+        position: [f64; 3],
+        direction: [f64; 3],
+        intensity: [f64; 3],
+        exponent: Option<f64>,
+        cutoff: Option<f64>,
+        attenuation: Option<[f64; 3]>,
     },
 }
 
@@ -143,6 +156,12 @@ pub fn prepare(bytes: &[u8], source: &str) -> Result<Prepared> {
         highlight,
     )
     .map_err(|e| anyhow!("{source}: {e}"))?;
+    let encoder = match doc.viewer {
+        Some(v) => encoder
+            .with_viewer(v)
+            .map_err(|e| anyhow!("{source}: {e}"))?,
+        None => encoder,
+    };
 
     // Lights: the ambient one loads processor 0, the others processor pairs 1, 2, ... in order.
     let mut lights = Vec::new();
@@ -164,9 +183,29 @@ pub fn prepare(bytes: &[u8], source: &str) -> Result<Prepared> {
             JsonLight::Positional {
                 position,
                 intensity,
+                attenuation,
             } => WorldLight::Positional {
                 position,
                 intensity,
+                spot: None,
+                attenuation,
+            },
+            JsonLight::Spot {
+                position,
+                direction,
+                intensity,
+                exponent,
+                cutoff,
+                attenuation,
+            } => WorldLight::Positional {
+                position,
+                intensity,
+                spot: Some(proof_stream::WorldSpot {
+                    direction,
+                    exponent: exponent.unwrap_or(0.0),
+                    cutoff: cutoff.unwrap_or(180.0),
+                }),
+                attenuation,
             },
         };
         let data = encoder
@@ -190,6 +229,22 @@ pub fn prepare(bytes: &[u8], source: &str) -> Result<Prepared> {
         slot_of.push(slot);
         defines.push(Command::Define { slot, light: data });
         lights.push(light);
+    }
+    // A local viewer's eye point is loaded with the ambient light: processor 0 is loaded
+    // (I_a = 0) even where the document has no ambient light.
+    if doc.viewer.is_some() && !ambient_seen {
+        let data = encoder
+            .light(&WorldLight::Ambient {
+                intensity: [0.0; 3],
+            })
+            .map_err(|e| anyhow!("{source}: {e}"))?;
+        defines.insert(
+            0,
+            Command::Define {
+                slot: 0,
+                light: data,
+            },
+        );
     }
     let header = Header {
         version: FORMAT_VERSION,
@@ -245,6 +300,7 @@ pub fn prepare(bytes: &[u8], source: &str) -> Result<Prepared> {
         eye,
         highlight,
         normalize: processor == ProcessorVersion::Normalizing,
+        viewer: doc.viewer,
     };
     let stream = proof_stream::Stream { header, commands };
     stream.debug_check(&profile.formats);

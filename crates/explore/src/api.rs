@@ -89,6 +89,7 @@ impl LightValues {
             WorldLight::Positional {
                 position,
                 intensity,
+                ..
             } => LightValues {
                 intensity,
                 direction: None,
@@ -189,8 +190,11 @@ impl Explorer {
                 WorldLight::Positional {
                     position,
                     intensity,
+                    spot,
+                    ..
                 } => {
-                    json!({"kind": "positional", "position": position, "intensity": intensity})
+                    let kind = if spot.is_some() { "spot" } else { "positional" };
+                    json!({"kind": kind, "position": position, "intensity": intensity})
                 }
             })
             .collect();

@@ -655,6 +655,10 @@ impl Lights {
         let short = |v: [i32; 3]| normalizing || v.iter().all(|c| c.abs() <= lay.max_loaded);
         for (slot, l) in slots.iter().enumerate() {
             let Some(l) = l else { continue };
+            // Past the paper's light model: not in the lanes yet, the golden model shades.
+            if l.has_factor() || l.viewer().is_some() {
+                return None;
+            }
             let i = l.intensity().map(|x| x.0 as i32);
             match *l {
                 LightData::Ambient { .. } => lights.ambient = Some(i),

@@ -67,6 +67,7 @@ impl FloatLights {
                 WorldLight::Positional {
                     position,
                     intensity,
+                    ..
                 } => {
                     let half = highlight == Highlight::Half;
                     out.pairs.push((

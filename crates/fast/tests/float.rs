@@ -55,6 +55,7 @@ fn any_number_of_lights_reaches_the_float_lanes() {
         eye,
         highlight: Highlight::Printed,
         normalize: true,
+        viewer: None,
     };
     let fl = FloatLights::new(&lights, eye, Highlight::Printed, true);
     let mut s = FloatSurfaces::default();

@@ -80,6 +80,48 @@ unit_format!(
     Dot, u32, dot_bits, "a dot product"
 );
 
+impl Dot {
+    /// `a·b` of two values in `[0, 1]`, rounded half up onto the dot format (the light factor
+    /// `f = spot·att` and its product with `(N·A)^x`, docs/shading.md).
+    pub fn scale(self, other: Dot, f: &Formats) -> Dot {
+        Dot(shr_round_half_up(self.0 as i64 * other.0 as i64, f.dot_bits) as u32)
+    }
+}
+
+/// A distance-attenuation coefficient `k_c`, `k_l` or `k_q` (docs/shading.md): unsigned, with
+/// `attenuation_int_bits` integer and `attenuation_frac_bits` fraction bits. The denominator
+/// `q = k_c + k_l·d + k_q·d²` is kept in the same format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, PartialOrd, Ord)]
+pub struct AttenuationCoefficient(pub u32);
+
+impl AttenuationCoefficient {
+    /// The largest raw value, `2^(int + frac) - 1`.
+    pub fn max_raw(f: &Formats) -> u32 {
+        ((1u64 << (f.attenuation_int_bits + f.attenuation_frac_bits)) - 1) as u32
+    }
+    /// Encode `x >= 0`, rounding to nearest; values past the format are refused.
+    pub fn encode(x: f64, f: &Formats) -> Result<Self, RangeError> {
+        let scale = (1u64 << f.attenuation_frac_bits) as f64;
+        let hi = AttenuationCoefficient::max_raw(f);
+        let r = round_half_away(x * scale);
+        if !x.is_finite() || r < 0 || r > hi as i64 {
+            return Err(RangeError {
+                what: "an attenuation coefficient",
+                value: x,
+                lo: 0.0,
+                hi: hi as f64 / scale,
+            });
+        }
+        Ok(AttenuationCoefficient(r as u32))
+    }
+    pub fn in_range(self, f: &Formats) -> bool {
+        self.0 <= AttenuationCoefficient::max_raw(f)
+    }
+    pub fn to_f64(self, f: &Formats) -> f64 {
+        self.0 as f64 / (1u64 << f.attenuation_frac_bits) as f64
+    }
+}
+
 impl Intensity {
     /// One term `k·I·(N·A)^x` of equation (5), rounded half up from the exact product of the
     /// three operands onto the bus format. `dx` is `(N·A)^x`, and 1.0 for the ambient term.

@@ -13,7 +13,9 @@ pub mod round;
 pub mod table;
 pub mod unit;
 
-pub use format::{Coefficient, Dot, Intensity, LightIntensity, VecComp, Vector};
+pub use format::{
+    AttenuationCoefficient, Coefficient, Dot, Intensity, LightIntensity, VecComp, Vector,
+};
 pub use profile::{Profile, ProfileError};
 pub use table::{Table, TableFunction};
-pub use unit::{ExponentUnit, Normalized, RsqrtUnit, Units};
+pub use unit::{AttenuationUnit, ExponentUnit, Normalized, RsqrtUnit, Units};

@@ -59,6 +59,11 @@ pub struct Formats {
     pub exponent_bits: u32,
     /// Bits of the signed, saturating shadow-polygon counter (section 3.3).
     pub shadow_counter_bits: u32,
+    /// Integer bits of a distance-attenuation coefficient `k_c`, `k_l`, `k_q` and of the
+    /// denominator `q` (past the paper: docs/shading.md).
+    pub attenuation_int_bits: u32,
+    /// Fraction bits of an attenuation coefficient and of `q`.
+    pub attenuation_frac_bits: u32,
 }
 
 /// Sizes of the look-up tables of the exponentiation and `1/sqrt(x)` units.
@@ -78,8 +83,9 @@ pub struct Tables {
 }
 
 /// The most cycles any one `[timing]` cost may have (`Profile::validate`): the RTL counts a
-/// command's cycles, at most `handover + 9 * load_word`, in 8 bits.
-pub const MAX_CYCLES: u32 = 25;
+/// command's cycles, at most `handover + 14 * load_word` (a spot light with attenuation loads
+/// 14 words into its diffuse processor), in 8 bits: 17 + 14 * 17 = 255.
+pub const MAX_CYCLES: u32 = 17;
 
 /// Table 4's cycle counts and the assumed clock (section 4), as data for the timing model.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -93,6 +99,15 @@ pub struct Timing {
     pub directional_specular: u32,
     pub positional_diffuse: u32,
     pub positional_specular: u32,
+    /// Past the paper (docs/shading.md): the positional diffuse processor of a light with a
+    /// spot cone or distance attenuation, which computes the light factor `f` and hands it on.
+    pub spot_diffuse: u32,
+    /// The positional specular processor of such a light (it scales its term by `f`).
+    pub spot_specular: u32,
+    /// Processor 0 with a local viewer: `N` and `E = eye - P` normalized.
+    pub ambient_viewer: u32,
+    /// A directional specular processor with a local viewer: `H = normalize(L + E)` per object.
+    pub directional_specular_viewer: u32,
     pub shadow: u32,
     /// Cycles of handing an object into a light's processor pair: the reading of Table 5's one
     /// cycle per light more than Table 4 (`14R`, `26P`; docs/timing.md). 1 in every profile.
@@ -197,6 +212,21 @@ impl Profile {
         }
         range("formats.exponent_bits", f.exponent_bits, 1, 16)?;
         range("formats.shadow_counter_bits", f.shadow_counter_bits, 2, 16)?;
+        range(
+            "formats.attenuation_int_bits",
+            f.attenuation_int_bits,
+            1,
+            16,
+        )?;
+        range(
+            "formats.attenuation_frac_bits",
+            f.attenuation_frac_bits,
+            1,
+            16,
+        )?;
+        if f.attenuation_int_bits + f.attenuation_frac_bits > 24 {
+            return Err(bad("formats.attenuation_frac_bits", f.attenuation_frac_bits, "attenuation_int_bits + attenuation_frac_bits must be at most 24 (each product with a distance stays inside 64 bits)"));
+        }
         range("tables.frac_bits", t.frac_bits, 8, 24)?;
         for (key, v) in [
             ("tables.log_index_bits", t.log_index_bits),
@@ -206,8 +236,8 @@ impl Profile {
             range(key, v, 0, 12.min(t.frac_bits))?;
         }
         // [timing]: every cost in 1..=MAX_CYCLES (the hand-over and the markers may be 0), so
-        // that the RTL's 8-bit cycle counter holds the largest cost, a hand-over plus a 9-word
-        // load: 25 + 9 * 25 = 250 < 256 (rtl/proof_processor.sv g_cost_check).
+        // that the RTL's 8-bit cycle counter holds the largest cost, a hand-over plus a 14-word
+        // load: 17 + 14 * 17 = 255 < 256 (rtl/proof_processor.sv g_cost_check).
         let c = &self.timing;
         for (key, v, lo) in [
             ("timing.ambient", c.ambient, 1),
@@ -216,6 +246,14 @@ impl Profile {
             ("timing.directional_specular", c.directional_specular, 1),
             ("timing.positional_diffuse", c.positional_diffuse, 1),
             ("timing.positional_specular", c.positional_specular, 1),
+            ("timing.spot_diffuse", c.spot_diffuse, 1),
+            ("timing.spot_specular", c.spot_specular, 1),
+            ("timing.ambient_viewer", c.ambient_viewer, 1),
+            (
+                "timing.directional_specular_viewer",
+                c.directional_specular_viewer,
+                1,
+            ),
             ("timing.shadow", c.shadow, 1),
             ("timing.handover", c.handover, 0),
             ("timing.load_word", c.load_word, 1),

@@ -23,6 +23,8 @@ pub enum TableFunction {
     RsqrtEven,
     /// `1/sqrt(2 (1 + x))` in `(0.5, 0.707]`: `1/sqrt` for an odd exponent.
     RsqrtOdd,
+    /// `1/(1 + x)` in `(0.5, 1]`: the attenuation unit's reciprocal.
+    Reciprocal,
 }
 
 impl TableFunction {
@@ -32,6 +34,7 @@ impl TableFunction {
             TableFunction::Exp2Neg => (-x).exp2(),
             TableFunction::RsqrtEven => 1.0 / (1.0 + x).sqrt(),
             TableFunction::RsqrtOdd => 1.0 / (2.0 * (1.0 + x)).sqrt(),
+            TableFunction::Reciprocal => 1.0 / (1.0 + x),
         }
     }
     pub fn name(self) -> &'static str {
@@ -40,6 +43,7 @@ impl TableFunction {
             TableFunction::Exp2Neg => "2^-x",
             TableFunction::RsqrtEven => "1/sqrt(1+x)",
             TableFunction::RsqrtOdd => "1/sqrt(2(1+x))",
+            TableFunction::Reciprocal => "1/(1+x)",
         }
     }
 }

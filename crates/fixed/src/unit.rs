@@ -7,9 +7,9 @@
 //!   multiplier by the object's own `m`, and an antilog table with a shifter. One pair of
 //!   tables serves every exponent, so objects carry `m` while lights are loaded.
 
-use crate::format::{Dot, Vector};
+use crate::format::{AttenuationCoefficient, Dot, VecComp, Vector};
 use crate::profile::{Formats, Profile};
-use crate::round::{mantissa, msb, shift_round};
+use crate::round::{mantissa, msb, shift_round, shr_round_half_up};
 use crate::table::{Table, TableFunction};
 
 /// The `1/sqrt(x)` unit and the vector normalization built on it.
@@ -76,6 +76,90 @@ impl RsqrtUnit {
     }
 }
 
+impl RsqrtUnit {
+    /// `|v|` from `s = v·v` (the normalization's NDOT) in the vector format, saturating at its
+    /// largest value (the flag): `s·(1/sqrt s)` with the same table and shift as the
+    /// normalization, one product of `s`'s mantissa `1.f` (`frac_bits` fraction bits, the
+    /// leading-one detector's output) with `T` (docs/shading.md, step ADIST). `s = 0` gives 0.
+    pub fn length(&self, s: u64, f: &Formats) -> (i64, bool) {
+        if s == 0 {
+            return (0, false);
+        }
+        let ft = self.even.frac_bits;
+        let (t, _) = self.rsqrt(s, f);
+        let e = msb(s);
+        let m = (1i64 << ft) + mantissa(s, ft) as i64;
+        // s ≈ m·2^(e-ft) (2fv fraction bits), 1/sqrt ≈ T·2^-(ft+k), k = floor(e/2) - fv:
+        // |v|·2^fv = m·T·2^(e - 2ft - floor(e/2)) = m·T·2^-(2ft - ceil(e/2)).
+        let shift = 2 * ft as i32 - e.div_ceil(2) as i32;
+        let (d, sat) = VecComp::saturating(shift_round(m * t, shift), f);
+        (d.0 as i64, sat)
+    }
+}
+
+/// The attenuation unit (past the paper, docs/shading.md): `1/(k_c + k_l·d + k_q·d²)` with a
+/// reciprocal table built like the `1/sqrt` tables (range reduction by a leading-one detector,
+/// an interpolated table of `1/(1 + f)` on `[0, 1)`, a shift by the exponent).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AttenuationUnit {
+    pub reciprocal: Table,
+}
+
+impl AttenuationUnit {
+    /// The reciprocal table has as many segments as each `1/sqrt` table (docs/interpretations.md).
+    pub fn new(p: &Profile) -> AttenuationUnit {
+        let t = &p.tables;
+        AttenuationUnit {
+            reciprocal: Table::generate(
+                TableFunction::Reciprocal,
+                t.rsqrt_index_bits,
+                t.frac_bits,
+                t.interpolation,
+            ),
+        }
+    }
+
+    /// `q = k_c + k_l·d + k_q·d²` in the attenuation format for a distance `d >= 0` (vector
+    /// format): `k_l·d` and `k_q·d` rounded half up onto the format, then `(k_q·d)·d`, each
+    /// partial result and the sum saturated at the format's largest value (the flag).
+    pub fn denominator(&self, k: [AttenuationCoefficient; 3], d: i64, f: &Formats) -> (u32, bool) {
+        let fv = f.vector_frac_bits;
+        let max = AttenuationCoefficient::max_raw(f) as i64;
+        let mut sat = false;
+        let mut cut = |x: i64| {
+            let (v, s) = crate::round::saturate(x, 0, max);
+            sat |= s;
+            v
+        };
+        let linear = cut(shr_round_half_up(k[1].0 as i64 * d, fv));
+        let kqd = cut(shr_round_half_up(k[2].0 as i64 * d, fv));
+        let quadratic = cut(shr_round_half_up(kqd * d, fv));
+        let q = cut(k[0].0 as i64 + linear + quadratic);
+        (q as u32, sat)
+    }
+
+    /// The attenuation factor `1/q` in the dot format. `q <= 1.0` gives 1.0: the factor
+    /// saturates at 1 (docs/interpretations.md), so a light is never brightened.
+    pub fn factor(&self, q: u32, f: &Formats) -> Dot {
+        let af = f.attenuation_frac_bits;
+        if q as u64 <= 1u64 << af {
+            return Dot::one(f);
+        }
+        let ft = self.reciprocal.frac_bits;
+        let e = msb(q as u64);
+        let r = self.reciprocal.lookup(mantissa(q as u64, ft));
+        // q = 2^(e - af) (1 + f): 1/q = R·2^-ft·2^-(e - af), onto dot_bits fraction bits.
+        let shift = ft as i32 - f.dot_bits as i32 + (e - af) as i32;
+        Dot(shift_round(r, shift).min(Dot::one(f).0 as i64) as u32)
+    }
+
+    /// `factor(denominator(k, d))`, with the denominator's saturation flag.
+    pub fn attenuation(&self, k: [AttenuationCoefficient; 3], d: i64, f: &Formats) -> (Dot, bool) {
+        let (q, sat) = self.denominator(k, d, f);
+        (self.factor(q, f), sat)
+    }
+}
+
 /// The exponentiation unit: `(N·A)^m` for any integer `m` the object carries.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ExponentUnit {
@@ -137,6 +221,7 @@ impl ExponentUnit {
 pub struct Units {
     pub rsqrt: RsqrtUnit,
     pub exponent: ExponentUnit,
+    pub attenuation: AttenuationUnit,
 }
 
 impl Units {
@@ -144,6 +229,7 @@ impl Units {
         Units {
             rsqrt: RsqrtUnit::new(p),
             exponent: ExponentUnit::new(p),
+            attenuation: AttenuationUnit::new(p),
         }
     }
 }
@@ -222,5 +308,80 @@ mod tests {
         assert!((got - 1125.2).abs() <= 3.0, "0.9^32: {got}");
         // underflow: 0.5^20 = 2^-20 is below half an LSB of 2^-15
         assert_eq!(u.exponent.pow(half, 20, &f), Dot(0));
+    }
+
+    #[test]
+    fn length_hand_values() {
+        let (u, f) = setup();
+        // |(0.3, 0.4, 0)| = 0.5 = 4096 raw; |(1, 1, 1)| = sqrt 3 = 14188.9 raw; |(2, 0, 0)| = 16384
+        for (v, want) in [
+            ([0.3, 0.4, 0.0], 4096.0),
+            ([1.0, 1.0, 1.0], 14188.9),
+            ([2.0, 0.0, 0.0], 16384.0),
+            ([0.0, -0.01, 0.0], 81.92),
+        ] {
+            let v = Vector::encode(v, &f).unwrap();
+            let (d, sat) = u.rsqrt.length(v.dot(v) as u64, &f);
+            assert!(!sat);
+            assert!(
+                (d as f64 - want).abs() <= 2.0,
+                "|{:?}|: {d} vs {want}",
+                v.raw()
+            );
+        }
+        assert_eq!(u.rsqrt.length(0, &f), (0, false));
+        // |(3.9, 3.9, 3.9)| = 6.75 is past the vector format's 4: saturates at its largest value
+        let v = Vector::encode([3.9, 3.9, 3.9], &f).unwrap();
+        assert_eq!(u.rsqrt.length(v.dot(v) as u64, &f), (32767, true));
+    }
+
+    #[test]
+    fn attenuation_hand_values() {
+        let (u, f) = setup();
+        let k = |c: f64, l: f64, q: f64| {
+            [c, l, q].map(|x| AttenuationCoefficient::encode(x, &f).unwrap())
+        };
+        let d = |x: f64| VecComp::encode(x, &f).unwrap().0 as i64;
+        // k = (1, 0, 0): no attenuation, exactly 1.0
+        assert_eq!(
+            u.attenuation.attenuation(k(1.0, 0.0, 0.0), d(2.0), &f),
+            (Dot::one(&f), false)
+        );
+        // q = 1 + 0.5·2 + 0.25·4 = 3: 1/3 = 10922.7 raw
+        let (a, _) = u.attenuation.attenuation(k(1.0, 0.5, 0.25), d(2.0), &f);
+        assert!((a.0 as f64 - 10922.7).abs() <= 2.0, "{}", a.0);
+        // q = 0.5 + 2·1.5 = 3.5: 1/3.5 = 9362.3 raw
+        let (a, _) = u.attenuation.attenuation(k(0.5, 2.0, 0.0), d(1.5), &f);
+        assert!((a.0 as f64 - 9362.3).abs() <= 2.0, "{}", a.0);
+        // q < 1 saturates the factor at 1.0 (never brightens)
+        assert_eq!(
+            u.attenuation.attenuation(k(0.25, 0.0, 0.0), d(1.0), &f).0,
+            Dot::one(&f)
+        );
+        // q past the format's 64: saturates, flagged; 1/64 = 512 raw
+        let (a, sat) = u.attenuation.attenuation(k(1.0, 0.0, 63.0), d(3.0), &f);
+        assert!(sat && (a.0 as i64 - 512).abs() <= 1, "{} {sat}", a.0);
+    }
+
+    #[test]
+    fn reciprocal_over_every_denominator_within_the_chord_bound() {
+        let (u, f) = setup();
+        let scale = (1u64 << f.attenuation_frac_bits) as f64;
+        let one = Dot::one(&f).0 as f64;
+        // The shifted chord's error for 1/(1+x) (F'' = 2/(1+x)^3, largest 2 at x = 0) over
+        // segments of width h: h^2/8 * 2 / 2, in LSB of the 15-bit entries (4.0 for 32
+        // segments), plus 1.5 for the rounding of base, slope and step; the dot format has as
+        // many fraction bits as the entries, and a larger q shifts the error down.
+        let h = 1.0 / u.attenuation.reciprocal.base.len() as f64;
+        let bound = h * h / 8.0 * 32768.0 + 1.5;
+        for q in (1u32 << f.attenuation_frac_bits)..=AttenuationCoefficient::max_raw(&f) {
+            let got = u.attenuation.factor(q, &f).0 as f64;
+            let want = one * scale / q as f64;
+            assert!(
+                (got - want).abs() <= bound,
+                "1/{}: {got} vs {want}",
+                q as f64 / scale
+            );
+        }
     }
 }

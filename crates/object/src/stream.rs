@@ -38,7 +38,15 @@ impl StreamEncoder {
     ) -> Result<StreamEncoder, EncodeError> {
         let (lo, hi) = crate::scene_bounds(scene, true);
         let centre = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
-        let half = (0..3).map(|k| 0.5 * (hi[k] - lo[k])).fold(0.0, f64::max);
+        let mut half = (0..3).map(|k| 0.5 * (hi[k] - lo[k])).fold(0.0, f64::max);
+        // A local viewer's eye point may lie `reach` extents out (eye − P must fit the vector
+        // format): the cube grows where the camera is farther than that.
+        let viewer = (scene.shading.viewer == proof_scene::Viewer::Local)
+            .then(|| sub(scene.camera.eye, centre));
+        if let Some(v) = viewer {
+            let reach = Encoder::viewer_reach(profile);
+            half = half.max(v.iter().fold(0.0f64, |m, c| m.max(c.abs())) / reach);
+        }
         // A little headroom so that rounding never pushes a point out of the cube.
         let extent = half.max(1.0) * (1.0 + 1e-6);
         let encoder = Encoder::new(
@@ -48,6 +56,10 @@ impl StreamEncoder {
             extent,
             highlight,
         )?;
+        let encoder = match viewer {
+            Some(v) => encoder.with_viewer(v)?,
+            None => encoder,
+        };
         let header = Header {
             version: FORMAT_VERSION,
             profile: profile.name.clone(),
@@ -92,7 +104,10 @@ impl StreamEncoder {
     /// Loading mode: slot 0 the (summed) ambient light, slot `l` the `l`-th other light.
     pub fn defines(&self, stage: &ObjectStage) -> Result<Vec<Command>, EncodeError> {
         let mut out = Vec::new();
-        if let Some(intensity) = stage.ambient {
+        // A local viewer's eye point is loaded with the ambient light, so processor 0 is
+        // loaded (with I_a = 0) even where the scene has no ambient light.
+        let ambient = stage.ambient.or(self.encoder.viewer.map(|_| [0.0; 3]));
+        if let Some(intensity) = ambient {
             out.push(Command::Define {
                 slot: 0,
                 light: self.encoder.light(&WorldLight::Ambient { intensity })?,
@@ -103,9 +118,13 @@ impl StreamEncoder {
                 WorldLight::Positional {
                     position,
                     intensity,
+                    spot,
+                    attenuation,
                 } => WorldLight::Positional {
                     position: sub(position, self.centre),
                     intensity,
+                    spot,
+                    attenuation,
                 },
                 other => other,
             };

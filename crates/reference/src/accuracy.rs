@@ -68,10 +68,7 @@ pub fn random_lights(rng: &mut Rng, r: usize, p: usize) -> Vec<WorldLight> {
         });
     }
     for _ in 0..p {
-        lights.push(WorldLight::Positional {
-            position: rng.point(),
-            intensity: dim(rng),
-        });
+        lights.push(WorldLight::point(rng.point(), dim(rng)));
     }
     lights
 }
@@ -110,6 +107,7 @@ pub fn sample(cfg: &Config) -> Vec<Sample> {
         eye,
         highlight: cfg.highlight,
         normalize: cfg.processor == ProcessorVersion::Normalizing,
+        viewer: None,
     };
     let mut pipeline = Pipeline::new(&header, &cfg.profile);
     let mut rng = Rng::new(cfg.seed);

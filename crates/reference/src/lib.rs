@@ -16,6 +16,9 @@ pub struct Model {
     /// Normalize the interpolated `N` (the version including normalization) or use it as given
     /// (the version without: "cheap" Phong).
     pub normalize: bool,
+    /// Past the paper: the eye point of a local viewer, `E = normalize(eye − P)` per sample
+    /// in place of the constant `eye`.
+    pub viewer: Option<[f64; 3]>,
 }
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -49,12 +52,45 @@ fn pow_clamped(x: f64, m: f64) -> f64 {
     }
 }
 
+/// Past the paper, the OpenGL 1.x factor of a positional light: the spot factor
+/// `max(−L·D, 0)^s` inside the cone (`−L·D >= cos c`), 0 outside, 1 without a cone, times
+/// `1/(k_c + k_l·d + k_q·d²)` (at most 1, docs/interpretations.md), `d = |v|`.
+pub fn light_factor(
+    v: [f64; 3],
+    l: [f64; 3],
+    spot: Option<proof_stream::WorldSpot>,
+    attenuation: Option<[f64; 3]>,
+) -> f64 {
+    let cone = match spot {
+        Some(sp) if sp.cutoff != 180.0 => {
+            let c = -dot(l, normalize(sp.direction));
+            if c < sp.cutoff.to_radians().cos() {
+                0.0
+            } else {
+                pow_clamped(c, sp.exponent)
+            }
+        }
+        _ => 1.0,
+    };
+    let att = match attenuation {
+        Some(k) => {
+            let d = length(v);
+            (1.0 / (k[0] + k[1] * d + k[2] * d * d)).min(1.0)
+        }
+        None => 1.0,
+    };
+    cone * att
+}
+
 impl Model {
     /// The colour of one surface sample, unclamped: `C_amb + C_dir + C_pos`, where `lit[i]`
     /// says whether light `i` reaches the sample (no shadow polyhedron of it encloses the
     /// sample). Ambient lights are never shadowed.
     pub fn shade(&self, s: &WorldSurface, lights: &[WorldLight], lit: &[bool]) -> [f64; 3] {
-        let e = normalize(self.eye);
+        let e = match self.viewer {
+            Some(p) => normalize(sub(p, s.point)),
+            None => normalize(self.eye),
+        };
         let n = if self.normalize {
             normalize(s.normal)
         } else {
@@ -64,7 +100,7 @@ impl Model {
         for (i, light) in lights.iter().enumerate() {
             // Equation (1), or the two terms of equation (2) or (3): the light's intensity (I_d or I_p) and
             // the (diffuse, specular) dots.
-            let (intensity, diffuse, specular) = match *light {
+            let (intensity, diffuse, specular, factor) = match *light {
                 WorldLight::Ambient { intensity } => {
                     for ch in 0..3 {
                         c[ch] += s.ka[ch] * intensity[ch];
@@ -78,11 +114,13 @@ impl Model {
                 } => {
                     let l = normalize(direction);
                     let h = normalize(add(l, e));
-                    (intensity, dot(n, l), dot(n, h))
+                    (intensity, dot(n, l), dot(n, h), 1.0)
                 }
                 WorldLight::Positional {
                     position,
                     intensity,
+                    spot,
+                    attenuation,
                 } => {
                     let v = sub(position, s.point);
                     let l = normalize(v);
@@ -90,11 +128,16 @@ impl Model {
                         Highlight::Printed => normalize(add(e, v)),
                         Highlight::Half => normalize(add(e, l)),
                     };
-                    (intensity, dot(n, l), dot(n, h))
+                    (
+                        intensity,
+                        dot(n, l),
+                        dot(n, h),
+                        light_factor(v, l, spot, attenuation),
+                    )
                 }
             };
-            let d = pow_clamped(diffuse, 1.0);
-            let sp = pow_clamped(specular, s.m);
+            let d = pow_clamped(diffuse, 1.0) * factor;
+            let sp = pow_clamped(specular, s.m) * factor;
             for ch in 0..3 {
                 c[ch] += s.kd[ch] * intensity[ch] * d + s.ks[ch] * intensity[ch] * sp;
             }
@@ -126,6 +169,7 @@ mod tests {
             eye: [0.0, 0.0, 1.0],
             highlight: Highlight::Printed,
             normalize: true,
+            viewer: None,
         };
         let lights = [
             WorldLight::Ambient {
@@ -149,6 +193,7 @@ mod tests {
             eye: [0.0, 0.0, 1.0],
             highlight: Highlight::Printed,
             normalize: false,
+            viewer: None,
         };
         let lights = [WorldLight::Directional {
             direction: [0.0, 0.0, 1.0],
@@ -163,10 +208,7 @@ mod tests {
     fn positional_printed_and_half_highlight() {
         // Light at (0, 3, 4) above P = 0, N = z: L = (0, .6, .8), N·L = 0.8.
         // printed: H ~ E + (0,3,4) = (0,3,5): N·H = 5/sqrt(34); half: (0,.6,1.8): 1.8/sqrt(3.6)
-        let lights = [WorldLight::Positional {
-            position: [0.0, 3.0, 4.0],
-            intensity: [1.0; 3],
-        }];
+        let lights = [WorldLight::point([0.0, 3.0, 4.0], [1.0; 3])];
         let s = WorldSurface {
             ks: [1.0; 3],
             kd: [0.0; 3],
@@ -178,6 +220,7 @@ mod tests {
             eye: [0.0, 0.0, 1.0],
             highlight: Highlight::Printed,
             normalize: true,
+            viewer: None,
         };
         assert!((m.shade(&s, &lights, &[true])[2] - 5.0 / 34f64.sqrt()).abs() < 1e-12);
         m.highlight = Highlight::Half;
@@ -190,6 +233,7 @@ mod tests {
             eye: [0.0, 0.0, 1.0],
             highlight: Highlight::Printed,
             normalize: true,
+            viewer: None,
         };
         let lights = [WorldLight::Directional {
             direction: [0.0, 0.0, -1.0],

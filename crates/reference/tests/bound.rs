@@ -133,6 +133,7 @@ fn bound(s: &Sample, p: &Profile, processor: ProcessorVersion, highlight: Highli
                 WorldLight::Positional {
                     position,
                     intensity,
+                    ..
                 } => {
                     // P_p - P from two quantized points; E + P_p - P from three.
                     let v = [

@@ -179,6 +179,8 @@ impl Frame {
             eye: scene.camera.eye_direction(),
             highlight: scene.shading.highlight,
             normalize: true,
+            viewer: (scene.shading.viewer == proof_scene::Viewer::Local)
+                .then_some(scene.camera.eye),
         };
         let mut lights = vec![WorldLight::Ambient {
             intensity: stage.ambient.unwrap_or([0.0; 3]),

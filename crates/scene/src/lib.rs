@@ -17,7 +17,7 @@ use math::{mul, mul3, mul_point, normal_matrix, rotate_axis, scaling, translate,
 pub use mesh::{Material, Mesh, MeshError, Triangle};
 pub use overrides::{OverrideError, Overrides};
 pub use proof_stream::Highlight;
-use proof_stream::WorldLight;
+use proof_stream::{WorldLight, WorldSpot};
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -152,6 +152,25 @@ pub struct Shading {
     pub interpolation: Interpolation,
     pub profile: String,
     pub highlight: Highlight,
+    pub viewer: Viewer,
+}
+
+/// Where the eye vector `E` comes from (past the paper: docs/shading.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Viewer {
+    /// The paper's constant `E`, the camera's viewing direction reversed.
+    Infinite,
+    /// `E = normalize(eye − P)` per object, the camera's position as the eye point.
+    Local,
+}
+
+impl Viewer {
+    pub fn name(self) -> &'static str {
+        match self {
+            Viewer::Infinite => "infinite",
+            Viewer::Local => "local",
+        }
+    }
 }
 
 /// An object in world space: its transformed mesh and whether it casts shadows.
@@ -288,6 +307,7 @@ struct FileShading {
     interpolation: Option<Interpolation>,
     profile: Option<Spanned<String>>,
     highlight: Option<Spanned<String>>,
+    viewer: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -298,6 +318,12 @@ struct FileLight {
     intensity: Spanned<V3>,
     direction: Option<Spanned<V3>>,
     position: Option<Spanned<V3>>,
+    /// Spot lights: `s` (as GL_SPOT_EXPONENT, an integer here), default 0.
+    exponent: Option<Spanned<f64>>,
+    /// Spot lights: the cutoff angle in degrees (as GL_SPOT_CUTOFF), default 180.
+    cutoff: Option<Spanned<f64>>,
+    /// Positional and spot lights: `[k_c, k_l, k_q]` (as GL_*_ATTENUATION).
+    attenuation: Option<Spanned<V3>>,
 }
 
 #[derive(Deserialize)]
@@ -516,6 +542,7 @@ impl Scene {
             interpolation: Interpolation::Linear,
             profile: "paper".into(),
             highlight: Highlight::Printed,
+            viewer: Viewer::Infinite,
         };
         let mut profile_line = None;
         if let Some(s) = &f.shading {
@@ -544,6 +571,32 @@ impl Scene {
                         )
                     }
                 };
+            }
+            if let Some(v) = &s.viewer {
+                shading.viewer = match v.get_ref().as_str() {
+                    "infinite" => Viewer::Infinite,
+                    "local" => Viewer::Local,
+                    other => {
+                        return cx.err(
+                            Some(v.span()),
+                            format!("shading.viewer `{other}`: expected `infinite` or `local`"),
+                        )
+                    }
+                };
+                // The printed H = (E + P_p − P)/|…| needs a constant E: a local viewer takes
+                // the half vector (as OpenGL's GL_LIGHT_MODEL_LOCAL_VIEWER does).
+                if shading.viewer == Viewer::Local {
+                    match &s.highlight {
+                        None => shading.highlight = Highlight::Half,
+                        Some(h) if shading.highlight == Highlight::Printed => {
+                            return cx.err(
+                                Some(h.span()),
+                                "shading.highlight `printed` with viewer `local`: the printed highlight vector E + P_p - P needs a constant E; a local viewer takes `half`",
+                            )
+                        }
+                        Some(_) => {}
+                    }
+                }
             }
         }
         // Lights.
@@ -575,18 +628,73 @@ impl Scene {
                     }
                     WorldLight::Directional { direction, intensity }
                 }
-                ("positional", None, Some(p)) => {
+                ("positional" | "spot", d, Some(p)) if (d.is_some()) == (l.kind.get_ref() == "spot") => {
                     let position = cx.finite3(p, "light position")?;
                     if position.iter().any(|c| c.abs() > MAX_COORDINATE) {
                         return cx.err(Some(p.span()), format!("light position {position:?}: every coordinate must lie within ±{MAX_COORDINATE:e}"));
                     }
-                    WorldLight::Positional { position, intensity }
+                    let spot = match d {
+                        Some(d) => {
+                            let direction = cx.finite3(d, "spot direction")?;
+                            if direction.iter().all(|c| *c == 0.0) {
+                                return cx.err(Some(d.span()), "spot direction: the zero vector has no direction");
+                            }
+                            let exponent = l.exponent.as_ref().map(|e| (*e.get_ref(), e.span()));
+                            let cutoff = l.cutoff.as_ref().map(|e| (*e.get_ref(), e.span()));
+                            if let Some((e, span)) = exponent.clone() {
+                                if !(e.is_finite() && e >= 0.0 && e.fract() == 0.0) {
+                                    return cx.err(Some(span), format!("spot exponent {e}: must be a non-negative integer (docs/interpretations.md: s is an integer, as m)"));
+                                }
+                            }
+                            if let Some((c, span)) = cutoff.clone() {
+                                if !(c.is_finite() && ((0.0..=90.0).contains(&c) || c == 180.0)) {
+                                    return cx.err(Some(span), format!("spot cutoff {c}: degrees in [0, 90], or 180 for no cone (as GL_SPOT_CUTOFF)"));
+                                }
+                            }
+                            Some(WorldSpot {
+                                direction,
+                                exponent: exponent.map_or(0.0, |e| e.0),
+                                cutoff: cutoff.map_or(180.0, |c| c.0),
+                            })
+                        }
+                        None => {
+                            if let Some(e) = l.exponent.as_ref().map(|e| e.span()).or(l.cutoff.as_ref().map(|c| c.span())) {
+                                return cx.err(Some(e), "exponent and cutoff belong to a spot light (type = \"spot\")");
+                            }
+                            None
+                        }
+                    };
+                    let attenuation = match &l.attenuation {
+                        Some(a) => {
+                            let k = cx.finite3(a, "light attenuation")?;
+                            if k.iter().any(|c| *c < 0.0) || k.iter().all(|c| *c == 0.0) {
+                                return cx.err(Some(a.span()), format!("light attenuation {k:?}: [k_c, k_l, k_q] must be non-negative and not all 0"));
+                            }
+                            Some(k)
+                        }
+                        None => None,
+                    };
+                    WorldLight::Positional { position, intensity, spot, attenuation }
                 }
-                ("ambient" | "directional" | "positional", _, _) => {
-                    return cx.err(Some(l.kind.span()), format!("light `{}`: ambient takes only intensity, directional a direction (towards the light), positional a position", l.kind.get_ref()))
+                ("ambient" | "directional" | "positional" | "spot", _, _) => {
+                    return cx.err(Some(l.kind.span()), format!("light `{}`: ambient takes only intensity, directional a direction (towards the light), positional a position, spot a position and a direction (the one it shines along)", l.kind.get_ref()))
                 }
-                (other, _, _) => return cx.err(Some(l.kind.span()), format!("light type `{other}`: expected ambient, directional or positional")),
+                (other, _, _) => return cx.err(Some(l.kind.span()), format!("light type `{other}`: expected ambient, directional, positional or spot")),
             };
+            if l.attenuation.is_some() && !matches!(light, WorldLight::Positional { .. }) {
+                return cx.err(
+                    Some(l.kind.span()),
+                    "attenuation belongs to positional and spot lights",
+                );
+            }
+            if !matches!(light, WorldLight::Positional { .. })
+                && (l.exponent.is_some() || l.cutoff.is_some())
+            {
+                return cx.err(
+                    Some(l.kind.span()),
+                    "exponent and cutoff belong to a spot light (type = \"spot\")",
+                );
+            }
             lights.push(light);
             light_lines.push(Some(cx.lines.of(l.kind.span().start)));
         }

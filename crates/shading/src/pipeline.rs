@@ -135,6 +135,8 @@ impl Pipeline {
     fn surface(&mut self, s: &Surface, mut trace: Option<&mut Vec<Step>>) -> ShadedObject {
         // Processor 0 starts from I_in = 0.
         let mut obj = InFlight {
+            eye: None,
+            factor: None,
             surface: *s,
             normal: s.normal,
             intensity: [Intensity(0); 3],

@@ -87,7 +87,10 @@ fn ambient_processor_computes_ka_ia() {
         let cmds = [
             Command::Define {
                 slot: 0,
-                light: LightData::Ambient { intensity: li(64) },
+                light: LightData::Ambient {
+                    intensity: li(64),
+                    viewer: None,
+                },
             },
             Command::NewPixel,
             surface(Z, Vector::ZERO, 128, 0, 0, 1),
@@ -180,6 +183,8 @@ fn positional_diffuse_and_printed_specular() {
         position: v(0, 0, 4096),
         eye: Z,
         highlight: Highlight::Printed,
+        spot: None,
+        attenuation: None,
     };
     let cmds = [
         Command::Define { slot: 1, light },
@@ -198,6 +203,8 @@ fn positional_diffuse_off_axis() {
         position: v(0, 2458, 3277),
         eye: Z,
         highlight: Highlight::Printed,
+        spot: None,
+        attenuation: None,
     };
     let cmds = [
         Command::Define { slot: 1, light },
@@ -214,7 +221,10 @@ fn shadow_counter_decides_what_is_lit() {
     let define = [
         Command::Define {
             slot: 0,
-            light: LightData::Ambient { intensity: li(64) },
+            light: LightData::Ambient {
+                intensity: li(64),
+                viewer: None,
+            },
         },
         Command::Define {
             slot: 1,

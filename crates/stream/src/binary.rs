@@ -7,11 +7,13 @@
 
 use crate::command::{
     Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
-    Stream, Surface, FORMAT_VERSION,
+    Spot, Stream, Surface, FORMAT_VERSION, OLDEST_VERSION,
 };
 use crate::error::StreamError;
 use crate::validate::{self, Order};
-use proof_fixed::{Coefficient, LightIntensity, Profile, VecComp, Vector};
+use proof_fixed::{
+    AttenuationCoefficient, Coefficient, Dot, LightIntensity, Profile, VecComp, Vector,
+};
 use std::io::{self, BufReader, BufWriter, Read, Write};
 
 /// The first 8 bytes of every binary stream.
@@ -30,11 +32,19 @@ pub mod opcode {
     pub const END: u8 = 0xFF;
 }
 
-/// The light-kind byte of *define* and *redefine*.
+/// The light-kind byte of *define* and *redefine*: the kind in the low two bits, and from
+/// format version 2 flags for the data past the paper that follows the kind's own.
 pub mod light_kind {
     pub const AMBIENT: u8 = 0;
     pub const DIRECTIONAL: u8 = 1;
     pub const POSITIONAL: u8 = 2;
+    pub const KIND: u8 = 0x03;
+    /// A positional light's spot cone: `D`, `s` (u16), `cos c` (u32) follow.
+    pub const SPOT: u8 = 0x04;
+    /// A positional light's attenuation: `k_c`, `k_l`, `k_q` (u32 each) follow.
+    pub const ATTENUATION: u8 = 0x08;
+    /// The ambient light's local-viewer eye point follows.
+    pub const VIEWER: u8 = 0x10;
 }
 
 /// Fixed header bytes before the profile name: magic, version, processor, light pairs, name length.
@@ -47,10 +57,16 @@ const VECTOR: usize = 3 * 4;
 const SURFACE: usize = 2 * VECTOR + 9 * 2 + 2 + 8;
 /// Light slot, opens/closes, tag.
 const SHADOW: usize = 2 + 1 + 8;
-/// The data of the largest light (positional) after its head.
-const LIGHT_MAX: usize = INTENSITY + 2 * VECTOR + 1;
+const SPOT: usize = VECTOR + 2 + 4;
+const ATTENUATION: usize = 3 * 4;
+/// The data of the largest light (a spot light with attenuation) after its head.
+const LIGHT_MAX: usize = INTENSITY + 2 * VECTOR + 1 + SPOT + ATTENUATION;
 /// The largest payload of any command (a surface).
-const MAX_PAYLOAD: usize = SURFACE;
+const MAX_PAYLOAD: usize = if SURFACE > LIGHT_HEAD + LIGHT_MAX {
+    SURFACE
+} else {
+    LIGHT_HEAD + LIGHT_MAX
+};
 
 /// Whether a profile name can be written in both forms: 1..=255 bytes of printable ASCII with
 /// no space (the text form ends it at whitespace) and no `#` (the text form's comment).
@@ -169,9 +185,19 @@ fn encode(c: &Command, out: &mut Vec<u8>) {
             });
             put_u16(out, *slot);
             match *light {
-                LightData::Ambient { intensity } => {
-                    out.push(light_kind::AMBIENT);
+                LightData::Ambient { intensity, viewer } => {
+                    out.push(
+                        light_kind::AMBIENT
+                            | if viewer.is_some() {
+                                light_kind::VIEWER
+                            } else {
+                                0
+                            },
+                    );
                     put_intensity(out, intensity);
+                    if let Some(v) = viewer {
+                        put_vector(out, v);
+                    }
                 }
                 LightData::Directional {
                     intensity,
@@ -188,8 +214,18 @@ fn encode(c: &Command, out: &mut Vec<u8>) {
                     position,
                     eye,
                     highlight,
+                    spot,
+                    attenuation,
                 } => {
-                    out.push(light_kind::POSITIONAL);
+                    out.push(
+                        light_kind::POSITIONAL
+                            | if spot.is_some() { light_kind::SPOT } else { 0 }
+                            | if attenuation.is_some() {
+                                light_kind::ATTENUATION
+                            } else {
+                                0
+                            },
+                    );
                     put_intensity(out, intensity);
                     put_vector(out, position);
                     put_vector(out, eye);
@@ -197,6 +233,16 @@ fn encode(c: &Command, out: &mut Vec<u8>) {
                         Highlight::Printed => 0,
                         Highlight::Half => 1,
                     });
+                    if let Some(s) = spot {
+                        put_vector(out, s.direction);
+                        put_u16(out, s.exponent);
+                        out.extend_from_slice(&s.cutoff.0.to_le_bytes());
+                    }
+                    if let Some(a) = attenuation {
+                        for k in a {
+                            out.extend_from_slice(&k.0.to_le_bytes());
+                        }
+                    }
                 }
             }
         }
@@ -311,11 +357,11 @@ fn read_header<R: Read>(r: &mut R, source: &str) -> Result<(Header, u64), Stream
         return Err(truncated(format!("at least {HEADER_FIXED}"), got));
     }
     let version = u16::from_le_bytes([fixed[8], fixed[9]]);
-    if version != FORMAT_VERSION {
+    if !(OLDEST_VERSION..=FORMAT_VERSION).contains(&version) {
         return Err(at(
             8,
             format!(
-                "format version {version}, but this reader reads version {FORMAT_VERSION} only"
+                "format version {version}, but this reader reads versions {OLDEST_VERSION} to {FORMAT_VERSION} only"
             ),
         ));
     }
@@ -355,8 +401,9 @@ fn read_header<R: Read>(r: &mut R, source: &str) -> Result<(Header, u64), Stream
         }
     };
     check_profile_name(&profile).map_err(|m| at(HEADER_FIXED as u64, m))?;
+    // An older version is read as the current version it equals (each version only adds).
     let header = Header {
-        version,
+        version: FORMAT_VERSION,
         profile,
         processor,
         light_pairs,
@@ -388,6 +435,9 @@ impl Fields<'_> {
     }
     fn u16(&mut self) -> u16 {
         u16::from_le_bytes(self.take())
+    }
+    fn u32(&mut self) -> u32 {
+        u32::from_le_bytes(self.take())
     }
     fn u64(&mut self) -> u64 {
         u64::from_le_bytes(self.take())
@@ -587,19 +637,36 @@ impl<R: Read> Reader<R> {
             &format!("at least {}", 1 + LIGHT_HEAD + INTENSITY),
         )?;
         let slot = u16::from_le_bytes([head[0], head[1]]);
-        let kind = head[2];
+        let byte = head[2];
+        let (kind, flags) = (byte & light_kind::KIND, byte & !light_kind::KIND);
+        let allowed = match kind {
+            light_kind::AMBIENT => light_kind::VIEWER,
+            light_kind::POSITIONAL => light_kind::SPOT | light_kind::ATTENUATION,
+            _ => 0,
+        };
+        if kind == light_kind::KIND || flags & !allowed != 0 {
+            return Err(self.fail(
+                start,
+                format!(
+                    "{name}: unknown light kind 0x{byte:02x} at byte offset {} (0 ambient, 1 directional, 2 positional; flags 0x04 spot and 0x08 attenuation on a positional light, 0x10 viewer on the ambient one)",
+                    start + 1 + 2
+                ),
+            ));
+        }
+        let has = |flag: u8| flags & flag != 0;
         let rest = match kind {
-            light_kind::AMBIENT => INTENSITY,
+            light_kind::AMBIENT => INTENSITY + if has(light_kind::VIEWER) { VECTOR } else { 0 },
             light_kind::DIRECTIONAL => INTENSITY + 2 * VECTOR,
-            light_kind::POSITIONAL => LIGHT_MAX,
-            k => {
-                return Err(self.fail(
-                    start,
-                    format!(
-                        "{name}: unknown light kind 0x{k:02x} at byte offset {} (0 ambient, 1 directional, 2 positional)",
-                        start + 1 + 2
-                    ),
-                ))
+            _ => {
+                INTENSITY
+                    + 2 * VECTOR
+                    + 1
+                    + if has(light_kind::SPOT) { SPOT } else { 0 }
+                    + if has(light_kind::ATTENUATION) {
+                        ATTENUATION
+                    } else {
+                        0
+                    }
             }
         };
 
@@ -610,7 +677,10 @@ impl<R: Read> Reader<R> {
         let mut f = Fields { b: buf, at: 0 };
         let intensity = f.intensity();
         let light = match kind {
-            light_kind::AMBIENT => LightData::Ambient { intensity },
+            light_kind::AMBIENT => LightData::Ambient {
+                intensity,
+                viewer: has(light_kind::VIEWER).then(|| f.vector()),
+            },
             light_kind::DIRECTIONAL => LightData::Directional {
                 intensity,
                 direction: f.vector(),
@@ -628,11 +698,20 @@ impl<R: Read> Reader<R> {
                         ))
                     }
                 };
+                let spot = has(light_kind::SPOT).then(|| Spot {
+                    direction: f.vector(),
+                    exponent: f.u16(),
+                    cutoff: Dot(f.u32()),
+                });
+                let attenuation = has(light_kind::ATTENUATION)
+                    .then(|| [(); 3].map(|_| AttenuationCoefficient(f.u32())));
                 LightData::Positional {
                     intensity,
                     position,
                     eye,
                     highlight,
+                    spot,
+                    attenuation,
                 }
             }
         };

@@ -5,10 +5,15 @@
 //! (a surface or a shadow polygon). Slot 0 is processor 0 (the ambient light); slot `l` in
 //! `1..=light_pairs` is the processor pair `2l-1` (diffuse), `2l` (specular).
 
-use proof_fixed::{Coefficient, LightIntensity, Vector};
+use proof_fixed::{AttenuationCoefficient, Coefficient, Dot, LightIntensity, Vector};
 
-/// Version of the stream file format (both forms). Bumped on any incompatible change.
-pub const FORMAT_VERSION: u16 = 1;
+/// Version of the stream file format (both forms). Bumped on any incompatible change. Version
+/// 2 added spot lights, attenuation and the local viewer; a version 1 stream is read as the
+/// version 2 stream it equals (version 2 only adds to it).
+pub const FORMAT_VERSION: u16 = 2;
+
+/// The oldest format version the readers read.
+pub const OLDEST_VERSION: u16 = 1;
 
 /// The two processor versions of Table 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -63,11 +68,31 @@ impl Highlight {
 /// An RGB triple of light intensities (`I_a`, `I_d` or `I_p`).
 pub type Rgb<T> = [T; 3];
 
+/// A spot light's cone (past the paper, docs/shading.md): the factor `(−L·D)^s` where the
+/// rounded `−L·D` is at least `cos c`, 0 outside.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Spot {
+    /// `D`, the unit vector the light shines along.
+    pub direction: Vector,
+    /// `s`, an integer in the exponent format (as `m`).
+    pub exponent: u16,
+    /// `cos c` in the dot format (`c` at most 90°; a light with `c = 180°` has no cone).
+    pub cutoff: Dot,
+}
+
+/// Distance attenuation `1/(k_c + k_l·d + k_q·d²)` (past the paper): `[k_c, k_l, k_q]`, with
+/// `d` in vector units.
+pub type Attenuation = [AttenuationCoefficient; 3];
+
 /// The data a light loads into its processor(s) (Table 2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum LightData {
-    /// `I_a`, loaded into processor 0.
-    Ambient { intensity: Rgb<LightIntensity> },
+    /// `I_a`, loaded into processor 0, and for a local viewer the eye point (past the paper:
+    /// processor 0 then normalizes `E = eye − P` per object and hands it on with `N`).
+    Ambient {
+        intensity: Rgb<LightIntensity>,
+        viewer: Option<Vector>,
+    },
     /// `I_d` with the unit vectors `L` (towards the light) and `H` (half vector with `E`),
     /// both constant for a directional light and an infinite viewer.
     Directional {
@@ -76,19 +101,22 @@ pub enum LightData {
         highlight: Vector,
     },
     /// `I_p` with the position `P_p` and the eye vector `E` (scaled like the points for the
-    /// printed highlight vector, unit for the half vector).
+    /// printed highlight vector, unit for the half vector); past the paper, a spot cone and
+    /// distance attenuation, whose factor the diffuse processor hands to the specular one.
     Positional {
         intensity: Rgb<LightIntensity>,
         position: Vector,
         eye: Vector,
         highlight: Highlight,
+        spot: Option<Spot>,
+        attenuation: Option<Attenuation>,
     },
 }
 
 impl LightData {
     pub fn intensity(&self) -> Rgb<LightIntensity> {
         match *self {
-            LightData::Ambient { intensity }
+            LightData::Ambient { intensity, .. }
             | LightData::Directional { intensity, .. }
             | LightData::Positional { intensity, .. } => intensity,
         }
@@ -97,7 +125,25 @@ impl LightData {
         match self {
             LightData::Ambient { .. } => "ambient",
             LightData::Directional { .. } => "directional",
-            LightData::Positional { .. } => "positional",
+            LightData::Positional { spot: None, .. } => "positional",
+            LightData::Positional { spot: Some(_), .. } => "spot",
+        }
+    }
+
+    /// Whether the light has a light factor `f` (a spot cone or attenuation), computed by the
+    /// diffuse processor and handed to the specular one.
+    pub fn has_factor(&self) -> bool {
+        matches!(
+            self,
+            LightData::Positional { spot, attenuation, .. } if spot.is_some() || attenuation.is_some()
+        )
+    }
+
+    /// The eye point of a local viewer, loaded with the ambient light.
+    pub fn viewer(&self) -> Option<Vector> {
+        match *self {
+            LightData::Ambient { viewer, .. } => viewer,
+            _ => None,
         }
     }
 }

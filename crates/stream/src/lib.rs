@@ -17,4 +17,4 @@ pub use command::*;
 pub use error::{Location, StreamError};
 pub use processor::{Processor, Role, ShadowCounter, ShadowCounters, UNBOUNDED_COUNTER_BITS};
 pub use read::{read_any, read_file};
-pub use world::{EncodeError, Encoder, WorldLight, WorldSurface};
+pub use world::{EncodeError, Encoder, WorldLight, WorldSpot, WorldSurface};

@@ -4,7 +4,7 @@
 use crate::command::{
     Command, Header, Highlight, Object, ProcessorVersion, ShadowPolygon, Stream, FORMAT_VERSION,
 };
-use crate::world::{Encoder, WorldLight, WorldSurface};
+use crate::world::{Encoder, WorldLight, WorldSpot, WorldSurface};
 use proof_fixed::Profile;
 
 /// SplitMix64 (Steele, Lea and Flood, 2014): tiny, fast, and every seed gives a full-period
@@ -108,6 +108,12 @@ pub struct RandomConfig {
     /// Probability, before each pixel but the first, of a *redefine* of a random slot.
     pub reload_probability: f64,
     pub profile: String,
+    /// Past the paper: how many of the positional lights (the last ones) are spot lights.
+    pub spot: u16,
+    /// Past the paper: every positional and spot light has distance attenuation.
+    pub attenuated: bool,
+    /// Past the paper: a local viewer, its eye point loaded with the ambient light.
+    pub local_viewer: bool,
 }
 
 impl Default for RandomConfig {
@@ -124,6 +130,23 @@ impl Default for RandomConfig {
             shadow_probability: 0.2,
             reload_probability: 0.05,
             profile: proof_fixed::profile::DEFAULT.to_string(),
+            spot: 0,
+            attenuated: false,
+            local_viewer: false,
+        }
+    }
+}
+
+impl RandomConfig {
+    /// The default stream with every addition past the paper: one positional and two spot
+    /// lights, all attenuated, and a local viewer.
+    pub fn past_the_paper() -> RandomConfig {
+        RandomConfig {
+            positional: 3,
+            spot: 2,
+            attenuated: true,
+            local_viewer: true,
+            ..RandomConfig::default()
         }
     }
 }
@@ -141,9 +164,29 @@ fn random_light(rng: &mut Rng, slot: u16, cfg: &RandomConfig) -> WorldLight {
             intensity: rng.rgb(),
         }
     } else {
+        let position = rng.point();
+        let intensity = rng.rgb();
+        // Spots aim near the origin (where the points lie), so that cones cut the surfaces.
+        let spot = (slot > cfg.directional + cfg.positional - cfg.spot).then(|| {
+            let n = rng.unit_vector();
+            WorldSpot {
+                direction: [0, 1, 2].map(|k| -position[k] + 0.5 * n[k]),
+                exponent: rng.below(65) as f64,
+                cutoff: rng.uniform(10.0, 90.0),
+            }
+        });
+        let attenuation = cfg.attenuated.then(|| {
+            [
+                rng.uniform(0.5, 1.5),
+                rng.uniform(0.0, 2.0),
+                rng.uniform(0.0, 2.0),
+            ]
+        });
         WorldLight::Positional {
-            position: rng.point(),
-            intensity: rng.rgb(),
+            position,
+            intensity,
+            spot,
+            attenuation,
         }
     }
 }
@@ -161,8 +204,12 @@ fn random_light(rng: &mut Rng, slot: u16, cfg: &RandomConfig) -> WorldLight {
 pub fn random_stream(seed: u64, cfg: &RandomConfig) -> Stream {
     let profile = Profile::load(&cfg.profile).unwrap_or_else(|e| panic!("RandomConfig: {e}"));
     assert!(
-        !(cfg.processor == ProcessorVersion::Simple && cfg.positional > 0),
-        "RandomConfig: positional lights need the normalizing processor (Table 3)"
+        !(cfg.processor == ProcessorVersion::Simple && (cfg.positional > 0 || cfg.local_viewer)),
+        "RandomConfig: positional lights and a local viewer need the normalizing processor (Table 3)"
+    );
+    assert!(
+        cfg.spot <= cfg.positional,
+        "RandomConfig: the spot lights are some of the positional lights"
     );
     let light_pairs = cfg
         .directional
@@ -185,6 +232,14 @@ pub fn random_stream(seed: u64, cfg: &RandomConfig) -> Stream {
         Highlight::Printed,
     )
     .unwrap_or_else(|e| panic!("RandomConfig: {e}"));
+    let mut rng = Rng::new(seed);
+    let enc = if cfg.local_viewer {
+        let p = [0; 3].map(|_| rng.uniform(-2.5, 2.5));
+        enc.with_viewer(p)
+            .unwrap_or_else(|e| panic!("RandomConfig: {e}"))
+    } else {
+        enc
+    };
     // A normal the simple processor uses unnormalized must not light more than 1.0 by much;
     // the normalizing one normalizes whatever length the interpolation gave.
     let normal_max = match cfg.processor {
@@ -192,7 +247,6 @@ pub fn random_stream(seed: u64, cfg: &RandomConfig) -> Stream {
         ProcessorVersion::Normalizing => 2.0,
     };
 
-    let mut rng = Rng::new(seed);
     let light = |rng: &mut Rng, slot: u16| {
         let world = random_light(rng, slot, cfg);
         enc.light(&world)

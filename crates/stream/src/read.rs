@@ -36,7 +36,7 @@ pub fn read_any(bytes: &[u8], source: &str) -> Result<(Stream, Profile), StreamE
         source,
         0,
         format!(
-            "not a PROOF stream: it starts with \"{}\", neither the binary magic \"PROOFSTM\" nor the text header `proof-stream 1`",
+            "not a PROOF stream: it starts with \"{}\", neither the binary magic \"PROOFSTM\" nor the text header `proof-stream VERSION`",
             head.escape_ascii()
         ),
     ))

@@ -6,12 +6,12 @@
 
 use crate::binary::{check_header, check_profile_name, load_profile};
 use crate::command::{
-    Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
-    Stream, Surface, FORMAT_VERSION,
+    Attenuation, Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion,
+    ShadowPolygon, Spot, Stream, Surface, FORMAT_VERSION, OLDEST_VERSION,
 };
 use crate::error::StreamError;
 use crate::validate::{self, Order};
-use proof_fixed::{Coefficient, LightIntensity, Profile, Vector};
+use proof_fixed::{AttenuationCoefficient, Coefficient, Dot, LightIntensity, Profile, Vector};
 use std::fmt::Display;
 use std::io::{self, BufWriter, Write};
 use std::num::{IntErrorKind, ParseIntError};
@@ -84,7 +84,10 @@ fn write_command<W: Write>(w: &mut W, c: &Command) -> io::Result<()> {
                 intensity(light.intensity())
             )?;
             match *light {
-                LightData::Ambient { .. } => writeln!(w),
+                LightData::Ambient { viewer: None, .. } => writeln!(w),
+                LightData::Ambient {
+                    viewer: Some(v), ..
+                } => writeln!(w, " viewer={}", vector(v)),
                 LightData::Directional {
                     direction,
                     highlight,
@@ -96,15 +99,30 @@ fn write_command<W: Write>(w: &mut W, c: &Command) -> io::Result<()> {
                     position,
                     eye,
                     highlight,
+                    spot,
+                    attenuation,
                     ..
                 } => {
-                    writeln!(
+                    write!(
                         w,
                         " P={} E={} highlight={}",
                         vector(position),
                         vector(eye),
                         highlight.name()
-                    )
+                    )?;
+                    if let Some(s) = spot {
+                        write!(
+                            w,
+                            " D={} s={} cutoff={}",
+                            vector(s.direction),
+                            s.exponent,
+                            s.cutoff.0
+                        )?;
+                    }
+                    if let Some(a) = attenuation {
+                        write!(w, " attenuation={}", Triple(a.map(|k| k.0)))?;
+                    }
+                    writeln!(w)
                 }
             }
         }
@@ -158,7 +176,7 @@ pub fn to_string(s: &Stream) -> String {
 
 /// The four header lines, in order, as the messages show them.
 const HEADER_LINES: [&str; 4] = [
-    "proof-stream 1",
+    "proof-stream VERSION",
     "profile NAME",
     "processor simple|normalizing",
     "light-pairs N",
@@ -208,11 +226,11 @@ pub fn parse(text: &str, source: &str) -> Result<(Stream, Profile), StreamError>
         values;
     let version: u16 =
         int("proof-stream", version, "0..=65535").map_err(|m| at(version_line, m))?;
-    if version != FORMAT_VERSION {
+    if !(OLDEST_VERSION..=FORMAT_VERSION).contains(&version) {
         return Err(at(
             version_line,
             format!(
-                "format version {version}, but this reader reads version {FORMAT_VERSION} only"
+                "format version {version}, but this reader reads versions {OLDEST_VERSION} to {FORMAT_VERSION} only"
             ),
         ));
     }
@@ -225,8 +243,9 @@ pub fn parse(text: &str, source: &str) -> Result<(Stream, Profile), StreamError>
         )
     })?;
     let light_pairs: u16 = int("light-pairs", pairs, "0..=65535").map_err(|m| at(pairs_line, m))?;
+    // An older version is read as the current version it equals (each version only adds).
     let header = Header {
-        version,
+        version: FORMAT_VERSION,
         profile: profile_name.to_string(),
         processor,
         light_pairs,
@@ -283,7 +302,7 @@ fn command(tokens: &[&str]) -> Result<Command, String> {
         "scanline" => no_args(Command::NewScanline),
         "pixel" => no_args(Command::NewPixel),
         "define" | "redefine" => {
-            let usage = format!("`{name} SLOT ambient|directional|positional FIELD=VALUE...`");
+            let usage = format!("`{name} SLOT ambient|directional|positional|spot FIELD=VALUE...`");
             let [slot, kind, fields @ ..] = args else {
                 return Err(format!("{name} needs a slot and a light kind: {usage}"));
             };
@@ -341,9 +360,10 @@ fn light(name: &str, kind: &str, args: &[&str]) -> Result<LightData, String> {
     let what = format!("{name} {kind}");
     match kind {
         "ambient" => {
-            let f = Fields::parse(&what, args, &["I"], &[])?;
+            let f = Fields::parse(&what, args, &["I", "viewer"], &[])?;
             Ok(LightData::Ambient {
                 intensity: f.triple("I", "0..=65535")?.map(LightIntensity),
+                viewer: f.has("viewer").then(|| f.vector("viewer")).transpose()?,
             })
         }
         "directional" => {
@@ -354,9 +374,29 @@ fn light(name: &str, kind: &str, args: &[&str]) -> Result<LightData, String> {
                 highlight: f.vector("H")?,
             })
         }
-        "positional" => {
-            let f = Fields::parse(&what, args, &["I", "P", "E", "highlight"], &[])?;
+        "positional" | "spot" => {
+            let spot = kind == "spot";
+            let fields: &[&str] = if spot {
+                &[
+                    "I",
+                    "P",
+                    "E",
+                    "highlight",
+                    "D",
+                    "s",
+                    "cutoff",
+                    "attenuation",
+                ]
+            } else {
+                &["I", "P", "E", "highlight", "attenuation"]
+            };
+            let f = Fields::parse(&what, args, fields, &[])?;
             let h = f.get("highlight")?;
+            let attenuation: Option<Attenuation> = f
+                .has("attenuation")
+                .then(|| f.triple::<u32>("attenuation", "0..=4294967295"))
+                .transpose()?
+                .map(|k| k.map(AttenuationCoefficient));
             Ok(LightData::Positional {
                 intensity: f.triple("I", "0..=65535")?.map(LightIntensity),
                 position: f.vector("P")?,
@@ -364,10 +404,20 @@ fn light(name: &str, kind: &str, args: &[&str]) -> Result<LightData, String> {
                 highlight: Highlight::from_name(h).ok_or_else(|| {
                     format!("bad highlight `{h}` in field `highlight` (printed or half)")
                 })?,
+                spot: spot
+                    .then(|| -> Result<Spot, String> {
+                        Ok(Spot {
+                            direction: f.vector("D")?,
+                            exponent: int("s", f.get("s")?, "0..=65535")?,
+                            cutoff: Dot(int("cutoff", f.get("cutoff")?, "0..=4294967295")?),
+                        })
+                    })
+                    .transpose()?,
+                attenuation,
             })
         }
         other => Err(format!(
-            "unknown light kind `{other}` in {name} (ambient, directional or positional)"
+            "unknown light kind `{other}` in {name} (ambient, directional, positional or spot)"
         )),
     }
 }
@@ -415,6 +465,11 @@ impl<'a> Fields<'a> {
             }
         }
         Ok(f)
+    }
+
+    /// Whether an optional field is given.
+    fn has(&self, key: &str) -> bool {
+        self.pairs.iter().any(|(k, _)| *k == key)
     }
 
     fn get(&self, key: &str) -> Result<&'a str, String> {

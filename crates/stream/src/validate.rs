@@ -4,7 +4,7 @@
 use crate::command::{Command, Header, LightData, Object, ProcessorVersion, Stream};
 use crate::error::{Location, StreamError};
 use proof_fixed::profile::Formats;
-use proof_fixed::{Coefficient, LightIntensity, Vector};
+use proof_fixed::{AttenuationCoefficient, Coefficient, Dot, LightIntensity, Vector};
 
 /// Check one command; the error says what is wrong (the reader adds where).
 pub fn check(c: &Command, h: &Header, f: &Formats) -> Result<(), String> {
@@ -60,13 +60,18 @@ fn check_slot(slot: u16, h: &Header, ambient_ok: bool) -> Result<(), String> {
 
 fn check_light(slot: u16, l: &LightData, h: &Header, f: &Formats) -> Result<(), String> {
     match (slot, l) {
+        (0, LightData::Ambient { viewer: Some(_), .. })
+            if h.processor == ProcessorVersion::Simple =>
+        {
+            return Err("a local viewer asked of the processor without normalization (its E = eye - P must be normalized per object)".into())
+        }
         (0, LightData::Ambient { .. }) => {}
         (0, other) => return Err(format!("slot 0 is the ambient processor; a {} light cannot be loaded there", other.kind())),
         (_, LightData::Ambient { .. }) => {
             return Err(format!("slot {slot} is a light pair; the ambient light belongs in slot 0"))
         }
         (_, LightData::Positional { .. }) if h.processor == ProcessorVersion::Simple => {
-            return Err("positional light asked of the processor without normalization (Table 3: it has ambient and directional lights only)".into())
+            return Err(format!("{} light asked of the processor without normalization (Table 3: it has ambient and directional lights only)", l.kind()))
         }
         _ => {}
     }
@@ -78,7 +83,10 @@ fn check_light(slot: u16, l: &LightData, h: &Header, f: &Formats) -> Result<(), 
         ));
     }
     match *l {
-        LightData::Ambient { .. } => Ok(()),
+        LightData::Ambient { viewer, .. } => match viewer {
+            Some(v) => vector("viewer eye point", v, f),
+            None => Ok(()),
+        },
         LightData::Directional {
             direction,
             highlight,
@@ -87,9 +95,42 @@ fn check_light(slot: u16, l: &LightData, h: &Header, f: &Formats) -> Result<(), 
             vector("direction L", direction, f)?;
             vector("highlight H", highlight, f)
         }
-        LightData::Positional { position, eye, .. } => {
+        LightData::Positional {
+            position,
+            eye,
+            spot,
+            attenuation,
+            ..
+        } => {
             vector("position P_p", position, f)?;
-            vector("eye E", eye, f)
+            vector("eye E", eye, f)?;
+            if let Some(s) = spot {
+                vector("spot direction D", s.direction, f)?;
+                if (s.exponent as u64) >= 1u64 << f.exponent_bits {
+                    return Err(format!(
+                        "spot exponent s = {} does not fit {} bits",
+                        s.exponent, f.exponent_bits
+                    ));
+                }
+                if !s.cutoff.in_range(f) {
+                    return Err(format!(
+                        "spot cutoff cos c raw value {} exceeds 1.0 = {}",
+                        s.cutoff.0,
+                        Dot::one(f).0
+                    ));
+                }
+            }
+            if let Some(k) = attenuation {
+                if let Some(c) = k.iter().find(|c| !c.in_range(f)) {
+                    return Err(format!(
+                        "attenuation coefficient raw value {} does not fit the {}-bit attenuation format (at most {})",
+                        c.0,
+                        f.attenuation_int_bits + f.attenuation_frac_bits,
+                        AttenuationCoefficient::max_raw(f)
+                    ));
+                }
+            }
+            Ok(())
         }
     }
 }

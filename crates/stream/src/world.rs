@@ -7,9 +7,9 @@
 //! processor then computes `(E + P_p - P) / extent`, which has the direction of the world-unit
 //! vector of equation (3).
 
-use crate::command::{Highlight, LightData, MaterialData, ProcessorVersion, Surface};
+use crate::command::{Highlight, LightData, MaterialData, ProcessorVersion, Spot, Surface};
 use proof_fixed::format::RangeError;
-use proof_fixed::{Coefficient, LightIntensity, Profile, Vector};
+use proof_fixed::{AttenuationCoefficient, Coefficient, Dot, LightIntensity, Profile, Vector};
 
 /// A light in world units, as a scene or a `proof shade` document gives it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,10 +22,38 @@ pub enum WorldLight {
         direction: [f64; 3],
         intensity: [f64; 3],
     },
+    /// A point light; past the paper, with a spot cone and distance attenuation
+    /// `[k_c, k_l, k_q]` in world units (`d` the world distance).
     Positional {
         position: [f64; 3],
         intensity: [f64; 3],
+        spot: Option<WorldSpot>,
+        attenuation: Option<[f64; 3]>,
     },
+}
+
+/// A spot light's cone in world terms, as `GL_SPOT_DIRECTION`, `GL_SPOT_EXPONENT` and
+/// `GL_SPOT_CUTOFF` give it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldSpot {
+    /// The direction the light shines along; it need not be unit.
+    pub direction: [f64; 3],
+    /// `s`, an integer (docs/interpretations.md).
+    pub exponent: f64,
+    /// The cutoff angle `c` in degrees: `[0, 90]`, or 180 for no cone.
+    pub cutoff: f64,
+}
+
+impl WorldLight {
+    /// A positional light without the additions past the paper.
+    pub fn point(position: [f64; 3], intensity: [f64; 3]) -> WorldLight {
+        WorldLight::Positional {
+            position,
+            intensity,
+            spot: None,
+            attenuation: None,
+        }
+    }
 }
 
 /// A surface sample in world units: `N` need not be unit; coefficients in `[0, 1]`.
@@ -99,6 +127,9 @@ pub struct Encoder {
     /// Half-size of the cube centred at the origin holding every point and light position.
     pub extent: f64,
     pub highlight: Highlight,
+    /// The eye point of a local viewer (world units, in the same frame as the points), loaded
+    /// with the ambient light; `None` for the paper's infinite viewer.
+    pub viewer: Option<[f64; 3]>,
 }
 
 impl Encoder {
@@ -130,7 +161,36 @@ impl Encoder {
             eye,
             extent,
             highlight,
+            viewer: None,
         })
+    }
+
+    /// The encoder of a local viewer at `eye_point` (past the paper, docs/shading.md): `E` is
+    /// `normalize(eye − P)` per object. The point may lie outside the extent cube, as far as
+    /// `eye − P` stays inside the vector format.
+    pub fn with_viewer(mut self, eye_point: [f64; 3]) -> Result<Encoder, EncodeError> {
+        if self.processor == ProcessorVersion::Simple {
+            return Err(err("viewer", "a local viewer asked of the processor without normalization (its E = eye - P must be normalized per object)"));
+        }
+        finite("viewer", &eye_point)?;
+        let reach = Encoder::viewer_reach(&self.profile);
+        if let Some(c) = eye_point.iter().find(|c| c.abs() > reach * self.extent) {
+            return Err(err(
+                "viewer",
+                format!(
+                    "the eye point's coordinate {c} lies more than {reach} extents ({}) from the scene's centre: eye - P would leave the vector format",
+                    reach * self.extent
+                ),
+            ));
+        }
+        self.viewer = Some(eye_point);
+        Ok(self)
+    }
+
+    /// How many extents from the centre a local viewer's eye may lie: `eye − P` with `P` in
+    /// the unit cube must stay inside the vector format's `2^int_bits`.
+    pub fn viewer_reach(p: &Profile) -> f64 {
+        (1u64 << p.formats.vector_int_bits) as f64 - 1.0
     }
 
     /// An RGB triple in `[0, 1]`, each channel encoded by `encode` (field named per channel).
@@ -185,6 +245,13 @@ impl Encoder {
         match *light {
             WorldLight::Ambient { intensity } => Ok(LightData::Ambient {
                 intensity: self.rgb_light("intensity", intensity)?,
+                viewer: match self.viewer {
+                    Some(p) => Some(self.vector(
+                        "viewer",
+                        [p[0] / self.extent, p[1] / self.extent, p[2] / self.extent],
+                    )?),
+                    None => None,
+                },
             }),
             WorldLight::Directional {
                 direction,
@@ -209,6 +276,8 @@ impl Encoder {
             WorldLight::Positional {
                 position,
                 intensity,
+                spot,
+                attenuation,
             } => {
                 if self.processor == ProcessorVersion::Simple {
                     return Err(err("type", "positional light asked of the processor without normalization (Table 3: it has ambient and directional lights only)"));
@@ -226,9 +295,81 @@ impl Encoder {
                     position: self.point("position", position)?,
                     eye: self.vector("eye", e)?,
                     highlight: self.highlight,
+                    spot: match spot {
+                        Some(s) => self.spot(&s)?,
+                        None => None,
+                    },
+                    attenuation: match attenuation {
+                        Some(k) => Some(self.attenuation(k)?),
+                        None => None,
+                    },
                 })
             }
         }
+    }
+
+    /// A spot cone's data; a cutoff of 180° is no cone (a point light).
+    fn spot(&self, s: &WorldSpot) -> Result<Option<Spot>, EncodeError> {
+        let f = &self.profile.formats;
+        finite("spot cutoff", &[s.cutoff])?;
+        if s.cutoff == 180.0 {
+            return Ok(None);
+        }
+        if !(0.0..=90.0).contains(&s.cutoff) {
+            return Err(err(
+                "cutoff",
+                format!("{} degrees: a spot cutoff is in [0, 90], or 180 for no cone (as GL_SPOT_CUTOFF)", s.cutoff),
+            ));
+        }
+        let s_max = (1u64 << f.exponent_bits) - 1;
+        if !(s.exponent.is_finite()
+            && s.exponent >= 0.0
+            && s.exponent.fract() == 0.0
+            && s.exponent <= s_max as f64)
+        {
+            return Err(err(
+                "exponent",
+                format!("{} must be an integer in [0, {s_max}] (the spot exponent is an integer of the exponent format, as m)", s.exponent),
+            ));
+        }
+        let d = unit("direction", s.direction)?;
+        Ok(Some(Spot {
+            direction: self.vector("direction", d)?,
+            exponent: s.exponent as u16,
+            cutoff: Dot::encode(s.cutoff.to_radians().cos().clamp(0.0, 1.0), f)
+                .map_err(|e| range("cutoff", e))?,
+        }))
+    }
+
+    /// `[k_c, k_l, k_q]` for `d` in vector units: `k_l` times the extent, `k_q` its square.
+    fn attenuation(&self, k: [f64; 3]) -> Result<[AttenuationCoefficient; 3], EncodeError> {
+        finite("attenuation", &k)?;
+        let scaled = [k[0], k[1] * self.extent, k[2] * self.extent * self.extent];
+        let mut out = [AttenuationCoefficient(0); 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            let name = ["k_c", "k_l", "k_q"][i];
+            if k[i] < 0.0 {
+                return Err(err("attenuation", format!("{name} = {} is negative", k[i])));
+            }
+            *o = AttenuationCoefficient::encode(scaled[i], &self.profile.formats).map_err(|e| {
+                err(
+                    "attenuation",
+                    format!(
+                        "{name} = {} (in the stream's units, {name} times the extent{}: {}) does not fit: {e}",
+                        k[i],
+                        ["^0", "", "^2"][i],
+                        scaled[i]
+                    ),
+                )
+            })?;
+        }
+        if out.iter().all(|k| k.0 == 0) {
+            return Err(err(
+                "attenuation",
+                "k_c = k_l = k_q = 0: 1/0 attenuates nothing; leave attenuation out for none",
+            ));
+        }
+        Ok(out)
     }
 
     /// A surface object's data.

@@ -1,10 +1,10 @@
 //! One test per malformed input: each error names where (byte offset or line) and what.
 
-use proof_fixed::{Coefficient, LightIntensity, Profile, Vector};
+use proof_fixed::{AttenuationCoefficient, Coefficient, Dot, LightIntensity, Profile, Vector};
 use proof_stream::binary::{self, Reader, Writer};
 use proof_stream::{
     text, Command, Header, Highlight, LightData, Location, MaterialData, Object, ProcessorVersion,
-    ShadowPolygon, Stream, StreamError, Surface, FORMAT_VERSION,
+    ShadowPolygon, Spot, Stream, StreamError, Surface, FORMAT_VERSION,
 };
 
 fn header(processor: ProcessorVersion, light_pairs: u16) -> Header {
@@ -19,6 +19,7 @@ fn header(processor: ProcessorVersion, light_pairs: u16) -> Header {
 fn ambient() -> LightData {
     LightData::Ambient {
         intensity: [LightIntensity(26); 3],
+        viewer: None,
     }
 }
 
@@ -37,6 +38,8 @@ fn positional() -> LightData {
         position: Vector::from_raw([100, -200, 8192]),
         eye: Vector::from_raw([0, 0, 8192]),
         highlight: Highlight::Printed,
+        spot: None,
+        attenuation: None,
     }
 }
 
@@ -234,16 +237,140 @@ fn bad_magic() {
 
 #[test]
 fn wrong_version() {
-    let mut bytes = binary::to_bytes(&valid());
-    bytes[8] = 2;
-    let e = read_bin(&bytes);
-    assert_eq!(e.location, Location::Offset(8));
-    has(&e, &["format version 2", "reads version 1"]);
-    // The text form says the same.
-    let t = text::to_string(&valid()).replacen("proof-stream 1", "proof-stream 2", 1);
-    let e = read_text(&t);
-    assert_eq!(e.location, Location::Line(1));
-    has(&e, &["format version 2", "reads version 1"]);
+    for v in [0u8, 3] {
+        let mut bytes = binary::to_bytes(&valid());
+        bytes[8] = v;
+        let e = read_bin(&bytes);
+        assert_eq!(e.location, Location::Offset(8));
+        has(
+            &e,
+            &[&format!("format version {v}"), "reads versions 1 to 2"],
+        );
+        // The text form says the same.
+        let t =
+            text::to_string(&valid()).replacen("proof-stream 2", &format!("proof-stream {v}"), 1);
+        let e = read_text(&t);
+        assert_eq!(e.location, Location::Line(1));
+        has(
+            &e,
+            &[&format!("format version {v}"), "reads versions 1 to 2"],
+        );
+    }
+}
+
+#[test]
+fn a_version_1_stream_reads_as_the_version_2_stream_it_equals() {
+    // Version 2 only adds light data: a version 1 file's bytes (the same but for the version
+    // field) read to the same stream, in both forms.
+    let s = valid();
+    let mut bytes = binary::to_bytes(&s);
+    assert_eq!(bytes[8], 2);
+    bytes[8] = 1;
+    assert_eq!(binary::read(&bytes[..], "v1.pst").unwrap().0, s);
+    let t = text::to_string(&s).replacen("proof-stream 2", "proof-stream 1", 1);
+    assert_eq!(text::parse(&t, "v1.txt").unwrap().0, s);
+}
+
+fn spot_light() -> LightData {
+    LightData::Positional {
+        intensity: [LightIntensity(200); 3],
+        position: Vector::from_raw([100, -200, 8192]),
+        eye: Vector::from_raw([0, 0, 8192]),
+        highlight: Highlight::Half,
+        spot: Some(Spot {
+            direction: Vector::from_raw([0, 0, -8192]),
+            exponent: 12,
+            cutoff: Dot(23170),
+        }),
+        attenuation: Some([1024, 300, 77].map(AttenuationCoefficient)),
+    }
+}
+
+#[test]
+fn spot_attenuation_and_viewer_round_trip_in_both_forms() {
+    let mut s = valid();
+    if let Command::Define { light, .. } = &mut s.commands[2] {
+        *light = spot_light();
+    }
+    if let Command::Define { light, .. } = &mut s.commands[0] {
+        *light = LightData::Ambient {
+            intensity: [LightIntensity(26); 3],
+            viewer: Some(Vector::from_raw([-5000, 300, 20000])),
+        };
+    }
+    let bytes = binary::to_bytes(&s);
+    assert_eq!(binary::read(&bytes[..], "x.pst").unwrap().0, s);
+    let t = text::to_string(&s);
+    assert!(
+        t.contains(" D=0,0,-8192 s=12 cutoff=23170 attenuation=1024,300,77"),
+        "{t}"
+    );
+    assert!(t.contains("viewer=-5000,300,20000"), "{t}");
+    assert!(t.contains("define 2 spot "), "{t}");
+    assert_eq!(text::parse(&t, "x.txt").unwrap().0, s);
+}
+
+#[test]
+fn past_the_paper_lights_are_refused_where_they_cannot_be() {
+    // The simple version has no normalized L: no spot, no attenuation, no local viewer.
+    let simple = || Stream {
+        header: header(ProcessorVersion::Simple, 1),
+        commands: valid().commands[..2].to_vec(),
+    };
+    let mut s = simple();
+    s.commands.push(Command::Redefine {
+        slot: 1,
+        light: spot_light(),
+    });
+    refused_at_last(
+        &s,
+        &["spot light asked of the processor without normalization"],
+    );
+    let mut s = simple();
+    s.commands.push(Command::Redefine {
+        slot: 0,
+        light: LightData::Ambient {
+            intensity: [LightIntensity(26); 3],
+            viewer: Some(Vector::from_raw([0, 0, 8192])),
+        },
+    });
+    refused_at_last(
+        &s,
+        &["a local viewer asked of the processor without normalization"],
+    );
+    // Values past their formats.
+    let mut s = valid();
+    let mut l = spot_light();
+    if let LightData::Positional { attenuation, .. } = &mut l {
+        *attenuation = Some([70000, 0, 0].map(AttenuationCoefficient));
+    }
+    s.commands.push(Command::Redefine { slot: 1, light: l });
+    refused_at_last(&s, &["attenuation coefficient raw value 70000 does not fit the 16-bit attenuation format (at most 65535)"]);
+    let mut s = valid();
+    let mut l = spot_light();
+    if let LightData::Positional { spot: Some(sp), .. } = &mut l {
+        sp.cutoff = Dot(40000);
+    }
+    s.commands.push(Command::Redefine { slot: 1, light: l });
+    refused_at_last(
+        &s,
+        &["spot cutoff cos c raw value 40000 exceeds 1.0 = 32768"],
+    );
+}
+
+#[test]
+fn unknown_light_flags_are_refused_at_their_byte() {
+    // A directional light takes no flags; 0x20 is no flag at all.
+    for byte in [0x01u8 | 0x04, 0x02 | 0x20, 0x08, 0x03] {
+        let s = valid();
+        let bytes = binary::to_bytes(&s);
+        // The first command is the ambient define: opcode, slot (2), kind.
+        let at = offset_of(&s, 0) as usize + 1 + 2;
+        let mut bad = bytes.clone();
+        bad[at] = byte;
+        let e = read_bin(&bad);
+        has(&e, &[&format!("unknown light kind 0x{byte:02x}")]);
+    }
 }
 
 #[test]
@@ -334,7 +461,7 @@ fn writers_refuse_an_unwritable_header() {
     h.profile = "x".repeat(256);
     assert!(Writer::new(Vec::new(), &h).is_err());
     h.profile = "paper".into();
-    h.version = 2;
+    h.version = 3;
     assert!(Writer::new(Vec::new(), &h).is_err());
 }
 
@@ -398,6 +525,7 @@ fn light_intensity_above_one() {
         slot: 0,
         light: LightData::Ambient {
             intensity: [LightIntensity(300); 3],
+            viewer: None,
         },
     });
     refused_at_last(

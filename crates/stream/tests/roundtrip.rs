@@ -106,7 +106,7 @@ fn random_stream_has_the_configured_shape() {
 
 /// The canonical example of `docs/stream.md`.
 const EXAMPLE: &str = "\
-proof-stream 1
+proof-stream 2
 profile paper
 processor normalizing
 light-pairs 2
@@ -133,6 +133,7 @@ fn canonical_example_is_written_back_unchanged() {
 
 #[test]
 fn parser_accepts_comments_any_field_order_and_decimal_tags() {
+    // Version 1 (the paper's light model), read as the version 2 stream it equals.
     let loose = "\
 # a recorded stream
 proof-stream 1   # format version

@@ -34,6 +34,7 @@ fn stream() -> Stream {
                 slot: 0,
                 light: LightData::Ambient {
                     intensity: [LightIntensity(26); 3],
+                    viewer: None,
                 },
             },
             Command::Define {

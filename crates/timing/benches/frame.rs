@@ -16,6 +16,7 @@ fn stream(width: u32, height: u32, objects: u32) -> Stream {
         slot: 0,
         light: LightData::Ambient {
             intensity: Default::default(),
+            viewer: None,
         },
     }];
     for slot in 1..=r {
@@ -32,6 +33,8 @@ fn stream(width: u32, height: u32, objects: u32) -> Stream {
             position: Vector::default(),
             eye: Vector::default(),
             highlight: Highlight::Printed,
+            spot: None,
+            attenuation: None,
         };
         c.push(Command::Define { slot, light });
     }

@@ -12,6 +12,11 @@
 //! - a *define* / *redefine* costs each processor it loads `load_word` cycles per data word it
 //!   takes (Table 2: ambient `I_a` = 3 words; diffuse `I, L` or `I, P_p` = 6; specular `I, H` = 6
 //!   or `I, P_p, E` = 9), a *delete* one word, and every other processor `pass` cycles;
+//! - past the paper (docs/shading.md): a positional light with a spot cone or attenuation costs
+//!   its pair `spot_diffuse` / `spot_specular`; with a local viewer (its eye point loaded with
+//!   the ambient light) processor 0 costs `ambient_viewer` and a directional specular processor
+//!   `directional_specular_viewer`; the ambient light loads 3 words more (the eye point), a
+//!   diffuse processor 5 more for a cone (`D`, `s`, `cos c`) and 3 more for attenuation;
 //! - *new frame*, *new scanline*, *new pixel* cost `marker` cycles (0 in every profile);
 //! - handing any command into a light's diffuse processor takes `handover` cycles (Table 5's
 //!   extra cycle per light).
@@ -27,6 +32,8 @@ pub enum SlotKind {
     Ambient,
     Directional,
     Positional,
+    /// Past the paper: a positional light with a spot cone or attenuation (a light factor).
+    Spot,
 }
 
 impl SlotKind {
@@ -34,8 +41,26 @@ impl SlotKind {
         match light {
             LightData::Ambient { .. } => SlotKind::Ambient,
             LightData::Directional { .. } => SlotKind::Directional,
+            LightData::Positional { .. } if light.has_factor() => SlotKind::Spot,
             LightData::Positional { .. } => SlotKind::Positional,
         }
+    }
+}
+
+/// The data words a *define* or *redefine* of `light` loads into a processor of `role`
+/// (Table 2, and past the paper the cone, the attenuation and the eye point).
+pub fn load_words(role: Role, light: &LightData) -> u32 {
+    match (role, light) {
+        (Role::Ambient, l) => 3 + if l.viewer().is_some() { 3 } else { 0 },
+        (
+            Role::Diffuse,
+            LightData::Positional {
+                spot, attenuation, ..
+            },
+        ) => 6 + if spot.is_some() { 5 } else { 0 } + if attenuation.is_some() { 3 } else { 0 },
+        (Role::Diffuse, _) => 6,
+        (Role::Specular, LightData::Positional { .. }) => 9,
+        (Role::Specular, _) => 6,
     }
 }
 
@@ -45,6 +70,8 @@ pub struct Cycles {
     version: ProcessorVersion,
     timing: Timing,
     slots: Vec<SlotKind>,
+    /// Past the paper: processor 0 holds a local viewer's eye point.
+    viewer: bool,
     /// Cycles of a surface object in each processor, for the lights loaded now.
     surface: Vec<u32>,
     shadow: Vec<u32>,
@@ -74,6 +101,7 @@ impl Cycles {
             version: header.processor,
             timing: timing.clone(),
             slots: vec![SlotKind::Empty; header.light_pairs as usize + 1],
+            viewer: false,
             surface: vec![0; n],
             shadow: vec![timing.shadow; n],
             marker: vec![timing.marker; n],
@@ -109,10 +137,19 @@ impl Cycles {
         &self.slots
     }
 
-    /// `(R, P)`: the directional and positional lights loaded now.
+    /// `(R, P)`: the directional and positional lights loaded now (spot lights among the
+    /// positional ones).
     pub fn lights(&self) -> (u32, u32) {
         let count = |k| self.slots.iter().filter(|s| **s == k).count() as u32;
-        (count(SlotKind::Directional), count(SlotKind::Positional))
+        (
+            count(SlotKind::Directional),
+            count(SlotKind::Positional) + count(SlotKind::Spot),
+        )
+    }
+
+    /// Whether processor 0 holds a local viewer's eye point now.
+    pub fn local_viewer(&self) -> bool {
+        self.viewer
     }
 
     /// The pipeline's beat: the most cycles any processor needs per surface including the
@@ -164,27 +201,31 @@ impl Cycles {
                 self.check_slot(slot)?;
                 let kind = SlotKind::of(&light);
                 match (slot, kind) {
+                    (0, SlotKind::Ambient) if light.viewer().is_some() && self.version == ProcessorVersion::Simple => {
+                        return Err("a local viewer asked of the processor without normalization".into())
+                    }
                     (0, SlotKind::Ambient) => {}
                     (0, _) => return Err(format!("slot 0 is the ambient processor; a {} light cannot be loaded there", light.kind())),
                     (_, SlotKind::Ambient) => return Err(format!("slot {slot} is a light pair; the ambient light belongs in slot 0")),
-                    (_, SlotKind::Positional) if self.version == ProcessorVersion::Simple => {
+                    (_, SlotKind::Positional | SlotKind::Spot) if self.version == ProcessorVersion::Simple => {
                         return Err("positional light asked of the processor without normalization (Table 3)".into())
                     }
                     _ => {}
                 }
                 self.slots[slot as usize] = kind;
+                if slot == 0 {
+                    self.viewer = light.viewer().is_some();
+                }
                 self.update_surface();
-                self.fill_load(slot, |role| match (role, kind) {
-                    (Role::Ambient, _) => 3,
-                    (Role::Diffuse, _) => 6,
-                    (Role::Specular, SlotKind::Positional) => 9,
-                    (Role::Specular, _) => 6,
-                });
+                self.fill_load(slot, |role| load_words(role, &light));
                 Ok(Some(&self.load))
             }
             Command::Delete { slot } => {
                 self.check_slot(slot)?;
                 self.slots[slot as usize] = SlotKind::Empty;
+                if slot == 0 {
+                    self.viewer = false;
+                }
                 self.update_surface();
                 self.fill_load(slot, |_| 1);
                 Ok(Some(&self.load))
@@ -223,16 +264,20 @@ impl Cycles {
             *c = match p.role {
                 Role::Ambient => match self.version {
                     ProcessorVersion::Simple => t.ambient,
+                    ProcessorVersion::Normalizing if self.viewer => t.ambient_viewer,
                     ProcessorVersion::Normalizing => t.ambient_normalize,
                 },
                 Role::Diffuse => match self.slots[p.slot as usize] {
                     SlotKind::Directional => t.directional_diffuse,
                     SlotKind::Positional => t.positional_diffuse,
+                    SlotKind::Spot => t.spot_diffuse,
                     _ => t.pass,
                 },
                 Role::Specular => match self.slots[p.slot as usize] {
+                    SlotKind::Directional if self.viewer => t.directional_specular_viewer,
                     SlotKind::Directional => t.directional_specular,
                     SlotKind::Positional => t.positional_specular,
+                    SlotKind::Spot => t.spot_specular,
                     _ => t.pass,
                 },
             };

@@ -13,7 +13,7 @@ pub mod pipelined;
 pub mod search;
 
 pub use cost::{table5, CostInput, CostModel};
-pub use cycles::Cycles;
+pub use cycles::{load_words, Cycles, SlotKind};
 pub use frame::{simulate, Deal, FrameReport, PipelineReport, Report, SimConfig};
 pub use pipeline::{Feed, ProcessorStats, TimedPipeline};
 pub use pipelined::Pipelined;

@@ -39,6 +39,8 @@ fn positional() -> LightData {
         position: Vector::default(),
         eye: Vector::default(),
         highlight: Highlight::Printed,
+        spot: None,
+        attenuation: None,
     }
 }
 
@@ -48,6 +50,7 @@ fn lights(r: u16, p: u16) -> Vec<Command> {
         slot: 0,
         light: LightData::Ambient {
             intensity: Default::default(),
+            viewer: None,
         },
     }];
     c.extend((1..=r).map(|slot| Command::Define {

@@ -117,7 +117,10 @@ pub fn raw_stream(
     let pos_scale = if long_lights { 1.0 } else { 0.25 };
     let light = |rng: &mut Rng, slot: u16| -> LightData {
         if slot == 0 {
-            LightData::Ambient { intensity: li(rng) }
+            LightData::Ambient {
+                intensity: li(rng),
+                viewer: None,
+            }
         } else if processor == ProcessorVersion::Normalizing && slot.is_multiple_of(2) {
             LightData::Positional {
                 intensity: li(rng),
@@ -128,6 +131,8 @@ pub fn raw_stream(
                 } else {
                     Highlight::Half
                 },
+                spot: None,
+                attenuation: None,
             }
         } else {
             LightData::Directional {
@@ -245,6 +250,7 @@ pub fn float_cases() -> Vec<FloatCase> {
             eye,
             highlight,
             normalize,
+            viewer: None,
         };
         let float_lights = FloatLights::new(&lights, eye, highlight, normalize);
         let mut surfaces = FloatSurfaces::default();
