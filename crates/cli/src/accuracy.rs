@@ -34,6 +34,16 @@ pub struct Args {
     /// Use the true half vector for positional lights instead of equation (3) as printed.
     #[arg(long)]
     half_vector: bool,
+    /// Past the paper: how many of the positional lights are spot lights (the normalizing
+    /// version only).
+    #[arg(long, default_value_t = 0)]
+    spot: usize,
+    /// Past the paper: every positional and spot light with distance attenuation.
+    #[arg(long)]
+    attenuation: bool,
+    /// Past the paper: a local viewer (needs --half-vector).
+    #[arg(long)]
+    local_viewer: bool,
 }
 
 /// The most surfaces times processors one run shades (each surface passes every processor of
@@ -57,6 +67,16 @@ pub fn run(args: Args) -> Result<()> {
     };
     if args.samples == 0 {
         bail!("--samples 0: at least one sample is needed");
+    }
+    if args.spot > args.positional {
+        bail!(
+            "--spot {}: the spot lights are some of the --positional {} lights",
+            args.spot,
+            args.positional
+        );
+    }
+    if args.local_viewer && !args.half_vector {
+        bail!("--local-viewer: a local viewer takes the half vector (add --half-vector); equation (3)'s printed E + P_p - P needs a constant E");
     }
     let lights = args.directional as u64 + args.positional as u64;
     if lights > u16::MAX as u64 {
@@ -104,6 +124,7 @@ pub fn run(args: Args) -> Result<()> {
             &u.exponent.exp,
             &u.rsqrt.even,
             &u.rsqrt.odd,
+            &u.attenuation.reciprocal,
         ] {
             println!(
                 "| {} | {} | {} | {} | {:.2} (2^-{}) | {} |",
@@ -129,11 +150,20 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     println!(
-        "seed {}, {} samples per row, R = {}, P = {}, m in {}",
+        "seed {}, {} samples per row, R = {}, P = {}{}, m in {}",
         args.seed,
         args.samples,
         args.directional,
         args.positional,
+        [
+            (args.spot > 0).then(|| format!(" ({} spot)", args.spot)),
+            args.attenuation.then(|| ", attenuated".to_string()),
+            args.local_viewer
+                .then(|| ", local viewer (normalizing only)".to_string()),
+        ]
+        .into_iter()
+        .flatten()
+        .collect::<String>(),
         ranges.join(", ")
     );
     println!();
@@ -160,6 +190,14 @@ pub fn run(args: Args) -> Result<()> {
                 samples: args.samples,
                 seed: args.seed,
                 batch: 100,
+                // The simple version has the paper's light model only (no normalized L or E).
+                spot: if processor == ProcessorVersion::Normalizing {
+                    args.spot
+                } else {
+                    0
+                },
+                attenuated: args.attenuation && processor == ProcessorVersion::Normalizing,
+                local_viewer: args.local_viewer && processor == ProcessorVersion::Normalizing,
             };
             let d = distribution(&sample(&cfg), profile);
             println!(

@@ -23,6 +23,11 @@ pub struct Config {
     /// `R`, `P`.
     pub directional: usize,
     pub positional: usize,
+    /// Past the paper: how many of the positional lights are spot lights, whether they are
+    /// attenuated, and a local viewer (docs/accuracy.md).
+    pub spot: usize,
+    pub attenuated: bool,
+    pub local_viewer: bool,
     /// The highlight exponent is drawn uniformly from this inclusive range.
     pub m: (u32, u32),
     pub samples: usize,
@@ -56,6 +61,19 @@ impl Sample {
 /// Random lights: one ambient, then `R` directional and `P` positional ones. Intensities are
 /// scaled by the number of lights so that sums stay mostly below saturation.
 pub fn random_lights(rng: &mut Rng, r: usize, p: usize) -> Vec<WorldLight> {
+    random_lights_past(rng, r, p, 0, false)
+}
+
+/// As [`random_lights`], the last `spot` positional lights spot lights aimed near the origin
+/// (exponent 0..=64, cutoff 10°..90°), and with `attenuated` every positional light with
+/// `k_c` in `[1, 1.5]`, `k_l` and `k_q` in `[0, 1]` (so `q >= 1`: the factor is not capped).
+pub fn random_lights_past(
+    rng: &mut Rng,
+    r: usize,
+    p: usize,
+    spot: usize,
+    attenuated: bool,
+) -> Vec<WorldLight> {
     let scale = 1.0 / (1 + r + p) as f64;
     let dim = |rng: &mut Rng| rng.rgb().map(|x| x * scale.sqrt());
     let mut lights = vec![WorldLight::Ambient {
@@ -67,8 +85,32 @@ pub fn random_lights(rng: &mut Rng, r: usize, p: usize) -> Vec<WorldLight> {
             intensity: dim(rng),
         });
     }
-    for _ in 0..p {
-        lights.push(WorldLight::point(rng.point(), dim(rng)));
+    for i in 0..p {
+        let mut light = WorldLight::point(rng.point(), dim(rng));
+        if let WorldLight::Positional {
+            position,
+            spot: cone,
+            attenuation,
+            ..
+        } = &mut light
+        {
+            if i >= p - spot.min(p) {
+                let n = rng.unit_vector();
+                *cone = Some(proof_stream::WorldSpot {
+                    direction: [0, 1, 2].map(|k| -position[k] + 0.5 * n[k]),
+                    exponent: rng.below(65) as f64,
+                    cutoff: rng.uniform(10.0, 90.0),
+                });
+            }
+            if attenuated {
+                *attenuation = Some([
+                    rng.uniform(1.0, 1.5),
+                    rng.uniform(0.0, 1.0),
+                    rng.uniform(0.0, 1.0),
+                ]);
+            }
+        }
+        lights.push(light);
     }
     lights
 }
@@ -95,8 +137,16 @@ pub fn random_surface(rng: &mut Rng, processor: ProcessorVersion, m: (u32, u32))
 /// Shade `cfg.samples` random surfaces through the golden pipeline and the reference.
 pub fn sample(cfg: &Config) -> Vec<Sample> {
     let eye = [0.0, 0.0, 1.0];
+    // A local viewer's eye point: off the axis, outside the unit cube of the points.
+    let viewer = cfg.local_viewer.then_some([0.6, 1.2, 2.5]);
     let encoder = Encoder::new(cfg.profile.clone(), cfg.processor, eye, 1.0, cfg.highlight)
         .expect("valid encoder");
+    let encoder = match viewer {
+        Some(v) => encoder
+            .with_viewer(v)
+            .expect("a local viewer with the half vector"),
+        None => encoder,
+    };
     let header = Header {
         version: FORMAT_VERSION,
         profile: cfg.profile.name.clone(),
@@ -107,7 +157,7 @@ pub fn sample(cfg: &Config) -> Vec<Sample> {
         eye,
         highlight: cfg.highlight,
         normalize: cfg.processor == ProcessorVersion::Normalizing,
-        viewer: None,
+        viewer,
     };
     let mut pipeline = Pipeline::new(&header, &cfg.profile);
     let mut rng = Rng::new(cfg.seed);
@@ -118,7 +168,13 @@ pub fn sample(cfg: &Config) -> Vec<Sample> {
     for i in 0..cfg.samples {
         if i % cfg.batch.max(1) == 0 {
             // A new set of lights, loaded with define the first time and redefine after.
-            lights = std::sync::Arc::new(random_lights(&mut rng, cfg.directional, cfg.positional));
+            lights = std::sync::Arc::new(random_lights_past(
+                &mut rng,
+                cfg.directional,
+                cfg.positional,
+                cfg.spot,
+                cfg.attenuated,
+            ));
             lit = vec![true; lights.len()];
             for (slot, l) in lights.iter().enumerate() {
                 let light = encoder.light(l).expect("random lights are in range");

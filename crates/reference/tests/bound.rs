@@ -200,6 +200,9 @@ fn golden_model_stays_within_the_documented_bound() {
                 samples: 20_000,
                 seed,
                 batch: 50,
+                spot: 0,
+                attenuated: false,
+                local_viewer: false,
             };
             let samples = sample(&cfg);
             let worst = samples

@@ -3,11 +3,13 @@
 //! with 12 (1.0 = 4096), vectors with 13 (1.0 = 8192), dot products with 15 (1.0 = 32768).
 //! A term is `k·I·d >> (8 + 8 + 15 - 12 = 19)`, rounded half up.
 
-use proof_fixed::{Coefficient, Intensity, LightIntensity, Profile, Vector};
+use proof_fixed::{
+    AttenuationCoefficient, Coefficient, Dot, Intensity, LightIntensity, Profile, Vector,
+};
 use proof_shading::Pipeline;
 use proof_stream::{
     Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
-    Surface, FORMAT_VERSION,
+    Spot, Surface, FORMAT_VERSION,
 };
 
 fn header(processor: ProcessorVersion, pairs: u16) -> Header {
@@ -354,4 +356,128 @@ fn outputs_carry_pixel_position_and_tag() {
         .collect();
     assert_eq!(out, vec![(1, 1, 0, 7), (1, 0, 1, 7)]);
     assert_eq!(Intensity(0), Intensity::default());
+}
+
+// ---- past the paper's light model (docs/shading.md): spot cone, attenuation, local viewer ----
+
+fn spot_light(position: Vector, cutoff: u32, s: u16, attenuation: Option<[u32; 3]>) -> LightData {
+    LightData::Positional {
+        intensity: li(256),
+        position,
+        eye: Z,
+        highlight: Highlight::Printed,
+        spot: Some(Spot {
+            direction: v(0, 0, -8192),
+            exponent: s,
+            cutoff: Dot(cutoff),
+        }),
+        attenuation: attenuation.map(|k| k.map(AttenuationCoefficient)),
+    }
+}
+
+#[test]
+fn spot_cone_on_axis_off_axis_and_outside() {
+    // The light at (0, 0, 0.5) shines down D = -z. At P = 0: L = z, -L·D = 1, so the factor is
+    // 1^s = 1 inside any cone: k_d·I = 0.5 -> 2048, k_s·I·(N·H)^1 = 0.25 -> 1024. Sum 3072.
+    let on_axis = [
+        Command::Define {
+            slot: 1,
+            light: spot_light(v(0, 0, 4096), 28378, 10, None), // cos 30° = 0.8660 -> 28378
+        },
+        Command::NewPixel,
+        surface(Z, Vector::ZERO, 0, 128, 64, 1),
+    ];
+    assert_eq!(
+        run(ProcessorVersion::Normalizing, 1, &on_axis).0,
+        vec![3072]
+    );
+    // At P = (0.5, 0, 0): L = (-0.7071, 0, 0.7071), -L·D = 0.7071 < cos 30°: outside, the
+    // factor is 0 and both terms vanish (the specular one by the factor handed on).
+    let mut outside = on_axis.clone();
+    outside[2] = surface(Z, v(4096, 0, 0), 0, 128, 64, 1);
+    assert_eq!(run(ProcessorVersion::Normalizing, 1, &outside).0, vec![0]);
+    // A 60° cone (cos = 0.5 -> 16384) and s = 2: f = 0.7071^2 = 0.5; N·L = 0.7071, so the
+    // diffuse term is 0.5 · 0.7071 · 0.5 = 0.17678 -> 724.1 (k_s = 0 isolates it).
+    let inside = [
+        Command::Define {
+            slot: 1,
+            light: spot_light(v(0, 0, 4096), 16384, 2, None),
+        },
+        Command::NewPixel,
+        surface(Z, v(4096, 0, 0), 0, 128, 0, 1),
+    ];
+    let got = run(ProcessorVersion::Normalizing, 1, &inside).0[0];
+    assert!((got as i64 - 724).abs() <= 2, "{got}");
+}
+
+#[test]
+fn attenuation_scales_both_terms_of_the_pair() {
+    // d = |P_p - P| = 0.5, k = (1, 2, 0) (raw 1024, 2048, 0 with 10 fraction bits): q = 2, so
+    // the factor is 0.5. Diffuse 0.5 · 1 · 0.5 = 0.25 -> 1024; specular (E + P_p - P = 1.5 z,
+    // H = z) 0.25 · 1 · 0.5 -> 512; the table entries at 1.0 may sit an LSB off.
+    let light = LightData::Positional {
+        intensity: li(256),
+        position: v(0, 0, 4096),
+        eye: Z,
+        highlight: Highlight::Printed,
+        spot: None,
+        attenuation: Some([1024, 2048, 0].map(AttenuationCoefficient)),
+    };
+    let cmds = [
+        Command::Define { slot: 1, light },
+        Command::NewPixel,
+        surface(Z, Vector::ZERO, 0, 128, 64, 1),
+    ];
+    let (out, p) = run(ProcessorVersion::Normalizing, 1, &cmds);
+    assert!((out[0] as i64 - 1536).abs() <= 2, "{}", out[0]);
+    assert_eq!(p.saturations.attenuation, 0);
+    // k_q = 63.99: q = 1 + 64·0.25 = 17 fits; at d = 1.5 (P_p = 1.5 z) q = 145 leaves the
+    // 16-bit format (at most 63.999): it saturates, counted, and the factor is 1/64.
+    let light = LightData::Positional {
+        intensity: li(256),
+        position: v(0, 0, 12288),
+        eye: Z,
+        highlight: Highlight::Printed,
+        spot: None,
+        attenuation: Some([1024, 0, 65535].map(AttenuationCoefficient)),
+    };
+    let cmds = [
+        Command::Define { slot: 1, light },
+        Command::NewPixel,
+        surface(Z, Vector::ZERO, 0, 256, 0, 1),
+    ];
+    let (out, p) = run(ProcessorVersion::Normalizing, 1, &cmds);
+    assert_eq!(p.saturations.attenuation, 1);
+    assert!((out[0] as i64 - 4096 / 64).abs() <= 1, "{}", out[0]);
+}
+
+#[test]
+fn local_viewer_normalizes_e_in_processor_0() {
+    // A directional light along z, H loaded as z (an infinite viewer on the z axis): N·H = 1
+    // -> k_s·I = 1.0 -> 4096. With a local viewer at (0.5, 0, 0.5) and P = 0, E = (0.7071, 0,
+    // 0.7071) per object and H = normalize(L + E) = (0.3827, 0, 0.9239): N·H = 0.9239 -> 3784.4.
+    let define = |viewer| Command::Define {
+        slot: 0,
+        light: LightData::Ambient {
+            intensity: li(0),
+            viewer,
+        },
+    };
+    let dir = Command::Define {
+        slot: 1,
+        light: LightData::Directional {
+            intensity: li(256),
+            direction: Z,
+            highlight: Z,
+        },
+    };
+    let obj = surface(Z, Vector::ZERO, 0, 0, 256, 1);
+    let infinite = [define(None), dir, Command::NewPixel, obj];
+    assert_eq!(
+        run(ProcessorVersion::Normalizing, 1, &infinite).0,
+        vec![4096]
+    );
+    let local = [define(Some(v(4096, 0, 4096))), dir, Command::NewPixel, obj];
+    let got = run(ProcessorVersion::Normalizing, 1, &local).0[0];
+    assert!((got as i64 - 3784).abs() <= 3, "{got}");
 }

@@ -229,7 +229,12 @@ pub fn random_stream(seed: u64, cfg: &RandomConfig) -> Stream {
         cfg.processor,
         [0.0, 0.0, 1.0],
         1.0,
-        Highlight::Printed,
+        // A local viewer takes the half vector (`Encoder::with_viewer`).
+        if cfg.local_viewer {
+            Highlight::Half
+        } else {
+            Highlight::Printed
+        },
     )
     .unwrap_or_else(|e| panic!("RandomConfig: {e}"));
     let mut rng = Rng::new(seed);

@@ -172,6 +172,9 @@ impl Encoder {
         if self.processor == ProcessorVersion::Simple {
             return Err(err("viewer", "a local viewer asked of the processor without normalization (its E = eye - P must be normalized per object)"));
         }
+        if self.highlight == Highlight::Printed {
+            return Err(err("viewer", "a local viewer with the printed highlight vector: E + P_p - P of equation (3) needs a constant E; a local viewer takes the half vector (highlight \"half\")"));
+        }
         finite("viewer", &eye_point)?;
         let reach = Encoder::viewer_reach(&self.profile);
         if let Some(c) = eye_point.iter().find(|c| c.abs() > reach * self.extent) {
