@@ -25,6 +25,12 @@ pub struct Args {
     /// P, positional light sources [default: 5, or 0 with --version simple].
     #[arg(long, short = 'P')]
     positional: Option<u32>,
+    /// S, spot lights (past the paper: positional lights with a cone or attenuation).
+    #[arg(long, short = 'S', default_value_t = 0)]
+    spot: u32,
+    /// Past the paper: a local viewer (E normalized per object in processor 0).
+    #[arg(long)]
+    local_viewer: bool,
     /// o, the average objects per pixel.
     #[arg(long, short = 'o', default_value_t = 3.0)]
     objects: f64,
@@ -148,6 +154,8 @@ pub fn run(a: Args) -> Result<()> {
         fps: a.fps,
         directional: a.directional,
         positional,
+        spot: a.spot,
+        local_viewer: a.local_viewer,
         objects: a.objects,
         clock_mhz,
         version,
@@ -227,12 +235,18 @@ pub fn rounding_note(m: &CostModel) -> String {
 pub fn table(m: &CostModel, profile: &str) -> String {
     let i = &m.input;
     let mut s = format!(
-        "Table 5, {} (profile {profile})\nM = {} pixels, {} frames/s, R = {}, P = {}, o = {}, Δt = {} ns ({} MHz)\n\n",
+        "Table 5, {} (profile {profile})\nM = {} pixels, {} frames/s, R = {}, P = {}{}{}, o = {}, Δt = {} ns ({} MHz)\n\n",
         version_name(i.version),
         trim(i.pixels),
         trim(i.fps),
         i.directional,
         i.positional,
+        if i.spot > 0 {
+            format!(", S = {} (spot lights)", i.spot)
+        } else {
+            String::new()
+        },
+        if i.local_viewer { ", local viewer" } else { "" },
         trim(i.objects),
         num(m.cycle_ns, 3),
         num(i.clock_mhz, 3)
@@ -290,11 +304,11 @@ pub fn table(m: &CostModel, profile: &str) -> String {
         ),
     ];
     s += &format!(
-        "{:<38} {:<10} {:<22} {}\n",
+        "{:<38} {:<10} {:<26} {}\n",
         "quantity", "symbol", "formula", "value"
     );
     for (q, sym, f, v) in rows {
-        s += &format!("{q:<38} {sym:<10} {f:<22} {v}\n");
+        s += &format!("{q:<38} {sym:<10} {f:<26} {v}\n");
     }
     s += &format!("\nRounding: {}.\n", rounding_note(m));
     s
@@ -311,6 +325,8 @@ pub fn json(m: &CostModel, profile: &str) -> serde_json::Value {
             "fps": i.fps,
             "directional": i.directional,
             "positional": i.positional,
+            "spot": i.spot,
+            "local_viewer": i.local_viewer,
             "objects_per_pixel": i.objects,
             "clock_mhz": i.clock_mhz,
             "cycle_ns": m.cycle_ns,

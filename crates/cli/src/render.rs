@@ -410,8 +410,8 @@ pub fn run(a: Args) -> Result<()> {
             header.processors()
         );
         println!(
-            "saturations: intensity {}, dot {}, vector {}, counter {}",
-            sat.intensity, sat.dot, sat.vector, sat.counter
+            "saturations: intensity {}, dot {}, vector {}, counter {}, attenuation {}",
+            sat.intensity, sat.dot, sat.vector, sat.counter, sat.attenuation
         );
         println!(
             "SIMD level of the fast lanes: {} (detected: {})",

@@ -295,7 +295,11 @@ fn formula(f: &FrameReport, stream: &Stream, profile: &Profile, fps: f64) -> Opt
         pixels: f.pixels.max(1) as f64,
         fps,
         directional: r,
+        // Spot lights counted among the positional ones: Table 5's P with the positional
+        // pair's cycles (the same as a spot pair's in every built-in profile).
         positional: p,
+        spot: 0,
+        local_viewer: false,
         objects: f.objects_mean(),
         clock_mhz: profile.timing.clock_mhz,
         version: stream.header.processor,

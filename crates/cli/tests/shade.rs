@@ -237,3 +237,45 @@ fn missing_file() {
     assert_eq!(code, 1);
     assert!(err.contains("/nonexistent/doc.json"), "{err}");
 }
+
+/// Past the paper: a spot light with attenuation and a local viewer, worked by hand.
+#[test]
+fn spot_light_attenuation_and_local_viewer() {
+    let doc = r#"{"processor": "normalizing", "highlight": "half", "viewer": [0.5, 0.5, 2.0],
+ "lights": [
+  {"type": "ambient", "intensity": [0.1, 0.1, 0.1]},
+  {"type": "spot", "position": [0, 0, 0.9], "direction": [0, 0, -1], "exponent": 4, "cutoff": 30,
+   "attenuation": [1, 0.5, 0.25], "intensity": [1, 1, 1]}],
+ "pixels": [
+  {"objects": [{"normal": [0, 0, 1], "point": [0, 0, 0], "ka": [1,1,1], "kd": [0.5,0.5,0.5], "ks": [0.5,0.5,0.5], "m": 10}]},
+  {"objects": [{"normal": [0, 0, 1], "point": [0.8, 0, 0], "ka": [1,1,1], "kd": [0.5,0.5,0.5], "ks": [0.5,0.5,0.5], "m": 10}]}]}"#;
+    let (code, out, err) = proof(&["shade"], doc);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let obj = |p: usize| &v["pixels"][p]["objects"][0];
+    // On the axis, d = 0.9: q = 1 + 0.5·0.9 + 0.25·0.81 = 1.6525, the factor 1/q = 0.60514 (the
+    // cone's factor is 1^4). Diffuse 0.5·0.60514 = 0.30257. E = normalize(0.5, 0.5, 2), H =
+    // normalize(L + E) with L = z: N·H = 0.985611, ^10 = 0.86496, · 0.5 · 0.60514 = 0.26172.
+    // With the ambient 0.1: 0.66429. The exact path within one 8-bit step (1/256).
+    let want = 0.1 + 0.302_57 + 0.261_72;
+    for c in 0..3 {
+        let float = obj(0)["float"][c].as_f64().unwrap();
+        let exact = obj(0)["exact"][c].as_f64().unwrap();
+        assert!((float - want).abs() < 1e-4, "float {float} vs {want}");
+        assert!(
+            (exact - want).abs() < 1.0 / 256.0,
+            "exact {exact} vs {want}"
+        );
+    }
+    // At (0.8, 0, 0) the point lies outside the 30° cone (41.6° off the axis): the ambient
+    // term alone, 0.1 (26/256 = 0.1016 as the 8-bit intensity encodes it).
+    assert_eq!(obj(1)["exact_raw"][0].as_u64(), Some(416));
+    // A local viewer with the printed highlight vector is refused, naming why.
+    let printed = doc.replace(r#""highlight": "half", "#, "");
+    let (code, _, err) = proof(&["shade"], &printed);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("a local viewer takes the half vector"),
+        "{err}"
+    );
+}

@@ -563,11 +563,20 @@ impl Explorer {
             })
             .collect();
         // 3. Table 5 with the frame's M, R, P and o.
-        let (mut dir, mut pos) = (0, 0);
+        // Spot lights: positional lights with a cone or attenuation (a light factor).
+        let (mut dir, mut pos, mut spot) = (0, 0, 0);
         for l in frame.lights() {
             match l {
                 WorldLight::Directional { .. } => dir += 1,
-                WorldLight::Positional { .. } => pos += 1,
+                WorldLight::Positional {
+                    spot: cone,
+                    attenuation,
+                    ..
+                } => {
+                    pos += 1;
+                    spot +=
+                        (cone.is_some_and(|c| c.cutoff != 180.0) || attenuation.is_some()) as u32;
+                }
                 WorldLight::Ambient { .. } => {}
             }
         }
@@ -577,7 +586,9 @@ impl Explorer {
             pixels,
             fps: 30.0,
             directional: dir,
-            positional: pos,
+            positional: pos - spot,
+            spot,
+            local_viewer: scene.shading.viewer == proof_scene::Viewer::Local,
             objects,
             clock_mhz: timing.clock_mhz,
             version: frame.header().processor,
@@ -585,7 +596,7 @@ impl Explorer {
         let t5 = table5(&input, timing).map_err(|e| Refused(e.to_string()))?;
         Ok(json!({
             "table5": {
-                "M": pixels, "fps": 30, "R": dir, "P": pos, "o": objects,
+                "M": pixels, "fps": 30, "R": dir, "P": pos - spot, "S": spot, "o": objects,
                 "clock_mhz": timing.clock_mhz,
                 "version": frame.header().processor.name(),
                 "cycle_ns": t5.cycle_ns,

@@ -866,6 +866,119 @@ mod tests {
     }
 
     #[test]
+    fn spot_lights_attenuation_and_the_local_viewer() {
+        let t = format!(
+            "{MIN}[shading]\nviewer = \"local\"\n[[light]]\ntype = \"spot\"\nposition = [0, 3, 0]\ndirection = [0, -1, 0]\nexponent = 8\ncutoff = 30\nattenuation = [1, 0.1, 0.01]\nintensity = [1, 1, 1]\n[[light]]\ntype = \"positional\"\nposition = [1, 1, 1]\nattenuation = [1, 0, 0.5]\nintensity = [1, 1, 1]\n"
+        );
+        let s = parse(&t).unwrap();
+        assert_eq!(s.shading.viewer, Viewer::Local);
+        // A local viewer takes the half vector when the scene names none.
+        assert_eq!(s.shading.highlight, Highlight::Half);
+        assert_eq!(
+            s.lights[0],
+            WorldLight::Positional {
+                position: [0.0, 3.0, 0.0],
+                intensity: [1.0; 3],
+                spot: Some(WorldSpot {
+                    direction: [0.0, -1.0, 0.0],
+                    exponent: 8.0,
+                    cutoff: 30.0
+                }),
+                attenuation: Some([1.0, 0.1, 0.01]),
+            }
+        );
+        assert!(matches!(
+            s.lights[1],
+            WorldLight::Positional {
+                spot: None,
+                attenuation: Some(_),
+                ..
+            }
+        ));
+        // A spot's defaults: exponent 0, cutoff 180 (no cone).
+        let t = format!("{MIN}[[light]]\ntype = \"spot\"\nposition = [0, 3, 0]\ndirection = [0, -1, 0]\nintensity = [1, 1, 1]\n");
+        let s = parse(&t).unwrap();
+        assert!(matches!(
+            s.lights[0],
+            WorldLight::Positional {
+                spot: Some(WorldSpot {
+                    exponent: 0.0,
+                    cutoff: 180.0,
+                    ..
+                }),
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn bad_spot_lights_are_refused_on_their_line() {
+        let light = "[[light]]\ntype = \"spot\"\nposition = [0, 3, 0]\nintensity = [1, 1, 1]\n";
+        for (extra, want, line) in [
+            (
+                "direction = [0, -1, 0]\ncutoff = 95\n",
+                "spot cutoff 95",
+                14,
+            ),
+            (
+                "direction = [0, -1, 0]\nexponent = 2.5\n",
+                "spot exponent 2.5",
+                14,
+            ),
+            (
+                "direction = [0, 0, 0]\n",
+                "the zero vector has no direction",
+                13,
+            ),
+            (
+                "direction = [0, -1, 0]\nattenuation = [0, 0, 0]\n",
+                "not all 0",
+                14,
+            ),
+            (
+                "direction = [0, -1, 0]\nattenuation = [1, -1, 0]\n",
+                "must be non-negative",
+                14,
+            ),
+            ("", "spot a position and a direction", 10),
+        ] {
+            let e = parse(&format!("{MIN}{light}{extra}")).unwrap_err();
+            assert!(e.message.contains(want), "{extra}: {}", e.message);
+            assert_eq!(e.line, Some(line), "{extra}: {}", e.message);
+        }
+        // Cone fields on a light that has no cone.
+        let e = parse(&format!("{MIN}[[light]]\ntype = \"positional\"\nposition = [0, 3, 0]\ncutoff = 20\nintensity = [1, 1, 1]\n")).unwrap_err();
+        assert!(
+            e.message.contains("belong to a spot light"),
+            "{}",
+            e.message
+        );
+        let e = parse(&format!("{MIN}[[light]]\ntype = \"directional\"\ndirection = [0, 3, 0]\nattenuation = [1, 0, 0]\nintensity = [1, 1, 1]\n")).unwrap_err();
+        assert!(
+            e.message
+                .contains("attenuation belongs to positional and spot lights"),
+            "{}",
+            e.message
+        );
+        // The printed highlight vector needs a constant E.
+        let e = parse(&format!(
+            "{MIN}[shading]\nviewer = \"local\"\nhighlight = \"printed\"\n"
+        ))
+        .unwrap_err();
+        assert!(
+            e.message.contains("a local viewer takes `half`"),
+            "{}",
+            e.message
+        );
+        let e = parse(&format!("{MIN}[shading]\nviewer = \"near\"\n")).unwrap_err();
+        assert!(
+            e.message.contains("expected `infinite` or `local`"),
+            "{}",
+            e.message
+        );
+    }
+
+    #[test]
     fn minimal_scene_and_demo_parse() {
         let s = parse(MIN).unwrap();
         assert_eq!(

@@ -13,6 +13,12 @@
 //! `max(6, 6+1, 7, 12+1, 13)`); `14 = 6 + 7 + 1` and `26 = 12 + 13 + 1` are a light pair's cycles
 //! plus its hand-over cycle, `4` and `6` processor 0's (docs/timing.md).
 //!
+//! Past the paper (docs/shading.md): `S` spot lights (positional lights with a cone or
+//! attenuation) cost a pair of `spot_diffuse + handover + spot_specular` cycles (26 in the
+//! paper profile), and a local viewer makes processor 0 `ambient_viewer` and every directional
+//! specular processor `directional_specular_viewer`: `(16R + 26P + 26S + 8)·o·Δt`, with
+//! `L = p(2R + 2P + 2S + 1)`.
+//!
 //! Rounding of `p`: the paper's worked example quotes `Δt_due = 33 ns` (two significant
 //! figures of 33.3 ns) and `p ≈ 60`, `L = 1260 = 60·21`, where the exact quotient is
 //! `1950 / 33.33 = 58.5`. `⌈1950 / 33⌉ = ⌈59.09⌉ = 60`: the paper rounded the due time to two
@@ -35,6 +41,10 @@ pub struct CostInput {
     pub directional: u32,
     /// `P`, positional light sources.
     pub positional: u32,
+    /// `S`, spot lights (past the paper: positional lights with a cone or attenuation).
+    pub spot: u32,
+    /// Past the paper: a local viewer (`E` normalized per object in processor 0).
+    pub local_viewer: bool,
     /// `o`, the average objects per pixel.
     pub objects: f64,
     /// `1/Δt` in MHz (20 in the paper).
@@ -51,6 +61,8 @@ impl CostInput {
             fps: 30.0,
             directional: 5,
             positional: 5,
+            spot: 0,
+            local_viewer: false,
             objects: 3.0,
             clock_mhz: 20.0,
             version: ProcessorVersion::Normalizing,
@@ -71,6 +83,7 @@ pub struct CostModel {
     pub ambient_cycles: u32,
     pub directional_pair_cycles: u32,
     pub positional_pair_cycles: u32,
+    pub spot_pair_cycles: u32,
     /// `Δt_tp / (o·Δt)`: the latency of one object through an empty pipeline, in cycles.
     pub object_latency: u64,
     /// `Δt_pixel` in cycles and ns.
@@ -108,6 +121,13 @@ impl CostModel {
                 "({}R + {})·o·Δt",
                 self.directional_pair_cycles, self.ambient_cycles
             ),
+            ProcessorVersion::Normalizing if self.input.spot > 0 => format!(
+                "({}R + {}P + {}S + {})·o·Δt",
+                self.directional_pair_cycles,
+                self.positional_pair_cycles,
+                self.spot_pair_cycles,
+                self.ambient_cycles
+            ),
             ProcessorVersion::Normalizing => format!(
                 "({}R + {}P + {})·o·Δt",
                 self.directional_pair_cycles, self.positional_pair_cycles, self.ambient_cycles
@@ -124,6 +144,7 @@ impl CostModel {
     pub fn processors_formula(&self) -> &'static str {
         match self.input.version {
             ProcessorVersion::Simple => "p(2R + 1)",
+            ProcessorVersion::Normalizing if self.input.spot > 0 => "p(2R + 2P + 2S + 1)",
             ProcessorVersion::Normalizing => "p(2R + 2P + 1)",
         }
     }
@@ -211,19 +232,35 @@ pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingErr
             input.positional
         ));
     }
-    if input.directional as u64 + input.positional as u64 > u16::MAX as u64 {
+    if input.version == ProcessorVersion::Simple && (input.spot > 0 || input.local_viewer) {
+        return bad(
+            "spot lights and a local viewer need the processor including normalization (docs/shading.md)"
+                .into(),
+        );
+    }
+    let lights = input.directional as u64 + input.positional as u64 + input.spot as u64;
+    if lights > u16::MAX as u64 {
         return bad(format!(
-            "R + P = {}: a pipeline has at most {} light pairs",
-            input.directional as u64 + input.positional as u64,
+            "R + P + S = {lights}: a pipeline has at most {} light pairs",
             u16::MAX
         ));
     }
 
     // Step 2: the constants of Table 5 from Table 4 and the hand-over cycle.
     let t = timing;
-    let (r, p) = (input.directional as u64, input.positional as u64);
-    let directional_pair = t.directional_diffuse + t.handover + t.directional_specular;
+    let (r, p, s) = (
+        input.directional as u64,
+        input.positional as u64,
+        input.spot as u64,
+    );
+    let directional_specular = if input.local_viewer {
+        t.directional_specular_viewer
+    } else {
+        t.directional_specular
+    };
+    let directional_pair = t.directional_diffuse + t.handover + directional_specular;
     let positional_pair = t.positional_diffuse + t.handover + t.positional_specular;
+    let spot_pair = t.spot_diffuse + t.handover + t.spot_specular;
     let (ambient, beat) = match input.version {
         ProcessorVersion::Simple => (
             t.ambient,
@@ -231,16 +268,32 @@ pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingErr
                 .max(t.directional_diffuse + t.handover)
                 .max(t.directional_specular),
         ),
-        ProcessorVersion::Normalizing => (
-            t.ambient_normalize,
-            t.ambient_normalize
-                .max(t.directional_diffuse + t.handover)
-                .max(t.directional_specular)
-                .max(t.positional_diffuse + t.handover)
-                .max(t.positional_specular),
-        ),
+        ProcessorVersion::Normalizing => {
+            let ambient = if input.local_viewer {
+                t.ambient_viewer
+            } else {
+                t.ambient_normalize
+            };
+            let spot = if s > 0 {
+                (t.spot_diffuse + t.handover).max(t.spot_specular)
+            } else {
+                0
+            };
+            (
+                ambient,
+                ambient
+                    .max(t.directional_diffuse + t.handover)
+                    .max(directional_specular)
+                    .max(t.positional_diffuse + t.handover)
+                    .max(t.positional_specular)
+                    .max(spot),
+            )
+        }
     };
-    let object_latency = ambient as u64 + r * directional_pair as u64 + p * positional_pair as u64;
+    let object_latency = ambient as u64
+        + r * directional_pair as u64
+        + p * positional_pair as u64
+        + s * spot_pair as u64;
 
     // Step 3: the rows, in cycles and ns.
     let cycle_ns = 1e3 / input.clock_mhz;
@@ -256,7 +309,7 @@ pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingErr
     let pipelines_min = ceil_whole(pipelines_exact);
     let per_pipeline = match input.version {
         ProcessorVersion::Simple => 2 * r + 1,
-        ProcessorVersion::Normalizing => 2 * r + 2 * p + 1,
+        ProcessorVersion::Normalizing => 2 * r + 2 * p + 2 * s + 1,
     };
     // Step 4: whole numbers of pipelines and processors that can be counted (no wrap).
     let paper_quotient = pixel_ns / due_ns_paper;
@@ -292,6 +345,7 @@ pub fn table5(input: &CostInput, timing: &Timing) -> Result<CostModel, TimingErr
         ambient_cycles: ambient,
         directional_pair_cycles: directional_pair,
         positional_pair_cycles: positional_pair,
+        spot_pair_cycles: spot_pair,
         object_latency,
         pixel_cycles,
         pixel_ns,
@@ -423,5 +477,33 @@ mod tests {
         assert_eq!(two_figures(33.333), 33.0);
         assert_eq!(two_figures(8.333), 8.3);
         assert_eq!(two_figures(1666.6), 1700.0);
+    }
+
+    #[test]
+    fn spot_lights_and_a_local_viewer_generalize_table_5() {
+        // The design's figures (docs/shading.md): the paper's machine with its 5 positional
+        // lights made spot lights keeps beat 13, p = 60, L = 1260 (26 cycles a spot pair);
+        // a local viewer makes it (16R + 26P + 26S + 8)·o·Δt, worked by hand:
+        // 16·5 + 26·5 + 8 = 218 cycles an object, 654 with o = 3.
+        let mut i = CostInput::paper_example();
+        i.positional = 0;
+        i.spot = 5;
+        let c = table5(&i, &paper()).unwrap();
+        assert_eq!(
+            (c.beat, c.pipelines_paper, c.processors_paper),
+            (13, 60, 1260)
+        );
+        assert_eq!(c.throughput_formula(), "(14R + 26P + 26S + 6)·o·Δt");
+        assert_eq!(c.processors_formula(), "p(2R + 2P + 2S + 1)");
+        i.local_viewer = true;
+        let c = table5(&i, &paper()).unwrap();
+        assert_eq!(c.beat, 13);
+        assert_eq!(c.object_latency, 218);
+        assert_eq!(c.throughput_cycles, 654.0);
+        // Both need the version including normalization.
+        i.version = ProcessorVersion::Simple;
+        i.positional = 0;
+        let e = table5(&i, &paper()).unwrap_err().to_string();
+        assert!(e.contains("including normalization"), "{e}");
     }
 }
