@@ -393,7 +393,7 @@ fn spot_cone_on_axis_off_axis_and_outside() {
     );
     // At P = (0.5, 0, 0): L = (-0.7071, 0, 0.7071), -L·D = 0.7071 < cos 30°: outside, the
     // factor is 0 and both terms vanish (the specular one by the factor handed on).
-    let mut outside = on_axis.clone();
+    let mut outside = on_axis;
     outside[2] = surface(Z, v(4096, 0, 0), 0, 128, 64, 1);
     assert_eq!(run(ProcessorVersion::Normalizing, 1, &outside).0, vec![0]);
     // A 60° cone (cos = 0.5 -> 16384) and s = 2: f = 0.7071^2 = 0.5; N·L = 0.7071, so the
