@@ -7,7 +7,9 @@
  *       of the paper, in float, as crates/reference does), into o RGBA32F colour attachments.
  *   peer mesh MESH.ply WIDTH HEIGHT SAMPLES OUT.ppm [--frames N] [--warmup N] [--config FILE]
  *       A PLY mesh with per-pixel Blinn-Phong (directional lights, constant E), SAMPLES-times
- *       MSAA through a multisample renderbuffer and a resolve blit; writes an sRGB PPM.
+ *       MSAA through a multisample renderbuffer and a resolve blit; writes an sRGB PPM. With
+ *       `lighting fixed-function` in the config: the OpenGL 1.x lighting equations per pixel
+ *       instead (directional, positional and spot lights, attenuation, a local viewer).
  *
  * Output: `key=value` lines on stdout (the Rust side parses them); errors on stderr as
  * `peer: STEP: MESSAGE` and exit status 1.
@@ -103,7 +105,10 @@ static double now_ms(void) {
     X(PFNGLUNIFORM1IPROC, glUniform1i)                                                         \
     X(PFNGLUNIFORM1FPROC, glUniform1f)                                                         \
     X(PFNGLUNIFORM3FPROC, glUniform3f)                                                         \
+    X(PFNGLUNIFORM1FVPROC, glUniform1fv)                                                       \
     X(PFNGLUNIFORM3FVPROC, glUniform3fv)                                                       \
+    X(PFNGLUNIFORM4FVPROC, glUniform4fv)                                                       \
+    X(PFNGLUNIFORMMATRIX3FVPROC, glUniformMatrix3fv)                                           \
     X(PFNGLUNIFORMMATRIX4FVPROC, glUniformMatrix4fv)                                           \
     X(PFNGLGENVERTEXARRAYSPROC, glGenVertexArrays)                                             \
     X(PFNGLBINDVERTEXARRAYPROC, glBindVertexArray)                                             \
@@ -170,7 +175,10 @@ static void load_gl(void) {
 #define glUniform1i p_glUniform1i
 #define glUniform1f p_glUniform1f
 #define glUniform3f p_glUniform3f
+#define glUniform1fv p_glUniform1fv
 #define glUniform3fv p_glUniform3fv
+#define glUniform4fv p_glUniform4fv
+#define glUniformMatrix3fv p_glUniformMatrix3fv
 #define glUniformMatrix4fv p_glUniformMatrix4fv
 #define glGenVertexArrays p_glGenVertexArrays
 #define glBindVertexArray p_glBindVertexArray
@@ -891,11 +899,26 @@ static void read_ply(const char *path, Mesh *mesh) {
     free(buf);
 }
 
+/* One light of the fixed-function pass, as glLightfv takes it (before the modelview): position
+ * (w = 0: a direction towards the light), intensity (GL_DIFFUSE = GL_SPECULAR), GL_SPOT_DIRECTION,
+ * GL_SPOT_EXPONENT, GL_SPOT_CUTOFF (degrees, 180: no cone) and GL_CONSTANT/LINEAR/QUADRATIC_
+ * ATTENUATION (1, 0, 0 unless given). */
+typedef struct {
+    double position[4], intensity[3], spot_direction[3], spot_exponent, spot_cutoff, attenuation[3];
+} GlLight;
+
+/* GL_MAX_LIGHTS of OpenGL 1.x. */
+#define MAX_GL_LIGHTS 8
+
 typedef struct {
     double eye[3], target[3], up[3], fov_y, near, far;
     double background[3], ambient[3], ka[3], kd[3], ks[3], m;
     int lights, have_eye;
     double dir[8][3], dir_i[8][3];
+    /* `lighting fixed-function`: the OpenGL 1.x lighting equations per pixel, with the lights
+     * below (directional, positional, spot) and GL_LIGHT_MODEL_LOCAL_VIEWER. */
+    int fixed_function, local_viewer, gl_lights;
+    GlLight gl[MAX_GL_LIGHTS];
 } MeshConfig;
 
 /* Defaults: the mesh framed from +z (slightly above), grey plastic, 5 directional lights. */
@@ -914,35 +937,88 @@ static void default_config(MeshConfig *c) {
         for (int i = 0; i < 3; i++) { c->dir[l][i] = dirs[l][i]; c->dir_i[l][i] = dirs[l][3 + i]; }
 }
 
+/* A fixed-function light with GL's defaults: no cone, no attenuation. */
+static GlLight *new_gl_light(MeshConfig *c, const char *path) {
+    if (c->gl_lights == MAX_GL_LIGHTS) die("read config", "%s: more than %d lights (GL_MAX_LIGHTS)", path, MAX_GL_LIGHTS);
+    GlLight *l = &c->gl[c->gl_lights++];
+    memset(l, 0, sizeof *l);
+    l->spot_direction[2] = -1;
+    l->spot_cutoff = 180;
+    l->attenuation[0] = 1;
+    return l;
+}
+
 /* The config file: one `key values...` per line, `#` comments (docs/bench.md). A `directional`
- * line replaces the default lights (the first one clears them). */
+ * line replaces the default lights (the first one clears them). `positional`, `spot`,
+ * `attenuation` and `viewer` belong to `lighting fixed-function`, which must come first. */
 static void read_config(const char *path, MeshConfig *c) {
     size_t len;
     char *buf = (char *)slurp(path, &len, "read config");
     int cleared = 0, lineno = 0;
     for (char *line = strtok(buf, "\n"); line; line = strtok(NULL, "\n")) {
         lineno++;
-        char key[32];
-        double v[6];
+        char key[32], word[32];
+        double v[12];
         char *hash = strchr(line, '#');
         if (hash) *hash = 0;
-        int k = sscanf(line, "%31s %lf %lf %lf %lf %lf %lf", key, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]);
+        int k = sscanf(line, "%31s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", key, &v[0], &v[1], &v[2],
+                       &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10], &v[11]);
         if (k <= 0) continue;
         int n = k - 1;
+        /* The two keys that take a word. */
+        int words = sscanf(line, "%31s %31s", key, word);
+        if (!strcmp(key, "lighting") || !strcmp(key, "viewer")) {
+            if (words != 2) die("read config", "%s:%d: `%s` takes a word", path, lineno, key);
+            if (!strcmp(key, "lighting") && !strcmp(word, "fixed-function")) {
+                if (cleared) die("read config", "%s:%d: `lighting` must come before the lights", path, lineno);
+                c->fixed_function = 1;
+            } else if (!strcmp(key, "lighting") && !strcmp(word, "blinn-phong")) c->fixed_function = 0;
+            else if (!strcmp(key, "viewer") && c->fixed_function && (!strcmp(word, "local") || !strcmp(word, "infinite")))
+                c->local_viewer = !strcmp(word, "local");
+            else die("read config", "%s:%d: `%s %s`: expected `lighting blinn-phong|fixed-function` or, after `lighting fixed-function`, `viewer infinite|local`", path, lineno, key, word);
+            continue;
+        }
 #define VEC3(name, dst) else if (!strcmp(key, name)) { if (n != 3) die("read config", "%s: `%s` takes 3 numbers", path, name); memcpy(dst, v, sizeof(double) * 3); }
 #define NUM(name, dst) else if (!strcmp(key, name)) { if (n != 1) die("read config", "%s: `%s` takes 1 number", path, name); dst = v[0]; }
         if (0) {}
         VEC3("eye", c->eye) VEC3("target", c->target) VEC3("up", c->up) NUM("fov_y", c->fov_y)
         NUM("near", c->near) NUM("far", c->far) VEC3("background", c->background)
         VEC3("ambient", c->ambient) VEC3("ka", c->ka) VEC3("kd", c->kd) VEC3("ks", c->ks) NUM("m", c->m)
-        else if (!strcmp(key, "directional")) {
+        else if (!strcmp(key, "directional") && !c->fixed_function) {
             if (n != 6) die("read config", "%s: `directional` takes a direction and an intensity (6 numbers)", path);
             if (!cleared) { c->lights = 0; cleared = 1; }
             if (c->lights == 8) die("read config", "%s: more than 8 directional lights", path);
             memcpy(c->dir[c->lights], v, sizeof(double) * 3);
             memcpy(c->dir_i[c->lights], v + 3, sizeof(double) * 3);
             c->lights++;
-        } else die("read config", "%s:%d: unknown key `%s`", path, lineno, key);
+        } else if (c->fixed_function && (!strcmp(key, "directional") || !strcmp(key, "positional"))) {
+            if (n != 6) die("read config", "%s:%d: `%s` takes a vector and an intensity (6 numbers)", path, lineno, key);
+            GlLight *l = new_gl_light(c, path);
+            memcpy(l->position, v, sizeof(double) * 3);
+            l->position[3] = !strcmp(key, "positional");
+            memcpy(l->intensity, v + 3, sizeof(double) * 3);
+            cleared = 1;
+        } else if (c->fixed_function && !strcmp(key, "spot")) {
+            if (n != 11) die("read config", "%s:%d: `spot` takes a position, a direction, an intensity, an exponent and a cutoff (11 numbers)", path, lineno);
+            if (v[9] < 0 || v[9] > 128) die("read config", "%s:%d: spot exponent %g outside [0, 128] (GL_SPOT_EXPONENT)", path, lineno, v[9]);
+            if (!((v[10] >= 0 && v[10] <= 90) || v[10] == 180))
+                die("read config", "%s:%d: spot cutoff %g: [0, 90] or 180 (GL_SPOT_CUTOFF)", path, lineno, v[10]);
+            GlLight *l = new_gl_light(c, path);
+            memcpy(l->position, v, sizeof(double) * 3);
+            l->position[3] = 1;
+            memcpy(l->spot_direction, v + 3, sizeof(double) * 3);
+            memcpy(l->intensity, v + 6, sizeof(double) * 3);
+            l->spot_exponent = v[9];
+            l->spot_cutoff = v[10];
+            cleared = 1;
+        } else if (c->fixed_function && !strcmp(key, "attenuation")) {
+            if (n != 3) die("read config", "%s:%d: `attenuation` takes k_c k_l k_q", path, lineno);
+            if (!c->gl_lights || c->gl[c->gl_lights - 1].position[3] == 0)
+                die("read config", "%s:%d: `attenuation` follows a positional or spot light", path, lineno);
+            if (v[0] < 0 || v[1] < 0 || v[2] < 0) die("read config", "%s:%d: negative attenuation", path, lineno);
+            memcpy(c->gl[c->gl_lights - 1].attenuation, v, sizeof(double) * 3);
+        } else die("read config", "%s:%d: unknown key `%s`%s", path, lineno, key,
+                   c->fixed_function ? "" : " (positional, spot and attenuation need `lighting fixed-function`)");
 #undef VEC3
 #undef NUM
         if (!strcmp(key, "eye")) c->have_eye = 1;
@@ -1019,10 +1095,193 @@ static const char *MESH_FS =
     "    colour = vec4(clamp(c, 0.0, 1.0), 1.0);\n"
     "}\n";
 
+/* The fixed-function pass (`lighting fixed-function`): the lighting equations of OpenGL 1.x (the
+ * OpenGL 2.1 specification, section 2.14.1) evaluated per pixel instead of per vertex, in eye
+ * coordinates as GL lights: positions and spot directions are taken through the modelview when
+ * they are specified (here by the host), the normal through the normal matrix and then
+ * normalized (GL_NORMALIZE) per vertex, interpolated, and normalized again per pixel. Per light
+ * i, with VP = the unit vector from the point to the light (a directional light's w = 0 gives
+ * it directly), d its distance:
+ *   att_i  = 1 / (k_c + k_l d + k_q d^2)              (1 for a directional light)
+ *   spot_i = 1 for cutoff 180; else (max(-VP . s_d, 0))^s_e inside the cone (-VP . s_d >=
+ *            cos cutoff), 0 outside (s_d the unit spot direction)
+ *   h_i    = normalize(VP + VE), VE = normalize(-P) (GL_LIGHT_MODEL_LOCAL_VIEWER) or (0, 0, 1)
+ *   f_i    = 1 where n . VP > 0, else 0
+ *   c     += att_i spot_i (d_cm d_cli max(n . VP, 0) + f_i s_cm s_cli max(n . h_i, 0)^s_rm)
+ * after the scene's ambient a_cm a_cs; no emission, no per-light ambient; the sum clamped to
+ * [0, 1] as GL clamps the lit colour. The light count and the viewer are compiled in. */
+static const char *FIXED_VS = "#version 330 core\n"
+                              "layout(location = 0) in vec3 position;\n"
+                              "layout(location = 1) in vec3 normal;\n"
+                              "uniform mat4 modelview;\n"
+                              "uniform mat4 projection;\n"
+                              "uniform mat3 normal_matrix;\n"
+                              "out vec3 v_eye_normal;\n"
+                              "out vec3 v_eye_position;\n"
+                              "void main() {\n"
+                              "    vec4 p = modelview * vec4(position, 1.0);\n"
+                              "    v_eye_position = p.xyz / p.w;\n"
+                              "    v_eye_normal = normalize(normal_matrix * normal);\n"
+                              "    gl_Position = projection * p;\n"
+                              "}\n";
+
+static const char *FIXED_FS =
+    "#version 330 core\n"
+    "#define LIGHTS %d\n"
+    "#define LOCAL_VIEWER %d\n"
+    "in vec3 v_eye_normal;\n"
+    "in vec3 v_eye_position;\n"
+    "uniform vec3 scene_ambient;\n"
+    "uniform float shininess;\n"
+    "uniform vec4 light_position[LIGHTS];\n"
+    "uniform vec3 light_diffuse[LIGHTS];\n"
+    "uniform vec3 light_specular[LIGHTS];\n"
+    "uniform vec3 spot_direction[LIGHTS];\n"
+    "uniform float spot_exponent[LIGHTS];\n"
+    "uniform float spot_cutoff[LIGHTS];\n"
+    "uniform float spot_cos_cutoff[LIGHTS];\n"
+    "uniform vec3 attenuation[LIGHTS];\n"
+    "layout(location = 0) out vec4 colour;\n"
+    "void main() {\n"
+    "    float len = length(v_eye_normal);\n"
+    "    vec3 n = len > 0.0 ? v_eye_normal / len : vec3(0.0);\n"
+    "#if LOCAL_VIEWER\n"
+    "    vec3 ve = normalize(-v_eye_position);\n"
+    "#else\n"
+    "    vec3 ve = vec3(0.0, 0.0, 1.0);\n"
+    "#endif\n"
+    "    vec3 c = scene_ambient;\n"
+    "    for (int i = 0; i < LIGHTS; ++i) {\n"
+    "        vec3 vp;\n"
+    "        float att = 1.0, spot = 1.0;\n"
+    "        if (light_position[i].w == 0.0) {\n"
+    "            vp = normalize(light_position[i].xyz);\n"
+    "        } else {\n"
+    "            vec3 to_light = light_position[i].xyz / light_position[i].w - v_eye_position;\n"
+    "            float d = length(to_light);\n"
+    "            vp = to_light / d;\n"
+    "            att = 1.0 / (attenuation[i].x + attenuation[i].y * d + attenuation[i].z * d * d);\n"
+    "            if (spot_cutoff[i] != 180.0) {\n"
+    "                float sd = dot(-vp, spot_direction[i]);\n"
+    "                spot = sd < spot_cos_cutoff[i] ? 0.0\n"
+    "                     : spot_exponent[i] == 0.0 ? 1.0 : pow(max(sd, 0.0), spot_exponent[i]);\n"
+    "            }\n"
+    "        }\n"
+    "        float n_vp = dot(n, vp);\n"
+    "        float n_h = dot(n, normalize(vp + ve));\n"
+    "        float diffuse = max(n_vp, 0.0);\n"
+    "        float specular = n_vp > 0.0 && n_h > 0.0 ? pow(n_h, shininess) : 0.0;\n"
+    "        c += att * spot * (light_diffuse[i] * diffuse + light_specular[i] * specular);\n"
+    "    }\n"
+    "    colour = vec4(clamp(c, 0.0, 1.0), 1.0);\n"
+    "}\n";
+
 static unsigned char srgb8(float linear) {
     double x = linear < 0 ? 0 : linear > 1 ? 1 : linear;
     double s = x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1 / 2.4) - 0.055;
     return (unsigned char)floor(s * 255 + 0.5);
+}
+
+/* The Blinn-Phong pass's program and uniforms (the benchmarks' pass). */
+static void blinn_phong_program(const MeshConfig *c, int width, int height) {
+    if (c->lights < 1) die("mesh", "no directional light");
+    char fs[2048];
+    snprintf(fs, sizeof fs, MESH_FS, c->lights);
+    GLuint prog = program(MESH_VS, fs, "mesh pass");
+    glUseProgram(prog);
+    double view[16], proj[16], mvp[16];
+    look_at(c->eye, c->target, c->up, view);
+    perspective(c->fov_y, (double)width / height, c->near, c->far, proj);
+    mat_mul(proj, view, mvp);
+    float mvpf[16];
+    for (int i = 0; i < 16; i++) mvpf[i] = (float)mvp[i];
+    glUniformMatrix4fv(uniform(prog, "mvp"), 1, GL_FALSE, mvpf);
+    double e[3], es[3] = {c->eye[0] - c->target[0], c->eye[1] - c->target[1], c->eye[2] - c->target[2]};
+    normalize3(es, e);
+    glUniform3f(uniform(prog, "ambient_term"), (float)(c->ka[0] * c->ambient[0]),
+                (float)(c->ka[1] * c->ambient[1]), (float)(c->ka[2] * c->ambient[2]));
+    glUniform1f(uniform(prog, "m"), (float)c->m);
+    float dl[8][3] = {{0}}, dh[8][3] = {{0}}, dkd[8][3] = {{0}}, dks[8][3] = {{0}};
+    for (int l = 0; l < c->lights; l++) {
+        double ld[3], h[3], s[3];
+        normalize3(c->dir[l], ld);
+        for (int i = 0; i < 3; i++) s[i] = ld[i] + e[i];
+        normalize3(s, h);
+        for (int i = 0; i < 3; i++) {
+            dl[l][i] = (float)ld[i];
+            dh[l][i] = (float)h[i];
+            dkd[l][i] = (float)(c->kd[i] * c->dir_i[l][i]);
+            dks[l][i] = (float)(c->ks[i] * c->dir_i[l][i]);
+        }
+    }
+    glUniform3fv(uniform(prog, "dir_l"), c->lights, &dl[0][0]);
+    glUniform3fv(uniform(prog, "dir_h"), c->lights, &dh[0][0]);
+    glUniform3fv(uniform(prog, "dir_kd"), c->lights, &dkd[0][0]);
+    glUniform3fv(uniform(prog, "dir_ks"), c->lights, &dks[0][0]);
+}
+
+/* The fixed-function pass's program and uniforms: the lights taken into eye coordinates by the
+ * modelview, as glLightfv does with the modelview current when it is called. */
+static void fixed_function_program(const MeshConfig *c, int width, int height) {
+    if (c->gl_lights < 1) die("mesh", "no light");
+    char fs[8192];
+    snprintf(fs, sizeof fs, FIXED_FS, c->gl_lights, c->local_viewer);
+    GLuint prog = program(FIXED_VS, fs, "fixed-function pass");
+    glUseProgram(prog);
+    double view[16], proj[16];
+    look_at(c->eye, c->target, c->up, view);
+    perspective(c->fov_y, (double)width / height, c->near, c->far, proj);
+    float viewf[16], projf[16], normalf[9];
+    for (int i = 0; i < 16; i++) {
+        viewf[i] = (float)view[i];
+        projf[i] = (float)proj[i];
+    }
+    /* The normal matrix: the inverse transpose of the modelview's 3 x 3 part, which for
+     * gluLookAt (a rotation and a translation) is that part itself. */
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 3; i++) normalf[3 * j + i] = (float)view[4 * j + i];
+    glUniformMatrix4fv(uniform(prog, "modelview"), 1, GL_FALSE, viewf);
+    glUniformMatrix4fv(uniform(prog, "projection"), 1, GL_FALSE, projf);
+    glUniformMatrix3fv(uniform(prog, "normal_matrix"), 1, GL_FALSE, normalf);
+    glUniform3f(uniform(prog, "scene_ambient"), (float)(c->ka[0] * c->ambient[0]),
+                (float)(c->ka[1] * c->ambient[1]), (float)(c->ka[2] * c->ambient[2]));
+    glUniform1f(uniform(prog, "shininess"), (float)c->m);
+    float pos[MAX_GL_LIGHTS][4], dif[MAX_GL_LIGHTS][3], spe[MAX_GL_LIGHTS][3], sdir[MAX_GL_LIGHTS][3],
+        sexp[MAX_GL_LIGHTS], scut[MAX_GL_LIGHTS], scos[MAX_GL_LIGHTS], att[MAX_GL_LIGHTS][3];
+    for (int l = 0; l < c->gl_lights; l++) {
+        const GlLight *g = &c->gl[l];
+        /* The position through the whole modelview (w kept), the spot direction through its
+         * 3 x 3 part, then normalized. */
+        for (int i = 0; i < 4; i++) {
+            double s = 0;
+            for (int k = 0; k < 4; k++) s += view[4 * k + i] * g->position[k];
+            pos[l][i] = (float)s;
+        }
+        double d[3], du[3];
+        for (int i = 0; i < 3; i++) {
+            d[i] = 0;
+            for (int k = 0; k < 3; k++) d[i] += view[4 * k + i] * g->spot_direction[k];
+        }
+        normalize3(d, du);
+        for (int i = 0; i < 3; i++) {
+            dif[l][i] = (float)(c->kd[i] * g->intensity[i]);
+            spe[l][i] = (float)(c->ks[i] * g->intensity[i]);
+            sdir[l][i] = (float)du[i];
+            att[l][i] = (float)g->attenuation[i];
+        }
+        sexp[l] = (float)g->spot_exponent;
+        scut[l] = (float)g->spot_cutoff;
+        scos[l] = (float)cos(g->spot_cutoff * PI / 180.0);
+    }
+    glUniform4fv(uniform(prog, "light_position"), c->gl_lights, &pos[0][0]);
+    glUniform3fv(uniform(prog, "light_diffuse"), c->gl_lights, &dif[0][0]);
+    glUniform3fv(uniform(prog, "light_specular"), c->gl_lights, &spe[0][0]);
+    glUniform3fv(uniform(prog, "spot_direction"), c->gl_lights, &sdir[0][0]);
+    glUniform1fv(uniform(prog, "spot_exponent"), c->gl_lights, sexp);
+    glUniform1fv(uniform(prog, "spot_cutoff"), c->gl_lights, scut);
+    glUniform1fv(uniform(prog, "spot_cos_cutoff"), c->gl_lights, scos);
+    glUniform3fv(uniform(prog, "attenuation"), c->gl_lights, &att[0][0]);
+    check_gl("fixed-function uniforms");
 }
 
 static int mode_mesh(const char *ply, int width, int height, int samples, const char *out,
@@ -1058,44 +1317,15 @@ static int mode_mesh(const char *ply, int width, int height, int samples, const 
            mesh.vertices, mesh.triangles, width, height, samples);
     printf("camera_eye=%.6g %.6g %.6g\ncamera_target=%.6g %.6g %.6g\nfov_y=%g\nnear=%g\nfar=%g\n",
            c.eye[0], c.eye[1], c.eye[2], c.target[0], c.target[1], c.target[2], c.fov_y, c.near, c.far);
-    printf("directional=%d\n", c.lights);
+    if (c.fixed_function)
+        printf("lighting=fixed-function\nlights=%d\nviewer=%s\n", c.gl_lights, c.local_viewer ? "local" : "infinite");
+    else
+        printf("directional=%d\n", c.lights);
 
     /* 2. GL: program, uniforms, buffers. */
     start_gl();
-    if (c.lights < 1) die("mesh", "no directional light");
-    char fs[2048];
-    snprintf(fs, sizeof fs, MESH_FS, c.lights);
-    GLuint prog = program(MESH_VS, fs, "mesh pass");
-    glUseProgram(prog);
-    double view[16], proj[16], mvp[16];
-    look_at(c.eye, c.target, c.up, view);
-    perspective(c.fov_y, (double)width / height, c.near, c.far, proj);
-    mat_mul(proj, view, mvp);
-    float mvpf[16];
-    for (int i = 0; i < 16; i++) mvpf[i] = (float)mvp[i];
-    glUniformMatrix4fv(uniform(prog, "mvp"), 1, GL_FALSE, mvpf);
-    double e[3], es[3] = {c.eye[0] - c.target[0], c.eye[1] - c.target[1], c.eye[2] - c.target[2]};
-    normalize3(es, e);
-    glUniform3f(uniform(prog, "ambient_term"), (float)(c.ka[0] * c.ambient[0]),
-                (float)(c.ka[1] * c.ambient[1]), (float)(c.ka[2] * c.ambient[2]));
-    glUniform1f(uniform(prog, "m"), (float)c.m);
-    float dl[8][3] = {{0}}, dh[8][3] = {{0}}, dkd[8][3] = {{0}}, dks[8][3] = {{0}};
-    for (int l = 0; l < c.lights; l++) {
-        double ld[3], h[3], s[3];
-        normalize3(c.dir[l], ld);
-        for (int i = 0; i < 3; i++) s[i] = ld[i] + e[i];
-        normalize3(s, h);
-        for (int i = 0; i < 3; i++) {
-            dl[l][i] = (float)ld[i];
-            dh[l][i] = (float)h[i];
-            dkd[l][i] = (float)(c.kd[i] * c.dir_i[l][i]);
-            dks[l][i] = (float)(c.ks[i] * c.dir_i[l][i]);
-        }
-    }
-    glUniform3fv(uniform(prog, "dir_l"), c.lights, &dl[0][0]);
-    glUniform3fv(uniform(prog, "dir_h"), c.lights, &dh[0][0]);
-    glUniform3fv(uniform(prog, "dir_kd"), c.lights, &dkd[0][0]);
-    glUniform3fv(uniform(prog, "dir_ks"), c.lights, &dks[0][0]);
+    if (c.fixed_function) fixed_function_program(&c, width, height);
+    else blinn_phong_program(&c, width, height);
     GLuint vao, vbo[2], ibo;
     glGenVertexArrays(1, &vao);
     glBindVertexArray(vao);
