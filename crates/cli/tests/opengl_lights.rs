@@ -224,7 +224,8 @@ fn cases() -> Vec<Case> {
             [1.0, 0.0, 0.1],
         ),
     ];
-    // 2. A sphere on the floor, a local viewer close to it: a strong highlight of an
+    // 2. A sphere just above the floor (not touching it: where two surfaces meet, the
+    //    rasterizers' depths decide), a local viewer close to it: a strong highlight of an
     //    attenuated positional light (m = 64), and a spot whose cone edge crosses the sphere.
     let mut sphere = base_view([0.4, 1.9, 3.0], [0.0, 0.8, 0.0], 45.0, true);
     sphere.m = 64.0;
@@ -292,7 +293,7 @@ fn cases() -> Vec<Case> {
                 Part {
                     builtin: "sphere",
                     scale: 0.8,
-                    translate: [0.0, 0.8, 0.0],
+                    translate: [0.0, 0.85, 0.0],
                 },
             ],
             view: sphere,
