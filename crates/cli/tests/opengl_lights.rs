@@ -453,7 +453,8 @@ fn spot_attenuation_and_local_viewer_agree_with_opengl() {
             run.report.renderer()
         );
         assert_eq!(run.report.get("lighting"), Some("fixed-function"));
-        let (_, _, gl) = read_ppm(&ppm).unwrap();
+        let (w, h, gl) = read_ppm(&ppm).unwrap_or_else(|e| panic!("{}: {e}", case.name));
+        assert_eq!((w, h), (WIDTH, HEIGHT), "{}", ppm.display());
         // 4. PROOF: float (the test) and exact (information).
         let float_png = dir.join(format!("{}-float.png", case.name));
         let float = proof_render(&scene, &float_png, "float");
