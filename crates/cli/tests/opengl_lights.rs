@@ -498,3 +498,49 @@ fn spot_attenuation_and_local_viewer_agree_with_opengl() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The peer refuses what its fixed-function pass cannot mean, naming the line: a light of that
+/// pass in a config for the other one, a cutoff OpenGL refuses, an attenuation with no
+/// positional light before it. A config never renders silently as another picture.
+#[test]
+fn the_peer_refuses_malformed_fixed_function_configs() {
+    let peer = Peer::build().unwrap_or_else(|e| {
+        panic!("the light-model validation needs OpenGL on Mesa's llvmpipe through EGL: {e}")
+    });
+    let dir = dir();
+    let mesh = dir.join("refused.ply");
+    write_ply(
+        &[Part {
+            builtin: "plane",
+            scale: 1.0,
+            translate: [0.0; 3],
+        }],
+        &mesh,
+    );
+    let (config, image) = (dir.join("refused.cfg"), dir.join("refused.ppm"));
+    for (text, expect) in [
+        (
+            "spot 0 1 0  0 -1 0  1 1 1  0 30\n",
+            "1: unknown key `spot` (positional, spot and attenuation need `lighting fixed-function`)",
+        ),
+        (
+            "lighting fixed-function\nspot 0 1 0  0 -1 0  1 1 1  0 95\n",
+            "2: spot cutoff 95: [0, 90] or 180 (GL_SPOT_CUTOFF)",
+        ),
+        (
+            "lighting fixed-function\ndirectional 0 1 0  1 1 1\nattenuation 1 0 0\n",
+            "3: `attenuation` follows a positional or spot light",
+        ),
+        (
+            "directional 0 1 0  1 1 1\nlighting fixed-function\n",
+            "2: `lighting` must come before the lights",
+        ),
+    ] {
+        std::fs::write(&config, text).unwrap();
+        let e = peer
+            .mesh(&mesh, 8, 8, 1, &image, 1, 0, Some(&config))
+            .expect_err(text)
+            .to_string();
+        assert!(e.contains(expect), "{text:?}: {e}");
+    }
+}
