@@ -248,7 +248,8 @@ function bindControls() {
     for (const key of ["intensity", "direction", "position"]) {
       if (!vals[key]) continue;
       const span = document.createElement("span");
-      span.textContent = key === "intensity" ? "I " : key === "direction" ? " L " : " P ";
+      // A spot light's direction is D, the one it shines along; a directional light's L.
+      span.textContent = key === "intensity" ? "I " : key === "direction" ? (l.kind === "spot" ? " D " : " L ") : " P ";
       row.appendChild(span);
       vals[key].forEach((x, k) => {
         const inp = document.createElement("input");

@@ -62,7 +62,7 @@ pub struct View {
 #[serde(deny_unknown_fields)]
 pub struct LightValues {
     pub intensity: [f64; 3],
-    /// Directional lights: towards the light.
+    /// Directional lights: towards the light; spot lights: the direction they shine along.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub direction: Option<[f64; 3]>,
     /// Positional lights.
@@ -86,13 +86,15 @@ impl LightValues {
                 direction: Some(direction),
                 position: None,
             },
+            // A spot light's direction is the one it shines along.
             WorldLight::Positional {
                 position,
                 intensity,
+                spot,
                 ..
             } => LightValues {
                 intensity,
-                direction: None,
+                direction: spot.map(|s| s.direction),
                 position: Some(position),
             },
         }
