@@ -144,7 +144,7 @@ fn frames_equal_proof_render_byte_for_byte() {
         json!({}),
         json!({"eye": [3.0, 4.0, 9.0], "target": [0.2, 1.0, 0.1], "choice": "float", "samples": 1}),
         json!({"choice": "simple", "profile": "wide", "shadows": false, "filter": "box"}),
-        json!({"choice": "gouraud", "perspective": true, "highlight": "half", "samples": 16}),
+        json!({"choice": "gouraud", "perspective": true, "highlight": "half", "viewer": "local", "samples": 16}),
     ]
     .iter()
     .enumerate()
@@ -159,11 +159,12 @@ fn frames_equal_proof_render_byte_for_byte() {
         }
         if k == 2 {
             v["lights"][1] = json!(false);
-            // The simple processor has no positional lights: only the ambient and directional ones.
+            // The simple processor has no positional or spot lights: only the ambient and
+            // directional ones.
             let (_, _, b) = ex.request("GET", "/api/scene", b"");
             let scene: Value = serde_json::from_slice(&b).unwrap();
             for (i, l) in scene["lights"].as_array().unwrap().iter().enumerate() {
-                if l["kind"] == "positional" {
+                if l["kind"] == "positional" || l["kind"] == "spot" {
                     v["lights"][i] = json!(false);
                 }
             }

@@ -212,6 +212,13 @@ function bindControls() {
     $(id).addEventListener("change", () => { v[key] = conv($(id).value); render(); });
   };
   sel("choice", "choice"); sel("highlight", "highlight"); sel("filter", "filter");
+  // A local viewer takes the half vector (the scene loader refuses it with the printed one).
+  $("viewer").value = v.viewer;
+  $("viewer").addEventListener("change", () => {
+    v.viewer = $("viewer").value;
+    if (v.viewer === "local" && v.highlight === "printed") { v.highlight = "half"; $("highlight").value = "half"; }
+    render();
+  });
   sel("samples", "samples", Number);
   const chk = (id, key) => { $(id).checked = v[key]; $(id).addEventListener("change", () => { v[key] = $(id).checked; render(); }); };
   chk("perspective", "perspective"); chk("shadows", "shadows");

@@ -45,6 +45,9 @@ pub struct View {
     pub shadows: bool,
     /// `printed` or `half`.
     pub highlight: String,
+    /// `infinite` or `local` (past the paper: docs/shading.md).
+    #[serde(default = "infinite")]
+    pub viewer: String,
     /// A built-in profile's name, or a profile file inside the scene's folder.
     pub profile: String,
     /// A profile's TOML text edited in the page (instead of `profile`).
@@ -55,6 +58,10 @@ pub struct View {
     /// Per light of the scene file, in its order: its values (empty: the file's).
     #[serde(default)]
     pub light_values: Vec<LightValues>,
+}
+
+fn infinite() -> String {
+    "infinite".into()
 }
 
 /// A light's values as the page edits them (the scene loader checks them).
@@ -166,6 +173,7 @@ impl Explorer {
             perspective: s.shading.interpolation == proof_scene::Interpolation::Perspective,
             shadows: true,
             highlight: s.shading.highlight.name().into(),
+            viewer: s.shading.viewer.name().into(),
             profile: s.shading.profile.clone(),
             custom_profile: None,
             lights: vec![true; s.lights.len()],
@@ -276,6 +284,7 @@ impl Explorer {
             toml::Value::String(interpolation.into()),
         );
         shading.insert("highlight".into(), toml::Value::String(v.highlight.clone()));
+        shading.insert("viewer".into(), toml::Value::String(v.viewer.clone()));
         let profile = if v.custom_profile.is_some() {
             "custom.toml".to_string()
         } else {
@@ -666,7 +675,7 @@ pub fn view_json(v: &View) -> Value {
         "eye": v.eye, "target": v.target, "up": v.up,
         "width": v.width, "height": v.height, "samples": v.samples,
         "choice": v.choice, "filter": v.filter, "perspective": v.perspective,
-        "shadows": v.shadows, "highlight": v.highlight, "profile": v.profile,
+        "shadows": v.shadows, "highlight": v.highlight, "viewer": v.viewer, "profile": v.profile,
         "custom_profile": v.custom_profile, "lights": v.lights,
         "light_values": v.light_values,
     })
