@@ -21,13 +21,35 @@
 //! 6. Where [`normalized_bound`] shows that no normalized component can leave the vector range,
 //!    the lanes skip the normalization's saturation (it cannot act); elsewhere they saturate.
 //!
-//! `Layout::new` checks 1-3 and 6 once per profile, `Lights::new` rule 4 per loaded light;
+//! 7. Past the paper, the light factor `f` (`proof_shading::light_factor`), where
+//!    [`Layout::new`] finds that it fits ([`Factor`] rules, checked once per profile; a light
+//!    with a spot or attenuation outside them goes to the golden model in `Lights::new`):
+//!    - the spot's `L·D` (`L` normalized, each component at most [`normalized_bound`] `B`;
+//!      `D` any loaded vector) sums three products of at most `B·2^(vi+fv)`: `3·B·2^(vi+fv)`
+//!      must be at most `i32::MAX` (about `3·2^28` for the `paper` profile);
+//!    - the distance `|v| = (m·T + half) >> (2ft − ceil(e/2))` with the mantissa `m < 2^(ft+1)`
+//!      and `T` the largest 1/sqrt entry is computed in unsigned lanes: `(2^(ft+1) − 1)·T +
+//!      2^(2ft−1) < 2^32` (`ft <= 15`);
+//!    - the attenuation's products `k·d` (each `k`, and `k_q·d`, at most `2^(ai+af) − 1`, `d`
+//!      at most `2^(vi+fv) − 1`) plus their rounding half are unsigned lanes:
+//!      `ai + af + vi + fv <= 32` (the `paper` profile: 31); the sum `q` of three terms in
+//!      `[0, 2^(ai+af))` fits too, and `q < 2^24` (the profile's rule) lets `lzcnt24` count
+//!      its leading zeros;
+//!    - the reciprocal table packs (rule 5), and its shift `ft − fd + e − af` is at most
+//!      `ft − fd + ai − 1 <= 30`;
+//!    - products of two dot-format values (`Dot::scale`: `f = spot·att`, `d·f`, `d^m·f`), each
+//!      at most `2^(2fd)`, fit: `fd <= 15`.
+//! 8. Past the paper, the local viewer's `E = normalize(eye − P)` is the normalization of a
+//!    vector of the format (rules 1 and 6), and `H = normalize(L + E)` too; its dot products
+//!    with the normalized `N` fit as rule 4's do.
+//!
+//! `Layout::new` checks 1-3, 6 and 7 once per profile, `Lights::new` rule 4 per loaded light;
 //! outside them the caller uses the golden model.
 
 use crate::lanes::{Lanes, Table16, Table64, MAX_LANES};
 use crate::simd::{Isa, Kernel, Simd};
 use proof_fixed::{Profile, Table, Units};
-use proof_stream::{Highlight, LightData, ProcessorVersion};
+use proof_stream::{Highlight, LightData, ProcessorVersion, Spot};
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
@@ -132,6 +154,23 @@ pub struct Layout {
     /// The exponent unit per exponent `m` as a table over every dot product, made on first
     /// use (`None` where the results or the exponents do not fit it: [`PowTables`]).
     pow: Option<Arc<PowTables>>,
+    /// Rule 7: the light factor's constants, `None` where it does not fit the lanes.
+    factor: Option<Factor>,
+}
+
+/// Rule 7's constants: the attenuation unit's reciprocal table and widths. The spot's
+/// `L·D` fits where [`Factor::spot`] says so.
+#[derive(Debug, Clone)]
+struct Factor {
+    recip: LaneTable,
+    /// `attenuation_frac_bits`.
+    fa: i32,
+    /// `2^(ai+af) − 1`, the attenuation format's largest value.
+    att_max: i32,
+    /// The spot's `L·D` fits 32 bits (first point of rule 7).
+    spot: bool,
+    /// `|v|` and the attenuation fit (second to fourth points of rule 7).
+    attenuation: bool,
 }
 
 impl Layout {
@@ -158,6 +197,8 @@ impl Layout {
         if !u.rsqrt.even.base.len().is_power_of_two() {
             return None;
         }
+        let norm_bound = normalized_bound(&u.rsqrt.even, &u.rsqrt.odd, f.vector_frac_bits, ft);
+        let vec_bits = f.vector_int_bits + f.vector_frac_bits;
         Some(Layout {
             fv: f.vector_frac_bits as i32,
             fd: f.dot_bits as i32,
@@ -178,10 +219,10 @@ impl Layout {
             // magnitude at most 2^(vi+vf)·a must sum to at most i32::MAX.
             max_loaded: (i32::MAX as i64 / (3i64 << (f.vector_int_bits + f.vector_frac_bits)))
                 as i32,
-            norm_fits: normalized_bound(&u.rsqrt.even, &u.rsqrt.odd, f.vector_frac_bits, ft)
-                < ((1i64 << (f.vector_int_bits + f.vector_frac_bits)) - 1) as f64,
+            norm_fits: norm_bound < ((1i64 << vec_bits) - 1) as f64,
             pow: (f.dot_bits <= 15 && f.exponent_bits <= MAX_EXPONENT_BITS)
                 .then(|| Arc::new(PowTables::new(1 << f.exponent_bits, (1 << f.dot_bits) + 1))),
+            factor: Factor::new(profile, &u, norm_bound),
         })
     }
 
@@ -200,6 +241,46 @@ impl Layout {
     /// with the simple version's unnormalized `N` (21845 for 16-bit vectors).
     pub fn max_loaded(&self) -> i32 {
         self.max_loaded
+    }
+}
+
+impl Factor {
+    /// Rule 7 for `profile`: `None` where a product of two dot-format values or the
+    /// reciprocal table does not fit (no light factor in the lanes), else which of the spot
+    /// and the attenuation fit.
+    fn new(profile: &Profile, u: &Units, norm_bound: f64) -> Option<Factor> {
+        let f = &profile.formats;
+        let ft = profile.tables.frac_bits as i64;
+        let vec_bits = f.vector_int_bits + f.vector_frac_bits;
+        let att_bits = f.attenuation_int_bits + f.attenuation_frac_bits;
+        if f.dot_bits > 15
+            || ft - f.dot_bits as i64 + f.attenuation_int_bits as i64 - 1 > 30
+            || att_bits > 24
+        {
+            return None;
+        }
+        // The largest 1/sqrt entry the interpolation reaches (`base + max(slope, 0)`).
+        let t_max = [&u.rsqrt.even, &u.rsqrt.odd]
+            .iter()
+            .flat_map(|t| {
+                t.base
+                    .iter()
+                    .zip(&t.slope)
+                    .map(|(&b, &s)| b as i64 + Ord::max(s, 0) as i64)
+            })
+            .max()
+            .unwrap_or(0);
+        let length_fits =
+            ft <= 15 && ((1i64 << (ft + 1)) - 1) * t_max + (1i64 << (2 * ft - 1)) < 1i64 << 32;
+        // A normalized component is at most the bound, or the format's largest value.
+        let l_max = norm_bound.min((1i64 << vec_bits) as f64);
+        Some(Factor {
+            recip: LaneTable::new(&[&u.attenuation.reciprocal])?,
+            fa: f.attenuation_frac_bits as i32,
+            att_max: ((1i64 << att_bits) - 1) as i32,
+            spot: 3.0 * l_max * (1i64 << vec_bits) as f64 <= i32::MAX as f64,
+            attenuation: length_fits && att_bits + vec_bits <= 32,
+        })
     }
 }
 
@@ -269,11 +350,12 @@ impl PowTables {
         }
     }
 
-    /// The table of exponent `m` for a vector of `V::N` objects that share it: made now if
+    /// The table of exponent `m` for `objects` objects that share it (a vector of one
+    /// material's, or a block's objects under one spot light's exponent `s`): made now if
     /// `after` such objects have come (or `now`); `None` before, for an exponent out of
     /// range, or once [`MAX_POW_TABLES`] are made.
     #[inline(always)]
-    fn get<V: Lanes>(&self, ln: &Lane<V>, m: i32, now: bool) -> Option<&PowTable> {
+    fn get<V: Lanes>(&self, ln: &Lane<V>, m: i32, objects: u32, now: bool) -> Option<&PowTable> {
         let i = usize::try_from(m).ok()?;
         let cell = self.cells.get(i)?;
         if let Some(t) = cell.get() {
@@ -282,8 +364,8 @@ impl PowTables {
         if self.made.load(Ordering::Relaxed) >= MAX_POW_TABLES {
             return None;
         }
-        let seen = self.seen[i].fetch_add(V::N as u32, Ordering::Relaxed);
-        if !now && seen.saturating_add(V::N as u32) < self.after {
+        let seen = self.seen[i].fetch_add(objects, Ordering::Relaxed);
+        if !now && seen.saturating_add(objects) < self.after {
             return None;
         }
         // (Two threads meeting the threshold at once may both make it; one table is kept.)
@@ -332,6 +414,26 @@ struct Lane<'a, V> {
     max_dot: i32,
     /// Rule 6 holds: normalized components need no saturation.
     norm_fits: bool,
+    /// `2^(fd-1)`: the rounding half of `Dot::scale`.
+    fd_half: V,
+    /// `fv` and `2^(fv-1)`: the attenuation's products `k·d` back onto its format.
+    fv: V,
+    fv_half: V,
+    /// `2^ft` and `2ft`: `RsqrtUnit::length`'s mantissa `1.f` and shift.
+    one_t: V,
+    len_shift: V,
+    /// Rule 7's lanes, where the light factor fits.
+    factor: Option<FactorLanes<'a, V>>,
+}
+
+/// [`Factor`] in lanes.
+struct FactorLanes<'a, V> {
+    recip: LaneLookup<'a, V>,
+    /// `2^af` (1.0 of the attenuation format) and its largest value.
+    one_a: V,
+    att_max: V,
+    /// `ft − fd − af`: the reciprocal's shift less the exponent `e` of `q`.
+    recip_shift: V,
 }
 
 impl<'a, V: Lanes> Lane<'a, V> {
@@ -367,6 +469,17 @@ impl<'a, V: Lanes> Lane<'a, V> {
             pow_tables: lay.pow.as_deref(),
             max_dot: lay.one_d,
             norm_fits: lay.norm_fits,
+            fd_half: V::splat(1 << (lay.fd - 1)),
+            fv: V::splat(lay.fv),
+            fv_half: V::splat(1 << (lay.fv - 1)),
+            one_t: V::splat(1 << lay.ft),
+            len_shift: V::splat(2 * lay.ft),
+            factor: lay.factor.as_ref().map(|f| FactorLanes {
+                recip: LaneLookup::new(&f.recip),
+                one_a: V::splat(1 << f.fa),
+                att_max: V::splat(f.att_max),
+                recip_shift: V::splat(lay.ft - lay.fd - f.fa),
+            }),
         }
     }
 
@@ -458,11 +571,23 @@ impl<'a, V: Lanes> Lane<'a, V> {
     /// [`Lane::normalize`] of `v` whose `v·v` (as the golden model's wrapping i32 sum) is `s`.
     #[inline(always)]
     fn normalize_sq(&self, v: [V; 3], s: V) -> [V; 3] {
-        let zero = s.eq(self.zero);
         let (e, mant) = self.leading(s);
+        let t = self.rsqrt_of(e, mant);
+        self.normalize_by(v, s, e, t)
+    }
+
+    /// `RsqrtUnit::rsqrt`'s mantissa `T` of `s = 2^e (1 + mant/2^ft)`.
+    #[inline(always)]
+    fn rsqrt_of(&self, e: V, mant: V) -> V {
         // The odd-exponent table sits 2^rsqrt_odd entries after the even one.
         let parity = e.and(self.one).sll(self.rsqrt_odd);
-        let t = self.rsqrt.lookup(mant, parity);
+        self.rsqrt.lookup(mant, parity)
+    }
+
+    /// The normalization of `v` (`v·v = s = 2^e (1 + f)`) by the 1/sqrt mantissa `t`.
+    #[inline(always)]
+    fn normalize_by(&self, v: [V; 3], s: V, e: V, t: V) -> [V; 3] {
+        let zero = s.eq(self.zero);
         // shift = frac_bits + floor(e/2) - vector_frac_bits >= 0 (Layout::new: ft >= fv)
         let shift = self.norm_shift.add(e.sra(self.one));
         let half = self.one.sll(shift).srl(self.one);
@@ -488,6 +613,106 @@ impl<'a, V: Lanes> Lane<'a, V> {
             V::select(zero, self.zero, u[1]),
             V::select(zero, self.zero, u[2]),
         ]
+    }
+
+    /// `RsqrtUnit::normalize` of `v` and `RsqrtUnit::length` of its `v·v`, from one leading
+    /// one and one 1/sqrt lookup (the golden model's two calls read the same entry): the
+    /// length is `(m·T + half) >> (2ft − ceil(e/2))` with `m = 2^ft + mantissa`, in unsigned
+    /// lanes (rule 7), saturated at the vector format's largest value; 0 for `v = 0`.
+    #[inline(always)]
+    fn normalize_length(&self, v: [V; 3]) -> ([V; 3], V) {
+        let s = v[0].mul(v[0]).add(v[1].mul(v[1])).add(v[2].mul(v[2]));
+        let (e, mant) = self.leading(s);
+        let t = self.rsqrt_of(e, mant);
+        let l = self.normalize_by(v, s, e, t);
+        let shift = self.len_shift.sub(e.add(self.one).sra(self.one));
+        let half = self.one.sll(shift).srl(self.one);
+        let d = mant
+            .or(self.one_t)
+            .mul(t)
+            .add(half)
+            .srl(shift)
+            .min_u(self.vec_hi);
+        (l, V::select(s.eq(self.zero), self.zero, d))
+    }
+
+    /// Component-wise `a + b` and `a − b`, saturating (`Vector::sat_add`, `sat_sub`).
+    #[inline(always)]
+    fn add3(&self, a: &[V; 3], b: &[V; 3]) -> [V; 3] {
+        [
+            self.clamp_vec(a[0].add(b[0])),
+            self.clamp_vec(a[1].add(b[1])),
+            self.clamp_vec(a[2].add(b[2])),
+        ]
+    }
+
+    #[inline(always)]
+    fn sub3(&self, a: &[V; 3], b: &[V; 3]) -> [V; 3] {
+        [
+            self.clamp_vec(a[0].sub(b[0])),
+            self.clamp_vec(a[1].sub(b[1])),
+            self.clamp_vec(a[2].sub(b[2])),
+        ]
+    }
+
+    /// `Dot::scale`: `a·b` of two dot-format values, rounded half up (rule 7: `fd <= 15`).
+    #[inline(always)]
+    fn scale(&self, a: V, b: V) -> V {
+        a.mul(b).add(self.fd_half).sra(self.fd)
+    }
+
+    /// `AttenuationUnit::attenuation(k, d)` of a distance `d` in `[0, 2^(vi+fv))`: the
+    /// denominator's products and sums in unsigned lanes (rule 7), each cut at the format's
+    /// largest value, then `1/q` by the reciprocal table, 1.0 for `q <= 1.0`.
+    #[inline(always)]
+    fn attenuation(&self, fl: &FactorLanes<'a, V>, k: &[V; 3], d: V) -> V {
+        let linear = k[1].mul(d).add(self.fv_half).srl(self.fv).min_u(fl.att_max);
+        let kqd = k[2].mul(d).add(self.fv_half).srl(self.fv).min_u(fl.att_max);
+        let quadratic = kqd.mul(d).add(self.fv_half).srl(self.fv).min_u(fl.att_max);
+        let q = k[0].add(linear).add(quadratic).min_u(fl.att_max);
+        // q = 2^(e - af) (1 + f): 1/q = R·2^-ft·2^-(e - af), onto the dot format.
+        let (e, mant) = self.leading_of(q, q.lzcnt24());
+        let r = fl.recip.lookup(mant, self.zero);
+        let shift = fl.recip_shift.add(e);
+        let half = self.one.sll(shift).srl(self.one);
+        let a = r.add(half).sra(shift).min(self.one_d);
+        V::select(q.gt(fl.one_a), a, self.one_d)
+    }
+
+    /// `proof_shading::light_factor` of `L` and the distance `d = |P_p − P|`.
+    #[inline(always)]
+    fn light_factor(
+        &self,
+        fl: &FactorLanes<'a, V>,
+        lf: &LaneLightFactor<'a, V>,
+        l: &[V; 3],
+        d: V,
+    ) -> V {
+        let cone = match &lf.spot {
+            Some(sp) => {
+                // −L·D clamped and rounded (rule 7: the sum fits), 0 below cos c, else (−L·D)^s.
+                let ld = l[0]
+                    .mul(sp.d[0])
+                    .add(l[1].mul(sp.d[1]))
+                    .add(l[2].mul(sp.d[2]));
+                let c = self.round_dot(self.zero.sub(ld));
+                let x = match sp.table {
+                    Some(t) => self.pow_by(c, t),
+                    None => self.pow(c, sp.s),
+                };
+                Some(V::select(sp.cutoff.gt(c), self.zero, x))
+            }
+            None => None,
+        };
+        let att = match &lf.attenuation {
+            Some(k) => Some(self.attenuation(fl, k, d)),
+            None => None,
+        };
+        match (cone, att) {
+            (Some(c), Some(a)) => self.scale(c, a),
+            (Some(x), None) | (None, Some(x)) => x,
+            (None, None) => self.one_d,
+        }
     }
 
     /// `Vector::dot` then `Dot::clamp_round`.
@@ -567,6 +792,8 @@ impl<'a, V: Lanes> Lane<'a, V> {
     /// `Intensity::sat_add`ed. Every term is non-negative (interpretation 3), so saturating
     /// once after the pair equals saturating after each processor; the sum of the pair's two
     /// terms and `I_in` (each at most 2^intensity_bits <= 2^29) fits the unsigned lanes.
+    /// Past the paper, a light factor `f` (the diffuse processor's, handed on) scales the
+    /// power: `Dot::scale(d_s^m, f)`; the caller has scaled `d` already.
     #[inline(always)]
     #[allow(clippy::too_many_arguments, clippy::needless_range_loop)] // three channels of five arrays
     fn pair(
@@ -578,10 +805,15 @@ impl<'a, V: Lanes> Lane<'a, V> {
         lit: V::M,
         d: V,
         d_s: V,
+        factor: Option<V>,
     ) {
         let dm = match inp.pow[k / V::N] {
             Some(t) => self.pow_by(d_s, t),
             None => self.pow(d_s, V::load(inp.m, k)),
+        };
+        let dm = match factor {
+            Some(f) => self.scale(dm, f),
+            None => dm,
         };
         let all = V::all(lit);
         for c in 0..3 {
@@ -614,6 +846,8 @@ enum PairLight {
         /// `L` and `H` packed for `Layout::dot_packed`.
         l: [i32; 2],
         h: [i32; 2],
+        /// `L` as loaded, for a local viewer's `H = normalize(L + E)`.
+        raw: [i32; 3],
     },
     Positional {
         p: [i32; 3],
@@ -622,13 +856,64 @@ enum PairLight {
         pp: [i32; 2],
         ep: [i32; 2],
         half: bool,
+        /// Past the paper: the spot cone and the attenuation, if the light has either.
+        factor: Option<LightFactor>,
     },
+}
+
+/// A positional light's spot cone and attenuation (raw values).
+#[derive(Debug, Clone, Copy)]
+struct LightFactor {
+    spot: Option<Spot>,
+    attenuation: Option<[i32; 3]>,
+}
+
+/// A spot cone in lanes: `D`, `s`, `cos c`, and `s`'s exponent table where it has one.
+struct LaneSpot<'a, V> {
+    d: [V; 3],
+    s: V,
+    cutoff: V,
+    table: Option<&'a PowTable>,
+}
+
+/// A [`LightFactor`] in lanes.
+struct LaneLightFactor<'a, V> {
+    spot: Option<LaneSpot<'a, V>>,
+    attenuation: Option<[V; 3]>,
+}
+
+impl<'a, V: Lanes> LaneLightFactor<'a, V> {
+    /// The lanes of `f` for a block of `objects` objects (which count towards the spot
+    /// exponent's table, as a material's objects count towards theirs).
+    #[inline(always)]
+    fn new(ln: &Lane<'a, V>, f: &LightFactor, objects: usize) -> Self {
+        LaneLightFactor {
+            spot: match f.spot {
+                Some(sp) => Some(LaneSpot {
+                    d: V::splat3(sp.direction.raw()),
+                    s: V::splat(sp.exponent as i32),
+                    cutoff: V::splat(sp.cutoff.0 as i32),
+                    table: match ln.pow_tables {
+                        Some(t) => t.get(ln, sp.exponent as i32, objects as u32, false),
+                        None => None,
+                    },
+                }),
+                None => None,
+            },
+            attenuation: match f.attenuation {
+                Some(k) => Some(V::splat3(k)),
+                None => None,
+            },
+        }
+    }
 }
 
 /// The lights of a batch: processor 0's `I_a` and each loaded pair.
 #[derive(Debug, Clone)]
 pub struct Lights {
     ambient: Option<[i32; 3]>,
+    /// Past the paper: the local viewer's eye point (processor 0 of the normalizing version).
+    viewer: Option<[i32; 3]>,
     /// (bit of the lit mask, intensity, light) per loaded pair.
     pairs: Vec<(u32, [i32; 3], PairLight)>,
     normalizing: bool,
@@ -649,19 +934,22 @@ impl Lights {
         let normalizing = version == ProcessorVersion::Normalizing;
         let mut lights = Lights {
             ambient: None,
+            viewer: None,
             pairs: Vec::new(),
             normalizing,
         };
         let short = |v: [i32; 3]| normalizing || v.iter().all(|c| c.abs() <= lay.max_loaded);
         for (slot, l) in slots.iter().enumerate() {
             let Some(l) = l else { continue };
-            // Past the paper's light model: not in the lanes yet, the golden model shades.
-            if l.has_factor() || l.viewer().is_some() {
-                return None;
-            }
             let i = l.intensity().map(|x| x.0 as i32);
             match *l {
-                LightData::Ambient { .. } => lights.ambient = Some(i),
+                LightData::Ambient { viewer, .. } => {
+                    lights.ambient = Some(i);
+                    // The golden model's processor 0 makes E only in the normalizing version.
+                    if normalizing {
+                        lights.viewer = viewer.map(|v| v.raw());
+                    }
+                }
                 LightData::Directional {
                     direction,
                     highlight,
@@ -677,6 +965,7 @@ impl Lights {
                         PairLight::Directional {
                             l: pack_lanes(&l),
                             h: pack_lanes(&h),
+                            raw: l,
                         },
                     ));
                 }
@@ -684,9 +973,25 @@ impl Lights {
                     position,
                     eye,
                     highlight,
+                    spot,
+                    attenuation,
                     ..
                 } => {
                     let half = highlight == Highlight::Half;
+                    // Rule 7: a light factor outside the lanes goes to the golden model.
+                    let factor = match (&lay.factor, spot.is_some() || attenuation.is_some()) {
+                        (_, false) => None,
+                        (Some(f), true)
+                            if (spot.is_none() || f.spot)
+                                && (attenuation.is_none() || f.attenuation) =>
+                        {
+                            Some(LightFactor {
+                                spot,
+                                attenuation: attenuation.map(|k| k.map(|c| c.0 as i32)),
+                            })
+                        }
+                        (_, true) => return None,
+                    };
                     lights.pairs.push((
                         slot as u32 - 1,
                         i,
@@ -696,6 +1001,7 @@ impl Lights {
                             pp: pack_lanes(&position.raw()),
                             ep: pack_lanes(&eye.raw()),
                             half,
+                            factor,
                         },
                     ));
                 }
@@ -775,6 +1081,8 @@ struct Scratch {
     p_packed: [[i32; BLOCK]; 2],
     /// `I_in` of the next processor, per channel.
     acc: [[i32; BLOCK]; 3],
+    /// Past the paper: a local viewer's `E = normalize(eye − P)` from processor 0.
+    e: [[i32; BLOCK]; 3],
 }
 
 impl Scratch {
@@ -784,6 +1092,7 @@ impl Scratch {
             n_packed: [[0; BLOCK]; 2],
             p_packed: [[0; BLOCK]; 2],
             acc: [[0; BLOCK]; 3],
+            e: [[0; BLOCK]; 3],
         }
     }
 }
@@ -835,20 +1144,29 @@ fn shade_block<'a, V: Lanes>(
         while k + V::N <= len {
             let m = inp.m[k];
             if V::all(V::load(inp.m, k).eq(V::splat(m))) {
-                inp.pow[k / V::N] = tables.get(ln, m, false);
+                inp.pow[k / V::N] = tables.get(ln, m, V::N as u32, false);
             }
             k += V::N;
         }
     }
-    // Processor 0: normalize N (version including normalization), then k_a·I_a.
+    // Processor 0: normalize N (version including normalization), and past the paper a local
+    // viewer's E = normalize(eye − P), then k_a·I_a.
+    let viewer = lights.viewer.map(V::splat3);
     let mut k = 0;
     while k + V::N <= len {
         let mut n = V::load3(&s.normal, i + k);
         if lights.normalizing {
             n = ln.normalize(n);
         }
+        let p = V::load3(&s.point, i + k);
+        if let Some(eye) = &viewer {
+            let e = ln.normalize(ln.sub3(eye, &p));
+            for c in 0..3 {
+                e[c].store(&mut b.e[c], k);
+            }
+        }
         let n_packed = ln.pack(&n);
-        let p_packed = ln.pack(&V::load3(&s.point, i + k));
+        let p_packed = ln.pack(&p);
         let mut acc = [V::splat(0); 3];
         if let Some(ia) = lights.ambient {
             let ka = V::load3(&s.ka, i + k);
@@ -876,7 +1194,65 @@ fn shade_block<'a, V: Lanes>(
         // A of Table 2 for the diffuse (2l-1) and the specular (2l) processor, by light type;
         // one loop over the block each.
         match light {
-            PairLight::Directional { l, h } => {
+            PairLight::Directional { l, raw, .. } if viewer.is_some() => {
+                // A local viewer: N·L as without, N·H with H = normalize(L + E) per object.
+                let (l, raw) = ([V::splat(l[0]), V::splat(l[1])], V::splat3(raw));
+                let mut k = 0;
+                while k + V::N <= len {
+                    let lit = V::load(word, k).bit(bit);
+                    if V::any(lit) {
+                        let d = ln.dot_packed(&load2::<V>(&b.n_packed, k), &l);
+                        let h = ln.normalize(ln.add3(&raw, &load3::<V>(&b.e, k)));
+                        let d_s = ln.dot(&load3::<V>(&b.n, k), &h);
+                        ln.pair(&inp, b, k, &intensity, lit, d, d_s, None);
+                    }
+                    k += V::N;
+                }
+            }
+            PairLight::Positional {
+                p: pp,
+                e,
+                half,
+                factor,
+                ..
+            } if factor.is_some() || viewer.is_some() => {
+                // Past the paper: the light factor f (diffuse processor, handed on to the
+                // specular one) and the local viewer's E in place of the loaded one.
+                let (pp, e) = (V::splat3(pp), V::splat3(e));
+                let lf = match (&factor, &ln.factor) {
+                    (Some(f), Some(fl)) => Some((LaneLightFactor::new(ln, f, len), fl)),
+                    _ => None,
+                };
+                let mut k = 0;
+                while k + V::N <= len {
+                    let lit = V::load(word, k).bit(bit);
+                    if V::any(lit) {
+                        let v = ln.sub3(&pp, &V::load3(&s.point, i + k));
+                        let (l, dist) = match &lf {
+                            Some((f, _)) if f.attenuation.is_some() => ln.normalize_length(v),
+                            _ => (ln.normalize(v), ln.zero),
+                        };
+                        let e = if viewer.is_some() {
+                            load3::<V>(&b.e, k)
+                        } else {
+                            e
+                        };
+                        let w = ln.add3(&e, if half { &l } else { &v });
+                        let n = load3::<V>(&b.n, k);
+                        let (d, d_s) = (ln.dot(&n, &l), ln.dot(&n, &ln.normalize(w)));
+                        match &lf {
+                            Some((f, fl)) => {
+                                let f = ln.light_factor(fl, f, &l, dist);
+                                let d = ln.scale(d, f);
+                                ln.pair(&inp, b, k, &intensity, lit, d, d_s, Some(f));
+                            }
+                            None => ln.pair(&inp, b, k, &intensity, lit, d, d_s, None),
+                        }
+                    }
+                    k += V::N;
+                }
+            }
+            PairLight::Directional { l, h, .. } => {
                 let (l, h) = (
                     [V::splat(l[0]), V::splat(l[1])],
                     [V::splat(h[0]), V::splat(h[1])],
@@ -887,7 +1263,7 @@ fn shade_block<'a, V: Lanes>(
                     if V::any(lit) {
                         let n = load2::<V>(&b.n_packed, k);
                         let (d, d_s) = (ln.dot_packed(&n, &l), ln.dot_packed(&n, &h));
-                        ln.pair(&inp, b, k, &intensity, lit, d, d_s);
+                        ln.pair(&inp, b, k, &intensity, lit, d, d_s, None);
                     }
                     k += V::N;
                 }
@@ -914,7 +1290,7 @@ fn shade_block<'a, V: Lanes>(
                         let (l, h) = (ln.normalize_packed(v), ln.normalize_packed(w));
                         let n = load3::<V>(&b.n, k);
                         let (d, d_s) = (ln.dot(&n, &l), ln.dot(&n, &h));
-                        ln.pair(&inp, b, k, &intensity, lit, d, d_s);
+                        ln.pair(&inp, b, k, &intensity, lit, d, d_s, None);
                     }
                     k += V::N;
                 }
@@ -940,7 +1316,7 @@ fn shade_block<'a, V: Lanes>(
                         ];
                         let n = load3::<V>(&b.n, k);
                         let (d, d_s) = (ln.dot(&n, &l), ln.dot(&n, &ln.normalize(w)));
-                        ln.pair(&inp, b, k, &intensity, lit, d, d_s);
+                        ln.pair(&inp, b, k, &intensity, lit, d, d_s, None);
                     }
                     k += V::N;
                 }
@@ -1030,7 +1406,9 @@ pub fn table_powers_at(simd: Simd, lay: &Layout, m: u32) -> Option<Vec<i32>> {
         #[inline(always)]
         fn run<S: Isa>(self) -> Option<Vec<i32>> {
             let ln = Lane::<S::I>::new(self.lay);
-            let t = ln.pow_tables?.get(&ln, i32::try_from(self.m).ok()?, true)?;
+            let t = ln
+                .pow_tables?
+                .get(&ln, i32::try_from(self.m).ok()?, S::I::N as u32, true)?;
             let n = ln.max_dot as usize + 1;
             let mut out = vec![0; n.next_multiple_of(S::I::N)];
             let mut d = 0;

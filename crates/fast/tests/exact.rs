@@ -121,3 +121,41 @@ fn the_simple_versions_loaded_vector_bound_is_the_widths() {
         check(&s, &p, &format!("{name}: a loaded vector at the bound"));
     }
 }
+
+#[test]
+fn past_the_paper_streams_run_on_the_lanes() {
+    // Spot cones, attenuation and the local viewer are shaded by the lanes (not handed to the
+    // golden model) for the lane profiles, so that the comparisons above test the lanes.
+    let mut seen = 0;
+    for (what, s, p) in common::random_encoded_streams()
+        .into_iter()
+        .chain(common::raw_streams())
+        .filter(|(w, _, p)| w.contains("past the paper") && p.name != "wide")
+    {
+        let defines: Vec<&Command> = s
+            .commands
+            .iter()
+            .take_while(|c| matches!(c, Command::Define { .. }))
+            .collect();
+        let lights = || {
+            defines.iter().filter_map(|c| match c {
+                Command::Define { light, .. } => Some(light),
+                _ => None,
+            })
+        };
+        assert!(
+            lights().any(|l| l.has_factor()),
+            "{what}: no light with a factor"
+        );
+        if !what.starts_with("raw") {
+            assert!(lights().any(|l| l.viewer().is_some()), "{what}: no viewer");
+        }
+        let fast = FastPipeline::new(&p);
+        assert!(
+            fast.loaded(&s.header, defines.iter().copied()).is_some(),
+            "{what}: the lanes refuse its lights"
+        );
+        seen += 1;
+    }
+    assert_eq!(seen, 12);
+}

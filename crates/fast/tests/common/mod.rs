@@ -4,13 +4,15 @@
 #![allow(dead_code)] // each test binary uses its own part
 
 use proof_fast::float::{FloatLights, FloatSurfaces};
-use proof_fixed::{Coefficient, LightIntensity, Profile, VecComp, Vector};
+use proof_fixed::{
+    AttenuationCoefficient, Coefficient, Dot, LightIntensity, Profile, VecComp, Vector,
+};
 use proof_reference::accuracy::{random_lights, random_surface};
 use proof_reference::Model;
 use proof_stream::random::{random_stream, RandomConfig, Rng};
 use proof_stream::{
     Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
-    Stream, Surface, WorldLight, WorldSurface, FORMAT_VERSION,
+    Spot, Stream, Surface, WorldLight, WorldSurface, FORMAT_VERSION,
 };
 
 /// The random encoded streams: every profile on the lanes or not, both versions, three seeds.
@@ -39,6 +41,22 @@ pub fn random_encoded_streams() -> Vec<(String, Stream, Profile)> {
                 ));
             }
         }
+        // Past the paper: one positional and two spot lights, all attenuated, a local viewer.
+        for seed in [4u64, 5, 6] {
+            let cfg = RandomConfig {
+                directional: 2,
+                width: 48,
+                height: 40,
+                max_objects: 4,
+                profile: profile.into(),
+                ..RandomConfig::past_the_paper()
+            };
+            out.push((
+                format!("{profile} past the paper seed {seed}"),
+                random_stream(seed, &cfg),
+                Profile::load(profile).unwrap(),
+            ));
+        }
     }
     out
 }
@@ -52,10 +70,17 @@ pub fn raw_streams() -> Vec<(String, Stream, Profile)> {
             for (seed, long) in [(11u64, false), (12, false), (13, true)] {
                 out.push((
                     format!("raw {profile} {} seed {seed}", processor.name()),
-                    raw_stream(seed, &p, processor, long),
+                    raw_stream(seed, &p, processor, long, false),
                     p.clone(),
                 ));
             }
+        }
+        for (seed, long) in [(21u64, false), (22, false), (23, true)] {
+            out.push((
+                format!("raw {profile} past the paper seed {seed}"),
+                raw_stream(seed, &p, ProcessorVersion::Normalizing, long, true),
+                p.clone(),
+            ));
         }
     }
     out
@@ -97,11 +122,16 @@ pub fn raw_vector(rng: &mut Rng, p: &Profile, scale: f64) -> Vector {
 /// Streams of raw values over the whole of each format: normals of any length in range, points
 /// anywhere, coefficients and intensities in [0, 1.0], every exponent, loaded vectors of any
 /// length (long ones send the simple version to the golden model: still equal outputs).
+/// With `past` (the normalizing version), past the paper's light model too: a local viewer's
+/// eye point anywhere, spot cones of any direction `D` (not only unit ones), exponent and
+/// cutoff (0 and 1.0 among them), and attenuation coefficients either near 1.0 or over the
+/// whole format (where `q` saturates), each positional light with either, both or neither.
 pub fn raw_stream(
     seed: u64,
     p: &Profile,
     processor: ProcessorVersion,
     long_lights: bool,
+    past: bool,
 ) -> Stream {
     let mut rng = Rng::new(seed);
     let f = &p.formats;
@@ -115,11 +145,47 @@ pub fn raw_stream(
     // With long lights, points and light positions over the whole vector range too: `P_p - P`
     // and `E + P_p - P` then saturate in the vector adder.
     let pos_scale = if long_lights { 1.0 } else { 0.25 };
+    let one_d = 1i64 << f.dot_bits;
+    let spot = |rng: &mut Rng| -> Option<Spot> {
+        if !past || rng.chance(0.3) {
+            return None;
+        }
+        let exponent_max = (1i64 << f.exponent_bits) - 1;
+        let scale = if rng.chance(0.5) { 0.3 } else { 1.0 };
+        Some(Spot {
+            direction: raw_vector(rng, p, scale),
+            exponent: match rng.below(3) {
+                0 => raw(rng, 0, 3),
+                1 => raw(rng, 0, 64),
+                _ => raw(rng, 0, exponent_max),
+            } as u16,
+            cutoff: Dot(match rng.below(4) {
+                0 => [0, one_d][rng.below(2) as usize],
+                1 => raw(rng, 0, one_d),
+                _ => raw(rng, 0, one_d / 2),
+            } as u32),
+        })
+    };
+    let attenuation = |rng: &mut Rng| -> Option<[AttenuationCoefficient; 3]> {
+        if !past || rng.chance(0.3) {
+            return None;
+        }
+        let one_a = 1i64 << f.attenuation_frac_bits;
+        let max = AttenuationCoefficient::max_raw(f) as i64;
+        let near = rng.chance(0.6);
+        Some([0, 1, 2].map(|i| {
+            AttenuationCoefficient(if near {
+                raw(rng, if i == 0 { one_a / 2 } else { 0 }, 2 * one_a)
+            } else {
+                raw(rng, 0, max)
+            } as u32)
+        }))
+    };
     let light = |rng: &mut Rng, slot: u16| -> LightData {
         if slot == 0 {
             LightData::Ambient {
                 intensity: li(rng),
-                viewer: None,
+                viewer: (past && rng.chance(0.8)).then(|| raw_vector(rng, p, 1.0)),
             }
         } else if processor == ProcessorVersion::Normalizing && slot.is_multiple_of(2) {
             LightData::Positional {
@@ -131,8 +197,8 @@ pub fn raw_stream(
                 } else {
                     Highlight::Half
                 },
-                spot: None,
-                attenuation: None,
+                spot: spot(rng),
+                attenuation: attenuation(rng),
             }
         } else {
             LightData::Directional {
