@@ -124,6 +124,7 @@ pub fn prepare_float(w: &Workload, _: &Profile, simd: proof_fast::Simd) -> Box<d
         w.eye,
         proof_stream::Highlight::Printed,
         true,
+        None,
     );
     let mut surfaces = proof_fast::float::FloatSurfaces::default();
     for i in 0..w.fragments() {

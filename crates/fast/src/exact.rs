@@ -474,12 +474,16 @@ impl<'a, V: Lanes> Lane<'a, V> {
             fv_half: V::splat(1 << (lay.fv - 1)),
             one_t: V::splat(1 << lay.ft),
             len_shift: V::splat(2 * lay.ft),
-            factor: lay.factor.as_ref().map(|f| FactorLanes {
-                recip: LaneLookup::new(&f.recip),
-                one_a: V::splat(1 << f.fa),
-                att_max: V::splat(f.att_max),
-                recip_shift: V::splat(lay.ft - lay.fd - f.fa),
-            }),
+            // (`match`, not `Option::map`: no closures in the kernel.)
+            factor: match &lay.factor {
+                Some(f) => Some(FactorLanes {
+                    recip: LaneLookup::new(&f.recip),
+                    one_a: V::splat(1 << f.fa),
+                    att_max: V::splat(f.att_max),
+                    recip_shift: V::splat(lay.ft - lay.fd - f.fa),
+                }),
+                None => None,
+            },
         }
     }
 
@@ -1151,7 +1155,10 @@ fn shade_block<'a, V: Lanes>(
     }
     // Processor 0: normalize N (version including normalization), and past the paper a local
     // viewer's E = normalize(eye − P), then k_a·I_a.
-    let viewer = lights.viewer.map(V::splat3);
+    let viewer = match lights.viewer {
+        Some(v) => Some(V::splat3(v)),
+        None => None,
+    };
     let mut k = 0;
     while k + V::N <= len {
         let mut n = V::load3(&s.normal, i + k);

@@ -6,6 +6,13 @@
 //! divide, square root: correctly rounded on every CPU), in the same order, with no fused
 //! multiply-add (a level without one could not follow), and the highlight power `(N·H)^m` is
 //! binary powering written once over the lanes ([`pow`]).
+//!
+//! Past the paper, as `Model::shade` and `proof_reference::light_factor`: a spot light's factor
+//! `(−L·D)^s` inside its cone (`−L·D >= cos c`), 0 outside, by the same powering with the
+//! light's one exponent ([`pow_uniform`]); distance attenuation `min(1/(k_c + k_l·d + k_q·d²),
+//! 1)` with `d = sqrt(v·v)`; the light factor multiplying both terms of its light; and a local
+//! viewer's `E = normalize(eye − P)` per sample, with `H = normalize(L + E)` per sample for a
+//! directional light.
 
 use crate::lanes::{FloatLanes, Lanes, MAX_LANES};
 use crate::simd::{Isa, Kernel, Simd};
@@ -14,8 +21,24 @@ use proof_stream::{Highlight, WorldLight};
 
 #[derive(Debug, Clone, Copy)]
 enum FloatLight {
-    Directional { l: [f32; 3], h: [f32; 3] },
-    Positional { p: [f32; 3], half: bool },
+    Directional {
+        l: [f32; 3],
+        h: [f32; 3],
+    },
+    Positional {
+        p: [f32; 3],
+        half: bool,
+        spot: Option<FloatSpot>,
+        attenuation: Option<[f32; 3]>,
+    },
+}
+
+/// A spot cone: the unit `D`, the integer exponent `s` and `cos c`.
+#[derive(Debug, Clone, Copy)]
+struct FloatSpot {
+    d: [f32; 3],
+    s: u32,
+    cos: f32,
 }
 
 /// Lights in f32, with the directional `L` and `H` prepared once.
@@ -23,6 +46,8 @@ enum FloatLight {
 pub struct FloatLights {
     ambient: [f32; 3],
     eye: [f32; 3],
+    /// Past the paper: a local viewer's eye point.
+    viewer: Option<[f32; 3]>,
     /// (intensity, light) per non-ambient light, in the order of the light list.
     pairs: Vec<([f32; 3], FloatLight)>,
     normalize_n: bool,
@@ -33,17 +58,20 @@ fn f32s(v: [f64; 3]) -> [f32; 3] {
 }
 
 impl FloatLights {
-    /// `eye` is the constant eye direction; `normalize_n` the version including normalization.
+    /// `eye` is the constant eye direction; `normalize_n` the version including normalization;
+    /// `viewer` a local viewer's eye point (`Model::viewer`), whose `E` replaces `eye`.
     pub fn new(
         lights: &[WorldLight],
         eye: [f64; 3],
         highlight: Highlight,
         normalize_n: bool,
+        viewer: Option<[f64; 3]>,
     ) -> FloatLights {
         let e = normalize(eye);
         let mut out = FloatLights {
             ambient: [0.0; 3],
             eye: f32s(e),
+            viewer: viewer.map(f32s),
             pairs: Vec::new(),
             normalize_n,
         };
@@ -67,14 +95,23 @@ impl FloatLights {
                 WorldLight::Positional {
                     position,
                     intensity,
-                    ..
+                    spot,
+                    attenuation,
                 } => {
                     let half = highlight == Highlight::Half;
+                    // As `light_factor`: a cutoff of 180° is no cone; `s` is an integer.
+                    let spot = spot.filter(|s| s.cutoff != 180.0).map(|s| FloatSpot {
+                        d: f32s(normalize(s.direction)),
+                        s: s.exponent as u32,
+                        cos: s.cutoff.to_radians().cos() as f32,
+                    });
                     out.pairs.push((
                         f32s(intensity),
                         FloatLight::Positional {
                             p: f32s(position),
                             half,
+                            spot,
+                            attenuation: attenuation.map(f32s),
                         },
                     ));
                 }
@@ -254,8 +291,24 @@ fn exponent_bits<V: Lanes>(m: V) -> u32 {
 /// them as memory operands instead of loading and broadcasting scalars per use).
 #[derive(Clone, Copy)]
 enum LaneLight<V> {
-    Directional { l: [V; 3], h: [V; 3] },
-    Positional { p: [V; 3], half: bool },
+    Directional {
+        l: [V; 3],
+        h: [V; 3],
+    },
+    Positional {
+        p: [V; 3],
+        half: bool,
+        spot: Option<LaneSpot<V>>,
+        attenuation: Option<[V; 3]>,
+    },
+}
+
+/// A [`FloatSpot`] in lanes (the exponent stays a scalar: [`pow_uniform`]).
+#[derive(Clone, Copy)]
+struct LaneSpot<V> {
+    d: [V; 3],
+    s: u32,
+    cos: V,
 }
 
 /// One pair of [`LaneLights`]: its lit mask's column and bit (as a lane mask), its intensity
@@ -271,6 +324,7 @@ struct LanePair<V: FloatLanes> {
 struct LaneLights<V: FloatLanes> {
     ambient: [V; 3],
     eye: [V; 3],
+    viewer: Option<[V; 3]>,
     pairs: Vec<LanePair<V>>,
 }
 
@@ -284,9 +338,27 @@ impl<V: FloatLanes> LaneLights<V> {
                     l: V::splat3(l),
                     h: V::splat3(h),
                 },
-                FloatLight::Positional { p, half } => LaneLight::Positional {
+                FloatLight::Positional {
+                    p,
+                    half,
+                    spot,
+                    attenuation,
+                } => LaneLight::Positional {
                     p: V::splat3(p),
                     half,
+                    // (`match`, not `Option::map`: no closures in the kernel, as in exact.rs.)
+                    spot: match spot {
+                        Some(sp) => Some(LaneSpot {
+                            d: V::splat3(sp.d),
+                            s: sp.s,
+                            cos: V::splat(sp.cos),
+                        }),
+                        None => None,
+                    },
+                    attenuation: match attenuation {
+                        Some(k) => Some(V::splat3(k)),
+                        None => None,
+                    },
                 },
             };
             let mask = <V::I as Lanes>::splat(1 << (bit % 32));
@@ -300,6 +372,10 @@ impl<V: FloatLanes> LaneLights<V> {
         LaneLights {
             ambient: V::splat3(l.ambient),
             eye: V::splat3(l.eye),
+            viewer: match l.viewer {
+                Some(v) => Some(V::splat3(v)),
+                None => None,
+            },
             pairs,
         }
     }
@@ -339,7 +415,12 @@ fn shade_lanes<V: FloatLanes>(
         ka[1].mul(ll.ambient[1]),
         ka[2].mul(ll.ambient[2]),
     ];
-    let e = ll.eye;
+    // The eye vector: constant, or a local viewer's normalize(eye − P) per sample.
+    let e = match &ll.viewer {
+        Some(vp) => normalize3([vp[0].sub(p[0]), vp[1].sub(p[1]), vp[2].sub(p[2])]),
+        None => ll.eye,
+    };
+    let one = V::splat(1.0);
     for pair in &ll.pairs {
         let (intensity, light, mask) = (&pair.intensity, &pair.light, pair.mask);
         let Some(column) = s.lit.get(pair.column) else {
@@ -350,11 +431,23 @@ fn shade_lanes<V: FloatLanes>(
             continue;
         }
         let all_on = V::I::all(on);
-        let (d, base_h) = match light {
-            LaneLight::Directional { l, h } => (dot3(&n, l), dot3(&n, h)),
-            LaneLight::Positional { p: pp, half } => {
+        let (d, base_h, factor) = match light {
+            LaneLight::Directional { l, h } => {
+                let h = match ll.viewer {
+                    Some(_) => normalize3([l[0].add(e[0]), l[1].add(e[1]), l[2].add(e[2])]),
+                    None => *h,
+                };
+                (dot3(&n, l), dot3(&n, &h), None)
+            }
+            LaneLight::Positional {
+                p: pp,
+                half,
+                spot,
+                attenuation,
+            } => {
                 let v = [pp[0].sub(p[0]), pp[1].sub(p[1]), pp[2].sub(p[2])];
-                let rv = inverse_length(dot3(&v, &v));
+                let vv = dot3(&v, &v);
+                let rv = inverse_length(vv);
                 let w = if *half {
                     [v[0].mul(rv), v[1].mul(rv), v[2].mul(rv)]
                 } else {
@@ -362,7 +455,31 @@ fn shade_lanes<V: FloatLanes>(
                 };
                 let w = [e[0].add(w[0]), e[1].add(w[1]), e[2].add(w[2])];
                 let rw = inverse_length(dot3(&w, &w));
-                (dot3(&n, &v).mul(rv), dot3(&n, &w).mul(rw))
+                // Past the paper: the spot factor (−L·D)^s inside the cone, with −L·D as
+                // −(v·D)/|v|, and the attenuation min(1/(k_c + k_l·d + k_q·d²), 1).
+                let cone = match spot {
+                    Some(sp) => {
+                        let c = zero.sub(dot3(&v, &sp.d).mul(rv));
+                        let x = V::keep(c.gt(zero), pow_uniform(c, sp.s));
+                        Some(V::select(sp.cos.gt(c), zero, x))
+                    }
+                    None => None,
+                };
+                let att = match attenuation {
+                    Some(k) => {
+                        let dist = vv.sqrt();
+                        let q = k[0].add(k[1].mul(dist)).add(k[2].mul(dist).mul(dist));
+                        let a = one.div(q);
+                        Some(V::select(a.gt(one), one, a))
+                    }
+                    None => None,
+                };
+                let factor = match (cone, att) {
+                    (Some(c), Some(a)) => Some(c.mul(a)),
+                    (Some(x), None) | (None, Some(x)) => Some(x),
+                    (None, None) => None,
+                };
+                (dot3(&n, &v).mul(rv), dot3(&n, &w).mul(rw), factor)
             }
         };
         let pw = match m_uniform {
@@ -370,8 +487,12 @@ fn shade_lanes<V: FloatLanes>(
             None => pow(base_h, m, m_bits),
         };
         // The diffuse and specular factors, 0 where the dot product is not positive.
-        let dd = V::keep(d.gt(zero), d);
-        let sp = V::keep(base_h.gt(zero), pw);
+        let mut dd = V::keep(d.gt(zero), d);
+        let mut sp = V::keep(base_h.gt(zero), pw);
+        if let Some(f) = factor {
+            dd = dd.mul(f);
+            sp = sp.mul(f);
+        }
         for c in 0..3 {
             // I·(k_d·d + k_s·s^m): the light's intensity multiplied in once.
             let t = intensity[c].mul(kd[c].mul(dd).add(ks[c].mul(sp)));

@@ -4,6 +4,16 @@
 //! 24 bits: each dot product and normalization is good to a few 2^-24; the power `d^m`
 //! multiplies a relative error by `m` (at most 128 here: about 2^-17); a sum of at most 11
 //! terms of at most 1 each keeps it below 2^-13 with margin.
+//!
+//! Past the paper (the last cases of `common::float_cases`), the same bound: the spot factor
+//! `(−L·D)^s` (`s <= 64`) multiplies the few-2^-24 relative error of `−L·D` by `s` (about
+//! 2^-16), the attenuation `1/q` and `d = sqrt(v·v)` add a few 2^-24, and a factor in `[0, 1]`
+//! scales a term's error down, never up; the local viewer's `E` is one more normalization.
+//! Samples within [`EDGE`] of a cone's edge are left out: there the spot factor jumps from
+//! `(cos c)^s` to 0, and `−L·D` in f32 (off by under 2^-20) may fall on the other side.
+
+/// Left out: samples whose `−L·D` is this close to a spot's `cos c` (16 times f32's error).
+pub const EDGE: f64 = 1.0 / 65536.0;
 
 mod common;
 
@@ -21,7 +31,12 @@ fn float_path_matches_the_f64_reference() {
         let mut out = vec![[0.0f32; 3]; s.len()];
         shade(&case.float_lights, s, 0, &mut out);
         let mut worst = 0.0f64;
+        let mut edge = 0;
         for (i, got) in out.iter().enumerate() {
+            if case.near_cone_edge(i, EDGE) {
+                edge += 1;
+                continue;
+            }
             let want = case.want(i);
             for c in 0..3 {
                 let e = (got[c] as f64 - want[c]).abs();
@@ -35,8 +50,10 @@ fn float_path_matches_the_f64_reference() {
                 );
             }
         }
+        // The edge is a thin shell: the samples left out must be few.
+        assert!(edge * 100 < s.len(), "{edge} samples at a cone's edge");
         println!(
-            "{} {}: largest difference {worst:.2e}",
+            "{} {}: largest difference {worst:.2e} ({edge} samples at a cone's edge left out)",
             case.processor.name(),
             case.highlight.name()
         );
@@ -57,7 +74,7 @@ fn any_number_of_lights_reaches_the_float_lanes() {
         normalize: true,
         viewer: None,
     };
-    let fl = FloatLights::new(&lights, eye, Highlight::Printed, true);
+    let fl = FloatLights::new(&lights, eye, Highlight::Printed, true, None);
     let mut s = FloatSurfaces::default();
     let mut world = Vec::new();
     for i in 0..100 {

@@ -108,6 +108,10 @@ fn float(simd: Simd) -> Result<(), String> {
                     one[0]
                 ));
             }
+            // (Not at a spot cone's edge: the threshold of tests/float.rs.)
+            if case.near_cone_edge(i, 1.0 / 65536.0) {
+                continue;
+            }
             let want = case.want(i);
             for c in 0..3 {
                 if (got[c] as f64 - want[c]).abs() > 2f64.powi(-13) {

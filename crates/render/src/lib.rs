@@ -192,7 +192,7 @@ impl Frame {
             Vec::new()
         };
         let float_lights = (choice == ShadingChoice::Float)
-            .then(|| FloatLights::new(&lights, model.eye, model.highlight, true));
+            .then(|| FloatLights::new(&lights, model.eye, model.highlight, true, model.viewer));
         let exact = matches!(choice, ShadingChoice::Exact | ShadingChoice::Simple);
         Ok(Frame {
             width: scene.image.width,

@@ -12,7 +12,7 @@ use proof_reference::Model;
 use proof_stream::random::{random_stream, RandomConfig, Rng};
 use proof_stream::{
     Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
-    Spot, Stream, Surface, WorldLight, WorldSurface, FORMAT_VERSION,
+    Spot, Stream, Surface, WorldLight, WorldSpot, WorldSurface, FORMAT_VERSION,
 };
 
 /// The random encoded streams: every profile on the lanes or not, both versions, three seeds.
@@ -283,16 +283,73 @@ impl FloatCase {
             .collect();
         self.model.shade(w, &self.lights, &reaches)
     }
+
+    /// Whether sample `i` lies within `margin` of a spot cone's edge (`−L·D` against `cos c`,
+    /// in f64 as the reference computes it): there the factor jumps from 0 to `(cos c)^s`, and
+    /// f32 and f64 may fall on either side.
+    pub fn near_cone_edge(&self, i: usize, margin: f64) -> bool {
+        let p = self.world[i].0.point;
+        self.lights.iter().any(|l| match *l {
+            WorldLight::Positional {
+                position,
+                spot: Some(sp),
+                ..
+            } if sp.cutoff != 180.0 => {
+                let v = [0, 1, 2].map(|k| position[k] - p[k]);
+                let lv = proof_reference::normalize(v);
+                let d = proof_reference::normalize(sp.direction);
+                let c = -(lv[0] * d[0] + lv[1] * d[1] + lv[2] * d[2]);
+                (c - sp.cutoff.to_radians().cos()).abs() < margin
+            }
+            _ => false,
+        })
+    }
+}
+
+/// Past the paper: the positional lights of `lights` made spot lights (every other one, aimed
+/// near the origin where the samples lie; cutoffs in [10°, 90°], one in five 180°: no cone;
+/// exponents 0 to 64) and attenuated (`k_c` in [0.2, 1.5]: below 1 the factor is capped at 1).
+fn past_the_paper(rng: &mut Rng, lights: &mut [WorldLight]) {
+    for (k, l) in lights.iter_mut().enumerate() {
+        if let WorldLight::Positional {
+            position,
+            spot,
+            attenuation,
+            ..
+        } = l
+        {
+            if k % 2 == 0 {
+                let n = rng.unit_vector();
+                *spot = Some(WorldSpot {
+                    direction: [0, 1, 2].map(|c| -position[c] + 0.5 * n[c]),
+                    exponent: rng.below(65) as f64,
+                    cutoff: if rng.chance(0.2) {
+                        180.0
+                    } else {
+                        rng.uniform(10.0, 90.0)
+                    },
+                });
+            }
+            if rng.chance(0.8) {
+                *attenuation = Some([
+                    rng.uniform(0.2, 1.5),
+                    rng.uniform(0.0, 2.0),
+                    rng.uniform(0.0, 2.0),
+                ]);
+            }
+        }
+    }
 }
 
 /// Both versions, both highlight vectors: 1003 samples each (whole vectors at every width
-/// and a tail; light 2 shadowed in every 7th), `m` in `0..=128`, seed 7.
+/// and a tail; light 2 shadowed in every 7th), `m` in `0..=128`, seed 7. The last three cases
+/// go past the paper: spot lights, attenuation and a local viewer (`past_the_paper`).
 pub fn float_cases() -> Vec<FloatCase> {
     let mut rng = Rng::new(7);
     let mut out = Vec::new();
     // Exponents drawn per sample (vectors of mixed `m`: the per-lane powering), and one shared
     // by every sample (whole vectors of one `m`: the kernel's scalar-controlled powering).
-    for (processor, highlight, positional, m) in [
+    for (case, past) in [
         (ProcessorVersion::Simple, Highlight::Printed, 0, (0, 128)),
         (
             ProcessorVersion::Normalizing,
@@ -308,17 +365,42 @@ pub fn float_cases() -> Vec<FloatCase> {
             (37, 37),
         ),
         (ProcessorVersion::Simple, Highlight::Printed, 0, (32, 32)),
-    ] {
-        let lights = random_lights(&mut rng, 5, positional);
+    ]
+    .into_iter()
+    .map(|c| (c, false))
+    .chain(
+        [
+            (
+                ProcessorVersion::Normalizing,
+                Highlight::Printed,
+                6,
+                (0, 128),
+            ),
+            (ProcessorVersion::Normalizing, Highlight::Half, 6, (0, 128)),
+            (
+                ProcessorVersion::Normalizing,
+                Highlight::Printed,
+                6,
+                (20, 20),
+            ),
+        ]
+        .map(|c| (c, true)),
+    ) {
+        let (processor, highlight, positional, m) = case;
+        let mut lights = random_lights(&mut rng, if past { 3 } else { 5 }, positional);
         let eye = [0.0, 0.0, 1.0];
+        let viewer = past.then(|| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 2.5]);
+        if past {
+            past_the_paper(&mut rng, &mut lights);
+        }
         let normalize = processor == ProcessorVersion::Normalizing;
         let model = Model {
             eye,
             highlight,
             normalize,
-            viewer: None,
+            viewer,
         };
-        let float_lights = FloatLights::new(&lights, eye, highlight, normalize);
+        let float_lights = FloatLights::new(&lights, eye, highlight, normalize, viewer);
         let mut surfaces = FloatSurfaces::default();
         let mut world = Vec::new();
         for i in 0..1003 {
