@@ -72,6 +72,88 @@ fn every_level_renders_the_same_png() {
     }
 }
 
+/// The demo scene past the paper: a local viewer (with the half vector it needs), every
+/// positional light a spot aimed at the scene's centre (cutoffs 25° to 65°, exponents 0 to
+/// 32) and every one attenuated.
+fn past_the_paper_demo() -> Scene {
+    use proof_stream::{WorldLight, WorldSpot};
+    let mut scene = Scene::demo().unwrap();
+    (scene.image.width, scene.image.height, scene.image.samples) = (120, 96, 4);
+    scene.shading.viewer = proof_scene::Viewer::Local;
+    scene.shading.highlight = proof_stream::Highlight::Half;
+    let mut k = 0;
+    for l in &mut scene.lights {
+        if let WorldLight::Positional {
+            position,
+            spot,
+            attenuation,
+            ..
+        } = l
+        {
+            *spot = Some(WorldSpot {
+                direction: position.map(|c| -c),
+                exponent: [0.0, 4.0, 32.0][k % 3],
+                cutoff: 25.0 + 10.0 * k as f64,
+            });
+            *attenuation = Some([1.0, 0.02 * k as f64, 0.005]);
+            k += 1;
+        }
+    }
+    assert!(k > 0, "the demo scene has positional lights");
+    scene
+}
+
+#[test]
+fn every_level_renders_the_same_png_past_the_paper() {
+    // Spot cones, attenuation and the local viewer: the exact lanes (not the golden model:
+    // `FastPipeline::loaded` takes the frame's lights) at every level give the golden model's
+    // PNG, and the float lanes the portable level's.
+    let mut scene = past_the_paper_demo();
+    let profile = Profile::load("paper").unwrap();
+    let portable = Simd::new(Level::Portable).unwrap();
+    for choice in [ShadingChoice::Exact, ShadingChoice::Float] {
+        scene.shading.choice = choice;
+        let frame = |simd| Frame::new(&scene, &profile, true).unwrap().with_simd(simd);
+        let f = frame(portable);
+        let want = png(&f, &scene);
+        if choice == ShadingChoice::Exact {
+            let fast = proof_fast::FastPipeline::new(&profile);
+            assert!(
+                fast.loaded(f.header(), f.defines().iter()).is_some(),
+                "the lanes refuse the frame's lights"
+            );
+            let golden = f
+                .shade(
+                    Options {
+                        golden: true,
+                        record: false,
+                    },
+                    &|| {},
+                )
+                .unwrap();
+            let mut bytes = Vec::new();
+            encode_png(
+                &f.filter(&golden.resolved),
+                scene.image.width,
+                scene.image.height,
+                Encoding::Srgb8,
+                &mut bytes,
+            )
+            .unwrap();
+            proof_filter::evidence::assert_png("levels-past-exact-portable", &want, &bytes, None);
+        }
+        for simd in Simd::available() {
+            let got = png(&frame(simd), &scene);
+            let name = format!("levels-past-{}-{}", choice.name(), simd.level());
+            proof_filter::evidence::assert_png(&name, &got, &want, None);
+            println!(
+                "{choice:?} past the paper: {} gives the portable level's PNG",
+                simd.level()
+            );
+        }
+    }
+}
+
 #[test]
 fn float_and_gouraud_frames_take_more_than_64_lights() {
     // 70 dim directional lights (the float lit mask once had 64 bits: `FloatSurfaces::push_counters`); the last
