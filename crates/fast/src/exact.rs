@@ -904,10 +904,7 @@ impl<'a, V: Lanes> LaneLightFactor<'a, V> {
                 }),
                 None => None,
             },
-            attenuation: match f.attenuation {
-                Some(k) => Some(V::splat3(k)),
-                None => None,
-            },
+            attenuation: f.attenuation.map(V::splat3),
         }
     }
 }
@@ -1155,10 +1152,7 @@ fn shade_block<'a, V: Lanes>(
     }
     // Processor 0: normalize N (version including normalization), and past the paper a local
     // viewer's E = normalize(eye − P), then k_a·I_a.
-    let viewer = match lights.viewer {
-        Some(v) => Some(V::splat3(v)),
-        None => None,
-    };
+    let viewer = lights.viewer.map(V::splat3);
     let mut k = 0;
     while k + V::N <= len {
         let mut n = V::load3(&s.normal, i + k);

@@ -355,10 +355,7 @@ impl<V: FloatLanes> LaneLights<V> {
                         }),
                         None => None,
                     },
-                    attenuation: match attenuation {
-                        Some(k) => Some(V::splat3(k)),
-                        None => None,
-                    },
+                    attenuation: attenuation.map(V::splat3),
                 },
             };
             let mask = <V::I as Lanes>::splat(1 << (bit % 32));
@@ -372,10 +369,7 @@ impl<V: FloatLanes> LaneLights<V> {
         LaneLights {
             ambient: V::splat3(l.ambient),
             eye: V::splat3(l.eye),
-            viewer: match l.viewer {
-                Some(v) => Some(V::splat3(v)),
-                None => None,
-            },
+            viewer: l.viewer.map(V::splat3),
             pairs,
         }
     }
