@@ -4,13 +4,15 @@
 #![allow(dead_code)] // each test binary uses its own part
 
 use proof_fast::float::{FloatLights, FloatSurfaces};
-use proof_fixed::{Coefficient, LightIntensity, Profile, VecComp, Vector};
+use proof_fixed::{
+    AttenuationCoefficient, Coefficient, Dot, LightIntensity, Profile, VecComp, Vector,
+};
 use proof_reference::accuracy::{random_lights, random_surface};
 use proof_reference::Model;
 use proof_stream::random::{random_stream, RandomConfig, Rng};
 use proof_stream::{
     Command, Header, Highlight, LightData, MaterialData, Object, ProcessorVersion, ShadowPolygon,
-    Stream, Surface, WorldLight, WorldSurface, FORMAT_VERSION,
+    Spot, Stream, Surface, WorldLight, WorldSpot, WorldSurface, FORMAT_VERSION,
 };
 
 /// The random encoded streams: every profile on the lanes or not, both versions, three seeds.
@@ -39,6 +41,22 @@ pub fn random_encoded_streams() -> Vec<(String, Stream, Profile)> {
                 ));
             }
         }
+        // Past the paper: one positional and two spot lights, all attenuated, a local viewer.
+        for seed in [4u64, 5, 6] {
+            let cfg = RandomConfig {
+                directional: 2,
+                width: 48,
+                height: 40,
+                max_objects: 4,
+                profile: profile.into(),
+                ..RandomConfig::past_the_paper()
+            };
+            out.push((
+                format!("{profile} past the paper seed {seed}"),
+                random_stream(seed, &cfg),
+                Profile::load(profile).unwrap(),
+            ));
+        }
     }
     out
 }
@@ -52,10 +70,17 @@ pub fn raw_streams() -> Vec<(String, Stream, Profile)> {
             for (seed, long) in [(11u64, false), (12, false), (13, true)] {
                 out.push((
                     format!("raw {profile} {} seed {seed}", processor.name()),
-                    raw_stream(seed, &p, processor, long),
+                    raw_stream(seed, &p, processor, long, false),
                     p.clone(),
                 ));
             }
+        }
+        for (seed, long) in [(21u64, false), (22, false), (23, true)] {
+            out.push((
+                format!("raw {profile} past the paper seed {seed}"),
+                raw_stream(seed, &p, ProcessorVersion::Normalizing, long, true),
+                p.clone(),
+            ));
         }
     }
     out
@@ -97,11 +122,16 @@ pub fn raw_vector(rng: &mut Rng, p: &Profile, scale: f64) -> Vector {
 /// Streams of raw values over the whole of each format: normals of any length in range, points
 /// anywhere, coefficients and intensities in [0, 1.0], every exponent, loaded vectors of any
 /// length (long ones send the simple version to the golden model: still equal outputs).
+/// With `past` (the normalizing version), past the paper's light model too: a local viewer's
+/// eye point anywhere, spot cones of any direction `D` (not only unit ones), exponent and
+/// cutoff (0 and 1.0 among them), and attenuation coefficients either near 1.0 or over the
+/// whole format (where `q` saturates), each positional light with either, both or neither.
 pub fn raw_stream(
     seed: u64,
     p: &Profile,
     processor: ProcessorVersion,
     long_lights: bool,
+    past: bool,
 ) -> Stream {
     let mut rng = Rng::new(seed);
     let f = &p.formats;
@@ -115,11 +145,47 @@ pub fn raw_stream(
     // With long lights, points and light positions over the whole vector range too: `P_p - P`
     // and `E + P_p - P` then saturate in the vector adder.
     let pos_scale = if long_lights { 1.0 } else { 0.25 };
+    let one_d = 1i64 << f.dot_bits;
+    let spot = |rng: &mut Rng| -> Option<Spot> {
+        if !past || rng.chance(0.3) {
+            return None;
+        }
+        let exponent_max = (1i64 << f.exponent_bits) - 1;
+        let scale = if rng.chance(0.5) { 0.3 } else { 1.0 };
+        Some(Spot {
+            direction: raw_vector(rng, p, scale),
+            exponent: match rng.below(3) {
+                0 => raw(rng, 0, 3),
+                1 => raw(rng, 0, 64),
+                _ => raw(rng, 0, exponent_max),
+            } as u16,
+            cutoff: Dot(match rng.below(4) {
+                0 => [0, one_d][rng.below(2) as usize],
+                1 => raw(rng, 0, one_d),
+                _ => raw(rng, 0, one_d / 2),
+            } as u32),
+        })
+    };
+    let attenuation = |rng: &mut Rng| -> Option<[AttenuationCoefficient; 3]> {
+        if !past || rng.chance(0.3) {
+            return None;
+        }
+        let one_a = 1i64 << f.attenuation_frac_bits;
+        let max = AttenuationCoefficient::max_raw(f) as i64;
+        let near = rng.chance(0.6);
+        Some([0, 1, 2].map(|i| {
+            AttenuationCoefficient(if near {
+                raw(rng, if i == 0 { one_a / 2 } else { 0 }, 2 * one_a)
+            } else {
+                raw(rng, 0, max)
+            } as u32)
+        }))
+    };
     let light = |rng: &mut Rng, slot: u16| -> LightData {
         if slot == 0 {
             LightData::Ambient {
                 intensity: li(rng),
-                viewer: None,
+                viewer: (past && rng.chance(0.8)).then(|| raw_vector(rng, p, 1.0)),
             }
         } else if processor == ProcessorVersion::Normalizing && slot.is_multiple_of(2) {
             LightData::Positional {
@@ -131,8 +197,8 @@ pub fn raw_stream(
                 } else {
                     Highlight::Half
                 },
-                spot: None,
-                attenuation: None,
+                spot: spot(rng),
+                attenuation: attenuation(rng),
             }
         } else {
             LightData::Directional {
@@ -217,16 +283,73 @@ impl FloatCase {
             .collect();
         self.model.shade(w, &self.lights, &reaches)
     }
+
+    /// Whether sample `i` lies within `margin` of a spot cone's edge (`−L·D` against `cos c`,
+    /// in f64 as the reference computes it): there the factor jumps from 0 to `(cos c)^s`, and
+    /// f32 and f64 may fall on either side.
+    pub fn near_cone_edge(&self, i: usize, margin: f64) -> bool {
+        let p = self.world[i].0.point;
+        self.lights.iter().any(|l| match *l {
+            WorldLight::Positional {
+                position,
+                spot: Some(sp),
+                ..
+            } if sp.cutoff != 180.0 => {
+                let v = [0, 1, 2].map(|k| position[k] - p[k]);
+                let lv = proof_reference::normalize(v);
+                let d = proof_reference::normalize(sp.direction);
+                let c = -(lv[0] * d[0] + lv[1] * d[1] + lv[2] * d[2]);
+                (c - sp.cutoff.to_radians().cos()).abs() < margin
+            }
+            _ => false,
+        })
+    }
+}
+
+/// Past the paper: the positional lights of `lights` made spot lights (every other one, aimed
+/// near the origin where the samples lie; cutoffs in [10°, 90°], one in five 180°: no cone;
+/// exponents 0 to 64) and attenuated (`k_c` in [0.2, 1.5]: below 1 the factor is capped at 1).
+fn past_the_paper(rng: &mut Rng, lights: &mut [WorldLight]) {
+    for (k, l) in lights.iter_mut().enumerate() {
+        if let WorldLight::Positional {
+            position,
+            spot,
+            attenuation,
+            ..
+        } = l
+        {
+            if k % 2 == 0 {
+                let n = rng.unit_vector();
+                *spot = Some(WorldSpot {
+                    direction: [0, 1, 2].map(|c| -position[c] + 0.5 * n[c]),
+                    exponent: rng.below(65) as f64,
+                    cutoff: if rng.chance(0.2) {
+                        180.0
+                    } else {
+                        rng.uniform(10.0, 90.0)
+                    },
+                });
+            }
+            if rng.chance(0.8) {
+                *attenuation = Some([
+                    rng.uniform(0.2, 1.5),
+                    rng.uniform(0.0, 2.0),
+                    rng.uniform(0.0, 2.0),
+                ]);
+            }
+        }
+    }
 }
 
 /// Both versions, both highlight vectors: 1003 samples each (whole vectors at every width
-/// and a tail; light 2 shadowed in every 7th), `m` in `0..=128`, seed 7.
+/// and a tail; light 2 shadowed in every 7th), `m` in `0..=128`, seed 7. The last three cases
+/// go past the paper: spot lights, attenuation and a local viewer (`past_the_paper`).
 pub fn float_cases() -> Vec<FloatCase> {
     let mut rng = Rng::new(7);
     let mut out = Vec::new();
     // Exponents drawn per sample (vectors of mixed `m`: the per-lane powering), and one shared
     // by every sample (whole vectors of one `m`: the kernel's scalar-controlled powering).
-    for (processor, highlight, positional, m) in [
+    for (case, past) in [
         (ProcessorVersion::Simple, Highlight::Printed, 0, (0, 128)),
         (
             ProcessorVersion::Normalizing,
@@ -242,17 +365,42 @@ pub fn float_cases() -> Vec<FloatCase> {
             (37, 37),
         ),
         (ProcessorVersion::Simple, Highlight::Printed, 0, (32, 32)),
-    ] {
-        let lights = random_lights(&mut rng, 5, positional);
+    ]
+    .into_iter()
+    .map(|c| (c, false))
+    .chain(
+        [
+            (
+                ProcessorVersion::Normalizing,
+                Highlight::Printed,
+                6,
+                (0, 128),
+            ),
+            (ProcessorVersion::Normalizing, Highlight::Half, 6, (0, 128)),
+            (
+                ProcessorVersion::Normalizing,
+                Highlight::Printed,
+                6,
+                (20, 20),
+            ),
+        ]
+        .map(|c| (c, true)),
+    ) {
+        let (processor, highlight, positional, m) = case;
+        let mut lights = random_lights(&mut rng, if past { 3 } else { 5 }, positional);
         let eye = [0.0, 0.0, 1.0];
+        let viewer = past.then(|| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 2.5]);
+        if past {
+            past_the_paper(&mut rng, &mut lights);
+        }
         let normalize = processor == ProcessorVersion::Normalizing;
         let model = Model {
             eye,
             highlight,
             normalize,
-            viewer: None,
+            viewer,
         };
-        let float_lights = FloatLights::new(&lights, eye, highlight, normalize);
+        let float_lights = FloatLights::new(&lights, eye, highlight, normalize, viewer);
         let mut surfaces = FloatSurfaces::default();
         let mut world = Vec::new();
         for i in 0..1003 {
