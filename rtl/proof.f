@@ -4,6 +4,7 @@
 proof_leading_one.sv
 proof_table.sv
 proof_rsqrt.sv
+proof_recip.sv
 proof_exponent.sv
 proof_dot.sv
 proof_shadow_counter.sv

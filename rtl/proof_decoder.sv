@@ -21,7 +21,8 @@ module proof_decoder #(
 );
   assign cmd_ready_o = bus_ready_i;
   assign bus_valid_o = cmd_valid_i;
-  assign bus_o = {{(3*IntW){1'b0}}, cmd_i};
+  // I_in = 0; nothing handed on yet (BEye, BEyeOn, BFactor: written by the processors).
+  assign bus_o = {{(BusBits-CmdBits){1'b0}}, cmd_i};
 
 `ifndef SYNTHESIS
   // ---- Assertions (simulation): the command stream's rules (docs/stream.md).

@@ -305,7 +305,10 @@ module proof_pipelined_processor #(
                         ^ (^term[c*ProdBits+IntW +: ProdBits-IntW]);
   end
   always_ff @(posedge clk_i) begin
-    out_bus_o <= {shades_t ? i_out : bus_term[BInt +: 3*IntW],
+    // The words handed on past the paper (BEye, BEyeOn, BFactor) pass unchanged: this design
+    // has the paper's light model only (the co-simulation refuses a stream past it).
+    out_bus_o <= {bus_term[BusBits-1:BInt+3*IntW],
+                  shades_t ? i_out : bus_term[BInt +: 3*IntW],
                   bus_term[BVecB +: CmdBits - BVecB],
                   renormal_t ? nvec_term : bus_term[BVecA +: 3*VecW],
                   bus_term[BVecA-1:0]};

@@ -7,12 +7,20 @@
 // to the next processor. The steps of one surface, each one register stage deep:
 //   PREP  k.I per channel; P_p - P and E + (P_p - P) (vector adder)     every surface
 //   NDOT, NLUT, NMUL  the 1/sqrt unit normalizes a vector               N, or P_p - P, or E+..
-//   HADD  E + (P_p - P)/|P_p - P| (half vector, interpretation 8)        positional, half only
+//         with the half vector (interpretation 8), NMUL of P_p - P also forms E + (P_p - P)/|P_p - P|
+//         (the step HADD of earlier versions, merged: docs/rtl.md), and a second NDOT NLUT NMUL follows
 //   DOT   N.A clamped and rounded                                        diffuse, specular
 //   PLUT  the log table's lookup (version without normalization only)  specular
 //   PLOG, PMUL, PEXP  the exponent unit: (N.A)^m                         specular
 //   TERM  k I (N.A)^x rounded, added to I_in, saturated; offered on the output
 // The cycles left over after TERM is reached are waits, so that the cycle count is Table 4's.
+// Past the paper (docs/shading.md, docs/rtl.md "Past the paper's light model"), normalizing
+// version only: processor 0 with a local viewer normalizes E = eye - P after N (a second NDOT
+// NLUT NMUL) and hands E on; a directional specular processor then normalizes L + E; a diffuse
+// processor of a spot light or an attenuated light runs
+//   PREP(NDOT) NLUT NMUL SDOT SLOG+ADIST SMUL+APOLY SEXP+APOLY ARCP DOT SCALE SCALED TERM
+// (12 steps: k I is formed on the channels NLUT and SLOG leave free) and hands the light factor
+// f on; its specular processor scales (N.H)^m by f in SCALE before TERM.
 // The profile (widths, tables, Table 4 cycles) and the command bus layout come from the one
 // generated include proof_profile.vh (`proof tables`, crates/rtl-cosim tables.rs).
 module proof_processor #(
@@ -76,7 +84,9 @@ module proof_processor #(
   localparam integer MulTerm = (KiLow + 1 > DotBits + 2) ? KiLow + 1 : DotBits + 2;
   localparam integer Mul1    = (MulKI > MulVec) ? MulKI : MulVec;
   localparam integer Mul2    = (MulTerm > ExpBits + 1) ? MulTerm : ExpBits + 1;
-  localparam integer MulBits = (Mul1 > Mul2) ? Mul1 : Mul2;
+  // Past the paper: an attenuation coefficient (unsigned) times a distance (APOLY).
+  localparam integer Mul3    = (Mul2 > AttW + 1) ? Mul2 : AttW + 1;
+  localparam integer MulBits = (Mul1 > Mul3) ? Mul1 : Mul3;
   localparam integer MulProdBits = 2 * MulBits;
   // The version without normalization's ambient processor needs k I only: one channel, one
   // channel a cycle over PREP's first three cycles (Table 4 gives it 4: TERM is the 4th).
@@ -90,8 +100,10 @@ module proof_processor #(
 
   // The step of the command in hand (docs/rtl.md "The processor, cycle by cycle"); StDone: no
   // step left, waiting for the last cycle or for the next processor to take the result.
-  typedef enum logic [3:0] {
-    StPrep, StNdot, StNlut, StNmul, StHadd, StDot, StPlog, StPmul, StPexp, StTerm, StDone, StPlut
+  typedef enum logic [4:0] {
+    StPrep, StNdot, StNlut, StNmul, StDot, StPlog, StPmul, StPexp, StTerm, StDone, StPlut,
+    // Past the paper: the light factor's steps (diffuse) and its scaling (both of a pair).
+    StSdot, StSlog, StSmul, StSexp, StArcp, StScale, StScaled
   } step_e;
 
   // ---- Input fields.
@@ -103,6 +115,12 @@ module proof_processor #(
   assign in_pixel = in_bus_i[BFlags];
   assign in_slot  = in_bus_i[BSlot +: SlotBits];
   assign in_lkind = in_bus_i[BLKind +: 2];
+  // Past the paper: what a load carries beyond Table 2, and whether a surface brings E.
+  logic in_spot, in_atten, in_viewer, in_eye_on;
+  assign in_spot   = in_bus_i[BSpot];
+  assign in_atten  = in_bus_i[BAtten];
+  assign in_viewer = in_bus_i[BViewer];
+  assign in_eye_on = in_bus_i[BEyeOn];
   assign in_mine  = (in_slot == Slot);
   assign in_load  = (in_op == OpDefine) || (in_op == OpRedefine);
 
@@ -127,6 +145,12 @@ module proof_processor #(
   logic                 lhalf_q;
   logic [3*LightW-1:0]  lint_q;
   logic [3*VecW-1:0]    lvec_a_q, lvec_b_q;
+  // Past the paper: the cone (D, s, cos c), the attenuation (k_c, k_l, k_q), the viewer flag.
+  logic                 lspot_q, latten_q, lviewer_q;
+  logic [3*VecW-1:0]    ldir_q;
+  logic [ExpBits-1:0]   lsexp_q;
+  logic [DotW-1:0]      lcut_q;
+  logic [3*AttW-1:0]    latt_q;
 
   // ---- Shadow counter (section 3.3): ambient has none (its lit is always 1).
   logic lit;
@@ -152,11 +176,19 @@ module proof_processor #(
   // The data words this processor takes from a load (Table 2; crates/timing cycles.rs):
   // ambient I_a (3); diffuse I, L or I, P_p (6); specular I, H (6) or I, P_p, E (9); each
   // timing.load_word cycles.
+  // Past the paper (crates/timing cycles.rs load_words): the eye point 3 more (ambient), a cone
+  // 5 (D, s, cos c) and attenuation 3 (k_c, k_l, k_q) more (diffuse).
   localparam integer Load3 = 3 * CyclesLoadWord, Load6 = 6 * CyclesLoadWord,
-                     Load9 = 9 * CyclesLoadWord;
+                     Load9 = 9 * CyclesLoadWord, Load11 = 11 * CyclesLoadWord,
+                     Load14 = 14 * CyclesLoadWord;
   localparam [CountBits-1:0] CostPass = CyclesPass[CountBits-1:0],
       CostShadow = CyclesShadow[CountBits-1:0], CostLoad3 = Load3[CountBits-1:0],
       CostLoad6 = Load6[CountBits-1:0], CostLoad9 = Load9[CountBits-1:0],
+      CostLoad11 = Load11[CountBits-1:0], CostLoad14 = Load14[CountBits-1:0],
+      CostSpotDiffuse = CyclesSpotDiffuse[CountBits-1:0],
+      CostSpotSpecular = CyclesSpotSpecular[CountBits-1:0],
+      CostAmbientViewer = CyclesAmbientViewer[CountBits-1:0],
+      CostDirSpecularViewer = CyclesDirSpecularViewer[CountBits-1:0],
       CostDelete = CyclesLoadWord[CountBits-1:0],
       CostAmbient = CyclesAmbient[CountBits-1:0],
       CostAmbientNormalize = CyclesAmbientNormalize[CountBits-1:0],
@@ -170,9 +202,10 @@ module proof_processor #(
   localparam [CountBits-1:0] CostHandover = HandoverInt[CountBits-1:0];
   // Every cost fits the cycle counter (Profile::validate bounds [timing] so that it does; this
   // checks the RTL's side at elaboration): the largest is the hand-over plus the largest work.
-  localparam integer MaxWork = max9(CyclesPass, CyclesShadow, Load9, CyclesAmbient,
+  localparam integer MaxWork = max9(CyclesPass, CyclesShadow, Load14, CyclesAmbient,
       CyclesAmbientNormalize, CyclesDirDiffuse, CyclesDirSpecular, CyclesPosDiffuse,
-      CyclesPosSpecular);
+      max9(CyclesPosSpecular, CyclesSpotDiffuse, CyclesSpotSpecular, CyclesAmbientViewer,
+           CyclesDirSpecularViewer, 0, 0, 0, 0));
   localparam integer MaxCost = HandoverInt + MaxWork;
   if (MaxCost >= (1 << CountBits) || CyclesPass < 1 || CyclesShadow < 1 || CyclesLoadWord < 1)
   begin : g_cost_check
@@ -185,9 +218,18 @@ module proof_processor #(
     work = CostPass;
     unique case (in_op)
       OpDefine, OpRedefine:
-        if (in_mine) work = (Role == RoleAmbient) ? CostLoad3 :
-                              (Role == RoleSpecular && in_lkind == LKindPositional) ? CostLoad9 :
-                              CostLoad6;
+        if (in_mine) begin
+          if (Role == RoleAmbient)
+            work = in_viewer ? CostLoad6 : CostLoad3;
+          else if (Role == RoleSpecular)
+            work = (in_lkind == LKindPositional) ? CostLoad9 : CostLoad6;
+          else if (in_lkind == LKindPositional && in_spot)
+            work = in_atten ? CostLoad14 : CostLoad11;
+          else if (in_lkind == LKindPositional && in_atten)
+            work = CostLoad9;
+          else
+            work = CostLoad6;
+        end
       OpDelete:
         if (in_mine) work = CostDelete;
       OpShadow:
@@ -195,10 +237,16 @@ module proof_processor #(
       OpSurface:
         // Processor 0 costs its Table 4 cycles whether or not slot 0 holds a light; a light
         // processor of an empty slot passes I_in on.
+        // Past the paper: a local viewer (processor 0, and each directional specular processor
+        // by the surface's E), a light factor (both processors of the pair).
         if (Role == RoleAmbient)
-          work = (Normalize != 0) ? CostAmbientNormalize : CostAmbient;
+          work = (Normalize == 0) ? CostAmbient :
+                 (loaded_q && lviewer_q) ? CostAmbientViewer : CostAmbientNormalize;
         else if (loaded_q && lkind_q == LKindDirectional)
-          work = (Role == RoleDiffuse) ? CostDirDiffuse : CostDirSpecular;
+          work = (Role == RoleDiffuse) ? CostDirDiffuse :
+                 (Normalize != 0 && in_eye_on) ? CostDirSpecularViewer : CostDirSpecular;
+        else if (loaded_q && has_factor)
+          work = (Role == RoleDiffuse) ? CostSpotDiffuse : CostSpotSpecular;
         else if (loaded_q)
           work = (Role == RoleDiffuse) ? CostPosDiffuse : CostPosSpecular;
       default: ;
@@ -209,23 +257,42 @@ module proof_processor #(
   // Table 3: only the version including normalization has positional lights (and a 1/sqrt unit).
   logic positional;
   assign positional = (Normalize != 0) && (lkind_q == LKindPositional);
+  // Past the paper: the light has a factor f (a spot cone or attenuation); the diffuse
+  // processor computes it (the factor path), the specular one scales by it.
+  logic has_factor, factor_path, viewer_on, eye_on;
+  assign has_factor  = positional && (lspot_q || latten_q);
+  assign factor_path = (Role == RoleDiffuse) && has_factor;
+  assign viewer_on   = (Role == RoleAmbient) && (Normalize != 0) && loaded_q && lviewer_q;
+  assign eye_on      = (Normalize != 0) && bus_q[BEyeOn];   // the surface brings E
+  // A second normalization follows the first: E (processor 0), or the half vector.
+  logic again;
+  assign again = !second_q && (viewer_on || (Role == RoleSpecular && positional && lhalf_q));
   step_e step_next;
   always_comb begin
     step_next = step_q;
     unique case (step_q)
       StPrep: step_next = (SerialKi != 0 && count_q != KiLast) ? StPrep :
-                          ((Role == RoleAmbient) ? (Normalize != 0) : positional) ? StNdot :
+                          factor_path ? StNlut :   // PREP was NDOT
+                          ((Role == RoleAmbient) ? (Normalize != 0) :
+                           (positional || (Role == RoleSpecular && eye_on))) ? StNdot :
                           (Role == RoleAmbient) ? StTerm : StDot;
       StNdot: step_next = StNlut;
       StNlut: step_next = StNmul;
-      StNmul: step_next = (Role == RoleAmbient) ? StTerm :
-                          (Role == RoleSpecular && lhalf_q && !second_q) ? StHadd : StDot;
-      StHadd: step_next = StNdot;
-      StDot:  step_next = (Role == RoleDiffuse) ? StTerm : (LogStep != 0) ? StPlut : StPlog;
+      StNmul: step_next = again ? StNdot : (Role == RoleAmbient) ? StTerm :
+                          factor_path ? StSdot : StDot;
+      StSdot: step_next = StSlog;
+      StSlog: step_next = StSmul;
+      StSmul: step_next = StSexp;
+      StSexp: step_next = StArcp;
+      StArcp: step_next = StDot;
+      StDot:  step_next = (Role == RoleDiffuse) ? (factor_path ? StScale : StTerm) :
+                          (LogStep != 0) ? StPlut : StPlog;
       StPlut: step_next = StPlog;
       StPlog: step_next = StPmul;
       StPmul: step_next = StPexp;
-      StPexp: step_next = StTerm;
+      StPexp: step_next = has_factor ? StScale : StTerm;
+      StScale: step_next = factor_path ? StScaled : StTerm;
+      StScaled: step_next = StTerm;
       default: ;
     endcase
   end
@@ -251,7 +318,7 @@ module proof_processor #(
       if (out_fire) busy_d = 1'b0;
       if (busy_q && count_q != cost_q) count_d = count_q + 1'b1;
       if (busy_q) step_d = step_next;
-      if (step_q == StHadd) second_d = 1'b1;
+      if (step_q == StNmul && again) second_d = 1'b1;
     end
   end
 
@@ -282,6 +349,13 @@ module proof_processor #(
       lint_q   <= in_bus_i[BLInt +: 3*LightW];
       lvec_a_q <= in_bus_i[BVecA +: 3*VecW];
       lvec_b_q <= in_bus_i[BVecB +: 3*VecW];
+      lspot_q   <= in_spot && (in_lkind == LKindPositional);
+      latten_q  <= in_atten && (in_lkind == LKindPositional);
+      lviewer_q <= in_viewer && (in_lkind == LKindAmbient);
+      ldir_q    <= in_bus_i[BLDir +: 3*VecW];
+      lsexp_q   <= in_bus_i[BLSpotExp +: ExpBits];
+      lcut_q    <= in_bus_i[BLCutoff +: DotW];
+      latt_q    <= in_bus_i[BLAtt +: 3*AttW];
     end
   end
 
@@ -319,18 +393,31 @@ module proof_processor #(
   wire [DotBits:0]  dot_d, pow_d;
   wire [3*VecW-1:0] normalized;  // the 1/sqrt unit's result, during NMUL
   logic [3*VecW-1:0] to_light, eye_plus;   // P_p - P, E + (P_p - P)
-  logic [3*VecW-1:0] half_sum;             // E + normalized (P_p - P)
+  logic [3*VecW-1:0] half_sum;             // E + normalized (P_p - P), during NMUL
+  // Past the paper: E is the surface's (a local viewer) or the loaded one; eye - P (processor
+  // 0, the eye point loaded with the ambient light) and L + E (a directional specular).
+  logic [3*VecW-1:0] eye, eye_minus_p, light_plus_eye;
+  logic [3*VecW-1:0] evec_q;   // processor 0: the normalized E
+  assign eye = eye_on ? bus_q[BEye +: 3*VecW] : lvec_b_q;
   always_comb begin
     for (int c = 0; c < 3; c++) begin
       to_light[c*VecW +: VecW] = sat_vec($signed(lvec_a_q[c*VecW +: VecW]) - $signed(point[c*VecW +: VecW]));
-      eye_plus[c*VecW +: VecW] = sat_vec($signed(lvec_b_q[c*VecW +: VecW]) + $signed(to_light[c*VecW +: VecW]));
-      half_sum[c*VecW +: VecW] = sat_vec($signed(lvec_b_q[c*VecW +: VecW]) + $signed(nvec_q[c*VecW +: VecW]));
+      eye_plus[c*VecW +: VecW] = sat_vec($signed(eye[c*VecW +: VecW]) + $signed(to_light[c*VecW +: VecW]));
+      half_sum[c*VecW +: VecW] = sat_vec($signed(eye[c*VecW +: VecW]) + $signed(normalized[c*VecW +: VecW]));
+      eye_minus_p[c*VecW +: VecW] = sat_vec($signed(lvec_b_q[c*VecW +: VecW]) - $signed(point[c*VecW +: VecW]));
+      light_plus_eye[c*VecW +: VecW] = sat_vec($signed(lvec_a_q[c*VecW +: VecW]) + $signed(eye[c*VecW +: VecW]));
     end
   end
 
   // The 1/sqrt unit (NDOT, NLUT, NMUL) and its bank operands.
   wire [3*MulBits-1:0] ndot_a, nmul_b;
   wire [MulBits-1:0]   nlut_a, nlut_b;
+  // Past the paper: ADIST's operands and |P_p - P|; the factor path's PREP squares P_p - P
+  // straight from the vector adder (its NDOT).
+  wire [MulBits-1:0]   dist_a, dist_b;
+  wire [VecW-1:0]      length;
+  wire                 length_sat;
+  wire [3*VecW-1:0]    rsqrt_vec = (factor_path && step_q == StPrep) ? to_light : xvec_q;
   // The table interpolations' products: the bank's channel (LookupMuls = 0) or their own.
   wire [MulBits-1:0]     plog_a, plog_b, pexp_a, pexp_b;
   wire [MulProdBits-1:0] nlut_p, plog_p, pexp_p;
@@ -348,9 +435,12 @@ module proof_processor #(
       proof_rsqrt #(.VecBits(VecW), .VecFracBits(VecFracBits), .IndexBits(RsqrtIndexBits),
                     .TableFracBits(TableFracBits), .Interpolation(Interpolation),
                     .MulBits(MulBits), .EvenFile(RsqrtEvenFile), .OddFile(RsqrtOddFile)) u_rsqrt (
-        .clk_i, .ndot_i(step_q == StNdot), .nlut_i(step_q == StNlut), .nmul_i(step_q == StNmul),
-        .vec_i(xvec_q), .ndot_a_o(ndot_a), .nlut_a_o(nlut_a), .nlut_b_o(nlut_b),
-        .nmul_b_o(nmul_b), .product_i(mul_p), .interp_i(nlut_p), .vec_o(normalized)
+        .clk_i, .ndot_i(step_q == StNdot || (factor_path && step_q == StPrep)),
+        .nlut_i(step_q == StNlut), .nmul_i(step_q == StNmul),
+        .vec_i(rsqrt_vec), .ndot_a_o(ndot_a), .nlut_a_o(nlut_a), .nlut_b_o(nlut_b),
+        .nmul_b_o(nmul_b), .product_i(mul_p), .interp_i(nlut_p), .vec_o(normalized),
+        .dist_a_o(dist_a), .dist_b_o(dist_b), .dist_product_i(mul_p[0 +: MulProdBits]),
+        .length_o(length), .length_sat_o(length_sat)
       );
     end else begin : g_no_rsqrt
       assign normalized = {(3*VecW){1'b0}};
@@ -358,33 +448,100 @@ module proof_processor #(
       assign nmul_b = {(3*MulBits){1'b0}};
       assign nlut_a = {MulBits{1'b0}};
       assign nlut_b = {MulBits{1'b0}};
-      wire unused_xvec = ^{xvec_q, nlut_p};  // kept for one datapath text; removed by synthesis
+      assign dist_a = {MulBits{1'b0}};
+      assign dist_b = {MulBits{1'b0}};
+      assign length = {VecW{1'b0}};
+      assign length_sat = 1'b0;
+      wire unused_xvec = ^{rsqrt_vec, nlut_p};  // kept for one datapath text; removed by synthesis
     end
   endgenerate
 
   // DOT: N.A with the light vector of the role (Table 2).
-  wire [3*VecW-1:0] light_vec = (lkind_q == LKindDirectional || Normalize == 0) ?
+  // A directional specular with a local viewer uses its normalized L + E (past the paper).
+  wire [3*VecW-1:0] light_vec = ((lkind_q == LKindDirectional && !(Role == RoleSpecular && eye_on))
+                                 || Normalize == 0) ?
                                 ((Role == RoleDiffuse) ? lvec_a_q : lvec_b_q) : nvec_q;
   proof_dot #(.VecBits(VecW), .VecFracBits(VecFracBits), .DotBits(DotBits),
               .ProdBits(MulProdBits)) u_dot (
     .product_i(mul_p), .dot_o(dot_d)
   );
 
-  // The exponent unit (PLOG, PMUL, PEXP) and its bank operands.
+  // The exponent unit (PLOG, PMUL, PEXP) and its bank operands: (N.A)^m (specular) or, past
+  // the paper, the spot's (-L.D)^s (diffuse: SLOG, SMUL, SEXP).
   wire [2*MulBits-1:0] pmul_a, pmul_b;
+  logic [DotBits:0]    cone_q;    // -L.D clamped and rounded (SDOT)
+  logic                below_q;   // -L.D < cos c: outside the cone
+  wire [DotBits:0]     pow_in = (Role == RoleDiffuse) ? cone_q : dot_q;
+  wire [ExpBits-1:0]   pow_m  = (Role == RoleDiffuse) ? lsexp_q : bus_q[BM +: ExpBits];
   proof_exponent #(.DotBits(DotBits), .ExpBits(ExpBits), .LogIndexBits(LogIndexBits),
                    .ExpIndexBits(ExpIndexBits), .TableFracBits(TableFracBits),
                    .Interpolation(Interpolation), .MulBits(MulBits), .LogStep(LogStep),
                    .LogFile(LogFile), .ExpFile(ExpFile)) u_exponent (
-    .clk_i, .plut_i(step_q == StPlut), .plog_i(step_q == StPlog), .pmul_i(step_q == StPmul), .dot_i(dot_q),
-    .m_i(bus_q[BM +: ExpBits]), .plog_a_o(plog_a), .plog_b_o(plog_b), .pmul_a_o(pmul_a),
+    .clk_i, .plut_i(step_q == StPlut), .plog_i(step_q == StPlog || step_q == StSlog),
+    .pmul_i(step_q == StPmul || step_q == StSmul), .dot_i(pow_in),
+    .m_i(pow_m), .plog_a_o(plog_a), .plog_b_o(plog_b), .pmul_a_o(pmul_a),
     .pmul_b_o(pmul_b), .pexp_a_o(pexp_a), .pexp_b_o(pexp_b),
     .product_i(mul_p[0 +: 2*MulProdBits]), .plog_product_i(plog_p), .pexp_product_i(pexp_p),
     .pow_o(pow_d)
   );
 
-  // TERM's factor (N.A)^x: 1 (ambient), N.A (diffuse), (N.A)^m (specular).
-  wire [DotBits:0] dx = (Role == RoleAmbient) ? DotOne : (Role == RoleDiffuse) ? dot_q : pow_q;
+  // ---- Past the paper: the attenuation (ADIST, APOLY, ARCP) and the factor's products.
+  localparam integer AttMaxInt = (1 << AttW) - 1;
+  localparam [AttW+1:0] AttMax = AttMaxInt[AttW+1:0];
+  // (k d) 2^-VecFracBits rounded half up and cut at the format's largest value (APOLY:
+  // AttenuationUnit::denominator); the product is >= 0.
+  localparam [MulProdBits-1:0] VecHalf = {{(MulProdBits-1){1'b0}}, 1'b1} << (VecFracBits - 1);
+  localparam [MulProdBits-1:0] DotHalf = {{(MulProdBits-1){1'b0}}, 1'b1} << (DotBits - 1);
+  localparam [MulProdBits-1:0] AttMaxProd = {{(MulProdBits-AttW){1'b0}}, {AttW{1'b1}}};
+  function automatic [AttW-1:0] att_cut(input [MulProdBits-1:0] p);
+    logic [MulProdBits-1:0] r;
+    r = (p + VecHalf) >> VecFracBits;
+    att_cut = (r > AttMaxProd) ? AttMax[AttW-1:0] : r[AttW-1:0];
+  endfunction
+  // a b 2^-DotBits rounded half up (Dot::scale), both in [0, 1.0]: the product on channel 0.
+  wire [MulProdBits-1:0] scale_wide = (mul_p[0 +: MulProdBits] + DotHalf) >> DotBits;
+  wire [DotBits:0]       scale_d    = scale_wide[DotBits:0];
+  wire unused_scale_high = ^scale_wide[MulProdBits-1:DotBits+1];
+  function automatic [MulBits-1:0] zext_dot(input [DotBits:0] x);
+    zext_dot = {{(MulBits-DotBits-1){1'b0}}, x};
+  endfunction
+  function automatic [MulBits-1:0] zext_att(input [AttW-1:0] x);
+    zext_att = {{(MulBits-AttW){1'b0}}, x};
+  endfunction
+  logic [VecW-1:0]   dist_q;    // d = |P_p - P| (ADIST)
+  logic [AttW-1:0]   kqd_q;     // k_q d (APOLY, in SMUL)
+  logic [AttW-1:0]   q_q;       // q = k_c + k_l d + k_q d^2 (APOLY, in SEXP)
+  logic [DotBits:0]  att_q;     // 1/q (ARCP)
+  logic [DotBits:0]  f_q;       // the light factor f (diffuse: SCALE)
+  logic [DotBits:0]  scaled_q;  // d f (diffuse: SCALED) or (N.H)^m f (specular: SCALE)
+  wire [AttW-1:0] k_c = latt_q[0 +: AttW], k_l = latt_q[AttW +: AttW], k_q = latt_q[2*AttW +: AttW];
+  logic [AttW+1:0] q_sum;
+  always_comb q_sum = {2'b0, k_c} + {2'b0, att_cut(mul_p[2*MulProdBits +: MulProdBits])}
+                      + {2'b0, att_cut(mul_p[1*MulProdBits +: MulProdBits])};
+  wire [AttW-1:0] q_d = (q_sum > AttMax) ? AttMax[AttW-1:0] : q_sum[AttW-1:0];
+  wire [MulBits-1:0]     arcp_a, arcp_b;
+  wire [MulProdBits-1:0] arcp_p;
+  wire [DotBits:0]       att_d;
+  if (LookupMuls != 0) begin : g_arcp_mul
+    assign arcp_p = $signed(arcp_a) * $signed(arcp_b);
+  end else begin : g_arcp_shared
+    assign arcp_p = mul_p[2*MulProdBits +: MulProdBits];
+  end
+  proof_recip #(.AttBits(AttW), .AttFracBits(AttFracBits), .DotBits(DotBits),
+                .IndexBits(RsqrtIndexBits), .TableFracBits(TableFracBits),
+                .Interpolation(Interpolation), .MulBits(MulBits), .File(RecipFile)) u_recip (
+    .clk_i, .arcp_i(step_q == StArcp), .q_i(q_q), .interp_a_o(arcp_a), .interp_b_o(arcp_b), .interp_i(arcp_p),
+    .factor_o(att_d)
+  );
+  // f = spot att, or either alone (light_factor); the scaled (N.A)^x of TERM.
+  wire [DotBits:0] f_d = (lspot_q && latten_q) ? scale_d :
+                         lspot_q ? pow_q : att_q;
+  wire [DotBits:0] factor_in = bus_q[BFactor +: DotW];   // specular: the pair's f
+
+  // TERM's factor (N.A)^x: 1 (ambient), N.A (diffuse), (N.A)^m (specular); past the paper
+  // scaled by the light factor f.
+  wire [DotBits:0] dx = (Role == RoleAmbient) ? DotOne :
+                        has_factor ? scaled_q : (Role == RoleDiffuse) ? dot_q : pow_q;
 
   // ---- The bank's operands, by step. Steps of other roles and versions are constant-folded
   // away (Role and Normalize are parameters); TERM is the default (it holds while waiting).
@@ -400,7 +557,9 @@ module proof_processor #(
     end
     unique case (step_q)
       StPrep:
-        if (SerialKi != 0) begin
+        if (factor_path) begin
+          mul_a = ndot_a; mul_b = ndot_a;   // NDOT of P_p - P
+        end else if (SerialKi != 0) begin
           mul_a[0 +: MulBits] = {{(MulBits-CoefW){1'b0}}, coef[ki_channel*CoefW +: CoefW]};
           mul_b[0 +: MulBits] = {{(MulBits-LightW){1'b0}}, lint_q[ki_channel*LightW +: LightW]};
         end else begin
@@ -410,7 +569,15 @@ module proof_processor #(
           end
         end
       StNdot: if (Normalize != 0) begin mul_a = ndot_a; mul_b = ndot_a; end
-      StNlut: if (Normalize != 0 && LookupMuls == 0) begin mul_a[2*MulBits +: MulBits] = nlut_a; mul_b[2*MulBits +: MulBits] = nlut_b; end
+      StNlut: begin
+        if (Normalize != 0 && LookupMuls == 0) begin mul_a[2*MulBits +: MulBits] = nlut_a; mul_b[2*MulBits +: MulBits] = nlut_b; end
+        // The factor path: k I of channels 0 and 1 (PREP was NDOT).
+        if (factor_path)
+          for (int c = 0; c < 2; c++) begin
+            mul_a[c*MulBits +: MulBits] = {{(MulBits-CoefW){1'b0}}, coef[c*CoefW +: CoefW]};
+            mul_b[c*MulBits +: MulBits] = {{(MulBits-LightW){1'b0}}, lint_q[c*LightW +: LightW]};
+          end
+      end
       StNmul: if (Normalize != 0) begin mul_a = ndot_a; mul_b = nmul_b; end
       StDot:
         if (Role != RoleAmbient) begin
@@ -422,6 +589,39 @@ module proof_processor #(
       StPlog: if (Role == RoleSpecular && LookupMuls == 0) begin mul_a[MulBits +: MulBits] = plog_a; mul_b[MulBits +: MulBits] = plog_b; end
       StPmul: if (Role == RoleSpecular) begin mul_a[0 +: 2*MulBits] = pmul_a; mul_b[0 +: 2*MulBits] = pmul_b; end
       StPexp: if (Role == RoleSpecular && LookupMuls == 0) begin mul_a[0 +: MulBits] = pexp_a; mul_b[0 +: MulBits] = pexp_b; end
+      // Past the paper: the factor path (diffuse) and the factor's scaling (both).
+      StSdot:   // -L.D as L.(-D): a component -(-2^(VecW-1)) still fits MulBits
+        for (int c = 0; c < 3; c++) begin
+          mul_a[c*MulBits +: MulBits] = sext_vec(nvec_q[c*VecW +: VecW]);
+          mul_b[c*MulBits +: MulBits] = -sext_vec(ldir_q[c*VecW +: VecW]);
+        end
+      StSlog: begin   // SLOG (channel 1), ADIST (0), k I of channel 2
+        if (LookupMuls == 0) begin mul_a[MulBits +: MulBits] = plog_a; mul_b[MulBits +: MulBits] = plog_b; end
+        mul_a[0 +: MulBits] = dist_a; mul_b[0 +: MulBits] = dist_b;
+        mul_a[2*MulBits +: MulBits] = {{(MulBits-CoefW){1'b0}}, coef[2*CoefW +: CoefW]};
+        mul_b[2*MulBits +: MulBits] = {{(MulBits-LightW){1'b0}}, lint_q[2*LightW +: LightW]};
+      end
+      StSmul: begin   // SMUL (channels 0, 1), k_q d (2)
+        mul_a[0 +: 2*MulBits] = pmul_a; mul_b[0 +: 2*MulBits] = pmul_b;
+        mul_a[2*MulBits +: MulBits] = zext_att(k_q);
+        mul_b[2*MulBits +: MulBits] = sext_vec(dist_q);
+      end
+      StSexp: begin   // SEXP (channel 0), (k_q d) d (1), k_l d (2)
+        if (LookupMuls == 0) begin mul_a[0 +: MulBits] = pexp_a; mul_b[0 +: MulBits] = pexp_b; end
+        mul_a[MulBits +: MulBits] = zext_att(kqd_q);
+        mul_b[MulBits +: MulBits] = sext_vec(dist_q);
+        mul_a[2*MulBits +: MulBits] = zext_att(k_l);
+        mul_b[2*MulBits +: MulBits] = sext_vec(dist_q);
+      end
+      StArcp: if (LookupMuls == 0) begin mul_a[2*MulBits +: MulBits] = arcp_a; mul_b[2*MulBits +: MulBits] = arcp_b; end
+      StScale: begin   // diffuse: spot att; specular: (N.H)^m f
+        mul_a[0 +: MulBits] = zext_dot(pow_q);
+        mul_b[0 +: MulBits] = zext_dot((Role == RoleDiffuse) ? att_q : factor_in);
+      end
+      StScaled: begin  // diffuse: (N.L) f
+        mul_a[0 +: MulBits] = zext_dot(dot_q);
+        mul_b[0 +: MulBits] = zext_dot(f_q);
+      end
       default: ;
     endcase
   end
@@ -431,16 +631,45 @@ module proof_processor #(
       StPrep: begin
         if (SerialKi != 0)
           ki_q[ki_channel*(KiLow+1) +: KiLow+1] <= mul_p[0 +: KiLow+1];
-        else
+        else if (!factor_path)
           for (int c = 0; c < 3; c++)
             ki_q[c*(KiLow+1) +: KiLow+1] <= mul_p[c*MulProdBits +: KiLow+1];
         xvec_q <= (Role == RoleAmbient) ? normal :
+                  (Role == RoleSpecular && lkind_q == LKindDirectional) ? light_plus_eye :
                   (Role == RoleDiffuse || lhalf_q) ? to_light : eye_plus;
       end
-      StNmul: nvec_q <= normalized;
-      StHadd: xvec_q <= half_sum;
+      StNlut:
+        if (factor_path)
+          for (int c = 0; c < 2; c++)
+            ki_q[c*(KiLow+1) +: KiLow+1] <= mul_p[c*MulProdBits +: KiLow+1];
+      StNmul: begin
+        // Processor 0's second normalization is E's; N stays.
+        if (Role == RoleAmbient && second_q) evec_q <= normalized;
+        else                                 nvec_q <= normalized;
+        // The second normalization's vector: eye - P (processor 0) or the half vector's sum.
+        if (again) xvec_q <= (Role == RoleAmbient) ? eye_minus_p : half_sum;
+      end
       StDot:  dot_q  <= dot_d;
       StPexp: pow_q  <= pow_d;
+      StSdot: begin
+        cone_q  <= dot_d;
+        below_q <= ({1'b0, dot_d} < {1'b0, lcut_q});
+      end
+      StSlog: begin
+        ki_q[2*(KiLow+1) +: KiLow+1] <= mul_p[2*MulProdBits +: KiLow+1];
+        dist_q <= length;
+      end
+      StSmul: kqd_q <= att_cut(mul_p[2*MulProdBits +: MulProdBits]);
+      StSexp: begin
+        q_q   <= q_d;
+        pow_q <= below_q ? {(DotBits+1){1'b0}} : pow_d;   // the cone: 0 outside
+      end
+      StArcp: att_q <= att_d;
+      StScale: begin
+        if (Role == RoleDiffuse) f_q <= f_d;
+        else                     scaled_q <= scale_d;
+      end
+      StScaled: scaled_q <= scale_d;
       default: ;
     endcase
   end
@@ -470,10 +699,20 @@ module proof_processor #(
   wire unused_term = ^{term[ProdBits-1:IntW], mul_p};
   wire shades = (bus_q[BOp +: 3] == OpSurface) && loaded_q && lit && (step_q == StTerm);
   wire renormal = (Role == RoleAmbient) && (Normalize != 0) && (bus_q[BOp +: 3] == OpSurface);
-  assign out_bus_o = {shades ? i_out : bus_q[BInt +: 3*IntW],
-                      bus_q[BVecB +: CmdBits - BVecB],
-                      renormal ? nvec_q : normal,
-                      bus_q[BVecA-1:0]};
+  always_comb begin
+    out_bus_o = bus_q;
+    if (shades)   out_bus_o[BInt +: 3*IntW] = i_out;
+    if (renormal) out_bus_o[BVecA +: 3*VecW] = nvec_q;
+    // Past the paper: processor 0 hands E on; a diffuse processor its light's factor f (the
+    // golden model's InFlight eye and factor).
+    if (renormal) begin
+      out_bus_o[BEye +: 3*VecW] = viewer_on ? evec_q : {(3*VecW){1'b0}};
+      out_bus_o[BEyeOn]         = viewer_on;
+    end
+    if (Role == RoleDiffuse && bus_q[BOp +: 3] == OpSurface)
+      out_bus_o[BFactor +: DotW] = (loaded_q && factor_path) ? f_q : {DotW{1'b0}};
+  end
+  wire unused_saturation = length_sat;   // counted by the golden model, not by the RTL
 
 `ifndef SYNTHESIS
   // ---- Assertions (simulation; Verilator --assert).
@@ -487,7 +726,7 @@ module proof_processor #(
   always_ff @(posedge clk_i) begin
     if (rst_ni) begin
       // The step register holds a step (no encoding outside step_e).
-      StateValid: assert (step_q <= StPlut)
+      StateValid: assert (step_q <= StScaled)
         else $error("processor %0d: step %0d", Index, step_q);
       // Valid is held until ready, with the same result (the valid/ready contract).
       ValidHeldUntilReady: assert (!held_q || (out_valid_o && out_bus_o == held_bus_q))
@@ -501,6 +740,9 @@ module proof_processor #(
       // Table 3: no positional light in the version without normalization.
       NoPositionalWithoutNormalization: assert (!(accept && in_mine && in_load && Normalize == 0)
                                                 || in_lkind != LKindPositional);
+      // Past the paper: no spot light, attenuation or local viewer without normalization.
+      NoFactorWithoutNormalization: assert (!(accept && in_mine && in_load && Normalize == 0)
+                                            || !(in_spot || in_atten || in_viewer));
       // Slot 0 is the ambient light, the other slots are not.
       AmbientInSlotZero: assert (!(accept && in_mine && in_load)
                                  || ((Role == RoleAmbient) == (in_lkind == LKindAmbient)));

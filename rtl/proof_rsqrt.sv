@@ -6,6 +6,10 @@
 //   NLUT  leading one of s, table of its parity (its interpolation on bank channel 2),
 //         shift = FracBits + floor(msb/2) - VecFracBits
 //   NMUL  v_c * T on the bank, rounded half up by the shift, saturated (comb. out)
+//   ADIST (past the paper, any step after NLUT while square and T hold) |v| = s * (1/sqrt s):
+//         the mantissa 1.f of s times T on one bank channel, shifted back by 2 TableFracBits -
+//         ceil(msb/2), rounded half up, saturated at the vector format's largest value
+//         (RsqrtUnit::length; comb. out, with its saturation flag)
 // vec_i must hold still from NDOT to NMUL (the processor's xvec_q does); the result is valid
 // (combinationally) during NMUL. The zero vector stays zero. Requires TableFracBits >=
 // VecFracBits (a right shift) and T < 2^(MulBits-1) (checked below).
@@ -32,7 +36,13 @@ module proof_rsqrt #(
   output wire [3*MulBits-1:0]   nmul_b_o,
   input  wire [3*ProdBits-1:0]  product_i,
   input  wire [ProdBits-1:0]    interp_i,   // NLUT's slope * rest (bank channel 2, or its own multiplier)
-  output wire [3*VecBits-1:0]   vec_o
+  output wire [3*VecBits-1:0]   vec_o,
+  // ADIST: 1.f * T on one bank channel; |v| in the vector format (>= 0).
+  output wire [MulBits-1:0]     dist_a_o,
+  output wire [MulBits-1:0]     dist_b_o,
+  input  wire [ProdBits-1:0]    dist_product_i,
+  output wire [VecBits-1:0]     length_o,
+  output wire                   length_sat_o
 );
   // s <= 3 * 2^(2 VecBits - 2) < 2^(2 VecBits).
   localparam integer SquareBits = 2 * VecBits;
@@ -120,6 +130,24 @@ module proof_rsqrt #(
       assign vec_o[c*VecBits +: VecBits] = zero_q ? {VecBits{1'b0}} : sat;
     end
   endgenerate
+
+  // ---- ADIST: s = 2^msb (1.f) with 2 VecFracBits fraction bits, 1/sqrt s = T 2^-(TableFracBits
+  // + floor(msb/2) - VecFracBits): |v| 2^VecFracBits = (1.f 2^TableFracBits) T 2^-(2 TableFracBits
+  // - ceil(msb/2)). The shift is at least 2 TableFracBits - VecBits > 0.
+  assign dist_a_o = {{(MulBits-TableFracBits-1){1'b0}}, 1'b1, mant};
+  assign dist_b_o = t_operand;
+  localparam integer DistBaseInt = 2 * TableFracBits;
+  localparam [ShiftBits:0] DistBase = DistBaseInt[ShiftBits:0];
+  localparam [ShiftBits:0] OneShift = 1;
+  wire [ShiftBits:0] msb_wide = {{(ShiftBits+1-MsbBits){1'b0}}, msb};
+  wire [ShiftBits:0] half_up = (msb_wide + OneShift) >> 1;   // ceil(msb/2)
+  wire [ShiftBits:0] dist_shift = DistBase - half_up;
+  wire signed [ProdBits+1:0] dist_twice   = {dist_product_i[ProdBits-1], dist_product_i, 1'b0};
+  wire signed [ProdBits+1:0] dist_bias    = $signed({{(ProdBits+1){1'b0}}, 1'b1} << dist_shift);
+  wire signed [ProdBits+1:0] dist_rounded = (dist_twice + dist_bias) >>> (dist_shift + 1'b1);
+  assign length_sat_o = !zero_q && (dist_rounded > VecMax);
+  assign length_o = zero_q ? {VecBits{1'b0}} : length_sat_o ? VecMax[VecBits-1:0] :
+                    dist_rounded[VecBits-1:0];
 
 `ifndef SYNTHESIS
   // T = 1/sqrt fits the bank's signed operand (true of every shipped profile: T <= 1.0 + one

@@ -90,6 +90,38 @@ pub fn prepare(
     )
 }
 
+/// The first light of `stream` past the paper's light model (a spot cone, distance attenuation
+/// or a local viewer, docs/shading.md), as a message naming the command; `None` if it has none.
+pub fn past_the_paper(stream: &Stream) -> Option<String> {
+    stream.commands.iter().enumerate().find_map(|(i, c)| match c {
+        Command::Define { slot, light } | Command::Redefine { slot, light }
+            if light.has_factor() || light.viewer().is_some() =>
+        {
+            let what = if light.viewer().is_some() {
+                "a local viewer"
+            } else {
+                "a spot cone or distance attenuation"
+            };
+            Some(format!("command {i} ({}) loads slot {slot} with {what}", c.name()))
+        }
+        _ => None,
+    })
+}
+
+/// The refusal of the fully pipelined processors (rtl/proof_pipelined_processor.sv): they have
+/// the paper's light model only, so a stream past it is refused rather than shaded wrongly.
+pub fn check_design(stream: &Stream, design: Design) -> Result<()> {
+    if design == Design::Pipelined {
+        if let Some(m) = past_the_paper(stream) {
+            bail!(
+                "the fully pipelined RTL (Pipelined = 1) has the paper's light model only: {m}; \
+                 the multi-cycle processors (Pipelined = 0) shade it"
+            );
+        }
+    }
+    Ok(())
+}
+
 /// [`prepare`] (with a drain before command `drain` where given) for the processors of `design`.
 pub fn prepare_design(
     stream: &Stream,
@@ -103,6 +135,7 @@ pub fn prepare_design(
     if profile.timing.marker != 0 {
         bail!("the RTL carries new frame / scanline / pixel as flags: profile timing.marker must be 0");
     }
+    check_design(stream, design)?;
     std::fs::create_dir_all(dir)?;
     let layout = BusLayout::new(profile);
     let header = &stream.header;

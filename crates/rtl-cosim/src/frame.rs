@@ -212,6 +212,9 @@ pub fn run(
     if p == 0 {
         bail!("the number of pipelines p must be at least 1");
     }
+    if build.pipelined {
+        crate::expect::check_design(stream, crate::expect::Design::Pipelined)?;
+    }
     // Step 1: the timing model's frame, and each pipeline's share of the stream.
     let config = SimConfig {
         pipelines: p,

@@ -56,6 +56,7 @@ pub fn header(p: &Profile, files: &[(&str, PathBuf)]) -> String {
         ("DotBits", f.dot_bits),
         ("ExpBits", f.exponent_bits),
         ("CounterBits", f.shadow_counter_bits),
+        ("AttFracBits", f.attenuation_frac_bits),
         ("TableFracBits", t.frac_bits),
         ("LogIndexBits", t.log_index_bits),
         ("ExpIndexBits", t.exp_index_bits),
@@ -67,6 +68,10 @@ pub fn header(p: &Profile, files: &[(&str, PathBuf)]) -> String {
         ("CyclesDirSpecular", c.directional_specular),
         ("CyclesPosDiffuse", c.positional_diffuse),
         ("CyclesPosSpecular", c.positional_specular),
+        ("CyclesSpotDiffuse", c.spot_diffuse),
+        ("CyclesSpotSpecular", c.spot_specular),
+        ("CyclesAmbientViewer", c.ambient_viewer),
+        ("CyclesDirSpecularViewer", c.directional_specular_viewer),
         ("CyclesShadow", c.shadow),
         ("CyclesHandover", c.handover),
         ("CyclesLoadWord", c.load_word),
@@ -78,6 +83,8 @@ pub fn header(p: &Profile, files: &[(&str, PathBuf)]) -> String {
         ("LightW", l.light),
         ("IntW", l.intensity),
         ("VecW", l.vec),
+        ("DotW", l.dot),
+        ("AttW", l.att),
     ]
     .iter()
     .map(|(n, v)| (n.to_string(), *v))
@@ -117,7 +124,8 @@ pub fn header(p: &Profile, files: &[(&str, PathBuf)]) -> String {
     s
 }
 
-/// Write `log.hex`, `exp.hex`, `rsqrt_even.hex`, `rsqrt_odd.hex` and `proof_profile.vh` into
+/// Write `log.hex`, `exp.hex`, `rsqrt_even.hex`, `rsqrt_odd.hex`, `recip.hex` (past the paper:
+/// the attenuation unit's `1/(1+x)`) and `proof_profile.vh` into
 /// `dir` (created); returns the files written. Table paths in the header are absolute.
 pub fn write(p: &Profile, dir: &Path) -> io::Result<Vec<PathBuf>> {
     write_relative(p, dir, None)
@@ -136,6 +144,7 @@ pub fn write_relative(p: &Profile, dir: &Path, base: Option<&Path>) -> io::Resul
         ("ExpFile", "exp.hex", &u.exponent.exp),
         ("RsqrtEvenFile", "rsqrt_even.hex", &u.rsqrt.even),
         ("RsqrtOddFile", "rsqrt_odd.hex", &u.rsqrt.odd),
+        ("RecipFile", "recip.hex", &u.attenuation.reciprocal),
     ];
     let mut written = Vec::new();
     let mut files = Vec::new();

@@ -41,6 +41,10 @@ pub struct BusLayout {
     pub vec: u32,
     pub exp: u32,
     pub intensity: u32,
+    /// Past the paper: a value of the dot format, `[0, 1.0]` (`cos c`, the light factor `f`).
+    pub dot: u32,
+    /// Past the paper: an attenuation coefficient `k_c`, `k_l`, `k_q`.
+    pub att: u32,
 }
 
 impl BusLayout {
@@ -52,12 +56,16 @@ impl BusLayout {
             vec: 1 + f.vector_int_bits + f.vector_frac_bits,
             exp: f.exponent_bits,
             intensity: f.intensity_bits + 1,
+            dot: f.dot_bits + 1,
+            att: f.attenuation_int_bits + f.attenuation_frac_bits,
         }
     }
     /// The bus fields in order, LSB first: the Verilog name of each field's offset and its
     /// width. The decoder receives the fields up to `BTag` (`CmdBits`); the processors' bus adds
-    /// `BInt` (`I_in` / `I_out`).
-    pub fn fields(&self) -> [(&'static str, u32); 13] {
+    /// `BInt` (`I_in` / `I_out`) and, past the paper (docs/rtl.md "Past the paper's light
+    /// model"), what processors hand on with a surface: the local viewer's `E` from processor 0
+    /// and a light pair's factor `f` from its diffuse to its specular processor.
+    pub fn fields(&self) -> [(&'static str, u32); 23] {
         [
             ("BOp", 3),                // Op* below
             ("BFlags", 3),             // new pixel, new scanline, new frame
@@ -65,13 +73,23 @@ impl BusLayout {
             ("BLKind", 2),             // LKind* below
             ("BHalf", 1),              // positional: true half vector (docs/interpretations.md, 8)
             ("BOpens", 1),             // shadow polygon opens (+1) / closes (-1)
+            ("BSpot", 1),              // positional: a spot cone (D, s, cos c)
+            ("BAtten", 1),             // positional: distance attenuation (k_c, k_l, k_q)
+            ("BViewer", 1),            // ambient: a local viewer (its eye point in BVecB)
             ("BLInt", 3 * self.light), // I_a / I_d / I_p, 3 channels
             ("BCoef", 9 * self.coef),  // k_a, k_d, k_s, 3 channels each
             ("BVecA", 3 * self.vec),   // surface N; light L or P_p
-            ("BVecB", 3 * self.vec),   // surface P; light H or E
+            ("BVecB", 3 * self.vec),   // surface P; light H or E; ambient the eye point
             ("BM", self.exp),          // highlight exponent m
             ("BTag", TAG_BITS),
+            ("BLDir", 3 * self.vec),   // spot: D
+            ("BLSpotExp", self.exp),   // spot: s
+            ("BLCutoff", self.dot),    // spot: cos c
+            ("BLAtt", 3 * self.att),   // attenuation: k_c, k_l, k_q
             ("BInt", 3 * self.intensity), // I_in / I_out, 3 channels
+            ("BEye", 3 * self.vec),    // surface: E = normalize(eye - P) (processor 0)
+            ("BEyeOn", 1),             // surface: BEye holds E (a local viewer)
+            ("BFactor", self.dot),     // surface: the light factor f (diffuse to specular)
         ]
     }
     /// The offset of field `name` (one of [`BusLayout::fields`]).
@@ -89,7 +107,8 @@ impl BusLayout {
     pub fn cmd_bits(&self) -> u32 {
         self.offset("BInt")
     }
-    /// Bits of the processors' bus (`BusBits`).
+    /// Bits of the processors' bus (`BusBits`): the command word, `I_in` / `I_out` and the
+    /// words processors hand on (`BEye`, `BEyeOn`, `BFactor`).
     pub fn bus_bits(&self) -> u32 {
         self.fields().iter().map(|f| f.1).sum()
     }
@@ -168,15 +187,30 @@ pub fn pack(c: &Command, flags: u64, l: &BusLayout) -> Option<String> {
                     (kind::POSITIONAL, (highlight == Highlight::Half) as u64)
                 }
             };
+            let (spot, attenuation) = match light {
+                LightData::Positional {
+                    spot, attenuation, ..
+                } => (spot, attenuation),
+                _ => (None, None),
+            };
             b.put(kind, 2);
             b.put(half, 1);
             b.skip(1);
+            b.put(spot.is_some() as u64, 1);
+            b.put(attenuation.is_some() as u64, 1);
+            b.put(light.viewer().is_some() as u64, 1);
             for i in light.intensity() {
                 b.put(i.0 as u64, l.light);
             }
             b.skip(9 * l.coef);
             match light {
-                LightData::Ambient { .. } => b.skip(6 * l.vec),
+                LightData::Ambient { viewer, .. } => {
+                    b.skip(3 * l.vec);
+                    match viewer {
+                        Some(eye) => vec3(&mut b, eye),
+                        None => b.skip(3 * l.vec),
+                    }
+                }
                 LightData::Directional {
                     direction,
                     highlight,
@@ -190,9 +224,23 @@ pub fn pack(c: &Command, flags: u64, l: &BusLayout) -> Option<String> {
                     vec3(&mut b, eye);
                 }
             }
+            b.skip(l.exp + TAG_BITS);
+            match spot {
+                Some(sp) => {
+                    vec3(&mut b, sp.direction);
+                    b.put(sp.exponent as u64, l.exp);
+                    b.put(sp.cutoff.0 as u64, l.dot);
+                }
+                None => b.skip(3 * l.vec + l.exp + l.dot),
+            }
+            if let Some(k) = attenuation {
+                for c in k {
+                    b.put(c.0 as u64, l.att);
+                }
+            }
         }
         Command::Object(Object::Surface(s)) => {
-            b.skip(4 + 3 * l.light);
+            b.skip(7 + 3 * l.light);
             for k in s
                 .material
                 .ka
@@ -210,6 +258,7 @@ pub fn pack(c: &Command, flags: u64, l: &BusLayout) -> Option<String> {
         Command::Object(Object::Shadow(s)) => {
             b.skip(3);
             b.put(s.opens as u64, 1);
+            b.skip(3);
             b.skip(3 * l.light + 9 * l.coef + 6 * l.vec + l.exp);
             b.put(s.tag, TAG_BITS);
         }
@@ -292,6 +341,42 @@ mod tests {
         assert_eq!(field(&w, at("BSlot"), SLOT_BITS), 3);
         assert_eq!(field(&w, at("BOpens"), 1), 1);
         assert_eq!(field(&w, at("BTag"), TAG_BITS), 0x42);
-        assert_eq!(l.bus_bits(), l.cmd_bits() + 3 * l.intensity);
+        assert_eq!(
+            l.bus_bits(),
+            l.cmd_bits() + 3 * l.intensity + 3 * l.vec + 1 + l.dot
+        );
+
+        // Past the paper: a spot light with attenuation and an ambient light with a viewer.
+        let spot = proof_stream::Spot {
+            direction: Vector::from_raw([31, -32, 33]),
+            exponent: 0x2a,
+            cutoff: proof_fixed::Dot(0x1234),
+        };
+        let k = [0x401, 0x802, 0xc03].map(proof_fixed::AttenuationCoefficient);
+        let light = LightData::Positional {
+            intensity: [proof_fixed::LightIntensity(5); 3],
+            position: Vector::from_raw([1, 2, 3]),
+            eye: Vector::from_raw([4, 5, 6]),
+            highlight: Highlight::Half,
+            spot: Some(spot),
+            attenuation: Some(k),
+        };
+        let w = pack(&Command::Define { slot: 2, light }, 0, &l).unwrap();
+        assert_eq!(field(&w, at("BLKind"), 2), kind::POSITIONAL);
+        assert_eq!(field(&w, at("BSpot"), 1), 1);
+        assert_eq!(field(&w, at("BAtten"), 1), 1);
+        assert_eq!(field(&w, at("BViewer"), 1), 0);
+        assert_eq!(field(&w, at("BVecB") + 2 * l.vec, l.vec), 6);
+        assert_eq!(field(&w, at("BLDir") + l.vec, l.vec), (-32i64 as u64) & m);
+        assert_eq!(field(&w, at("BLSpotExp"), l.exp), 0x2a);
+        assert_eq!(field(&w, at("BLCutoff"), l.dot), 0x1234);
+        assert_eq!(field(&w, at("BLAtt") + 2 * l.att, l.att), 0xc03);
+        let ambient = LightData::Ambient {
+            intensity: [proof_fixed::LightIntensity(7); 3],
+            viewer: Some(Vector::from_raw([-41, 42, -43])),
+        };
+        let w = pack(&Command::Define { slot: 0, light: ambient }, 0, &l).unwrap();
+        assert_eq!(field(&w, at("BViewer"), 1), 1);
+        assert_eq!(field(&w, at("BVecB") + l.vec, l.vec), 42);
     }
 }

@@ -275,3 +275,62 @@ fn pipelined_rtl_matches_golden_and_timing_models() {
         r.output
     );
 }
+
+/// Past the paper's light model (docs/shading.md, docs/rtl.md "Past the paper's light model"):
+/// the multi-cycle processors on `RandomConfig::past_the_paper()` (a local viewer; one positional
+/// and two spot lights, all attenuated, beside two directional ones), every processor's output
+/// and cycle checked against the golden and timing models, once as drawn (the printed highlight
+/// vector) and once with every positional light's true half vector (the spot specular term's
+/// 13 steps); the lint of the normalizing version; and the fully pipelined design's refusal.
+#[test]
+fn rtl_past_the_paper_matches_golden_and_timing_models() {
+    const SEED_PAST: u64 = 0x5EED_0016;
+    let cfg = RandomConfig {
+        width: 96,
+        height: 96,
+        ..RandomConfig::past_the_paper()
+    };
+    let s = random_stream(SEED_PAST, &cfg);
+    let p = Profile::default_profile();
+    // The fully pipelined processors refuse it (no verilator needed to see that).
+    let refused = prepare_design(
+        &s,
+        &p,
+        &dir().join("past"),
+        "past-pipelined",
+        Mutation::None,
+        None,
+        Design::Pipelined,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        refused.contains("paper's light model only") && refused.contains("local viewer"),
+        "{refused}"
+    );
+    if !verilator::available() {
+        eprintln!("NOTICE: verilator is not installed: the past-the-paper RTL co-simulation is SKIPPED (scripts/install-deps installs it)");
+        return;
+    }
+    let root = verilator::repo_root();
+    let pairs = s.header.light_pairs;
+    let b = verilator::build(&p, &dir().join("past"), SIMPLE_PAIRS, pairs).unwrap();
+    let lint = verilator::lint_with(&root, &b.tables, &["-GNormalize=1", "-GLightPairs=5"]).unwrap();
+    assert!(
+        lint.is_empty(),
+        "verilator --lint-only -Wall (Normalize = 1) is not clean:\n{lint}"
+    );
+    println!("random stream past the paper: seed {SEED_PAST:#x}");
+    check(&b, "past-the-paper", &s, &p, 10_000);
+    // The same stream with the true half vector of every positional light (the loaded E does
+    // not matter: the local viewer's per-object E replaces it).
+    let mut half = s.clone();
+    for c in &mut half.commands {
+        if let proof_stream::Command::Define { light, .. } | proof_stream::Command::Redefine { light, .. } = c {
+            if let proof_stream::LightData::Positional { highlight, .. } = light {
+                *highlight = proof_stream::Highlight::Half;
+            }
+        }
+    }
+    check(&b, "past-the-paper-half", &half, &p, 10_000);
+}
