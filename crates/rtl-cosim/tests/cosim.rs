@@ -333,4 +333,24 @@ fn rtl_past_the_paper_matches_golden_and_timing_models() {
         }
     }
     check(&b, "past-the-paper-half", &half, &p, 10_000);
+
+    // The checker sees the attenuation: a wrong entry of the RTL's reciprocal table (the
+    // golden model keeps the right one) must be caught.
+    let prep = prepare(&s, &p, &dir().join("past"), "past-mutant-recip", Mutation::None).unwrap();
+    let recip = b.tables.join("recip.hex");
+    let good = std::fs::read_to_string(&recip).unwrap();
+    let mut lines: Vec<String> = good.lines().map(String::from).collect();
+    // Segment 8 of 32 (line 0 is a comment): base bit 6, 2^-9 of 1/(1 + f).
+    let word = u64::from_str_radix(&lines[9], 16).unwrap() ^ (1 << 6);
+    lines[9] = format!("{word:0w$x}", w = lines[9].len());
+    std::fs::write(&recip, lines.join("\n") + "\n").unwrap();
+    let r = verilator::run(&b, &prep.cmd, &prep.exp, true);
+    std::fs::write(&recip, good).unwrap();
+    let r = r.unwrap();
+    println!("wrong reciprocal entry: {}", r.output.trim());
+    assert!(
+        !r.passed && r.output.contains("MISMATCH") && r.output.contains("field=I_out"),
+        "{}",
+        r.output
+    );
 }
