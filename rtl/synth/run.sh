@@ -16,6 +16,9 @@
 #   rtl/synth/run.sh smoke                             # CI: one processor, Yosys only (Debian's)
 #   PROOF_SYNTH_PARTIAL=1 PROOF_SYNTH_ONLY=none rtl/synth/run.sh   # tables from the rows there are
 #   PROOF_SYNTH_PNR=0 PROOF_SYNTH_FAMILY=ecp5 PROOF_SYNTH_ONLY=pipe-norm-r10-pipelined rtl/synth/run.sh   # Yosys only
+#   PROOF_SYNTH_RTL=target/base-rtl/rtl PROOF_SYNTH_TABLES=target/base-rtl/tables ...   # another RTL
+#       tree (e.g. an earlier commit's, `git archive COMMIT rtl | tar -x -C target/base-rtl`) with
+#       its own generated tables (that commit's `proof tables --relative-to .`), for comparisons
 # Needs cargo (for the tables; or PROOF_CLI=path/to/proof); yosys, nextpnr-ice40, fpga-icestorm (scripts/install-deps);
 # python3 with venv and pip for the ECP5 tools.
 set -euo pipefail
@@ -27,12 +30,16 @@ mkdir -p "$out/rows"
 out=$(realpath --relative-to="$root" "$out")
 case $out in ..*|/*) echo "run.sh: PROOF_SYNTH_DIR must lie inside the repository (the WebAssembly tools see only it)" >&2; exit 2;; esac
 # Table paths relative to the repository root: every tool runs there.
-${PROOF_CLI:-cargo run -q --release -p proof-cli --} tables --profile "$profile" --out "$out/tables" --relative-to . >/dev/null
+rtl=${PROOF_SYNTH_RTL:-rtl}
+tables=${PROOF_SYNTH_TABLES:-$out/tables}
+if [[ -z ${PROOF_SYNTH_TABLES:-} ]]; then
+  ${PROOF_CLI:-cargo run -q --release -p proof-cli --} tables --profile "$profile" --out "$tables" --relative-to . >/dev/null
+fi
 
 # The one file list (rtl/proof.f) and the synthesis wrapper.
-mapfile -t src < <(grep -v -e '^//' -e '^\s*$' rtl/proof.f | sed 's|^|rtl/|')
-src+=(rtl/synth/proof_synth_top.sv)
-read_rtl="read_verilog -sv -defer -I rtl -I $out/tables ${src[*]}"
+mapfile -t src < <(grep -v -e '^//' -e '^\s*$' "$rtl/proof.f" | sed "s|^|$rtl/|")
+src+=("$rtl/synth/proof_synth_top.sv")
+read_rtl="read_verilog -sv -defer -I $rtl -I $tables ${src[*]}"
 
 # CI's smoke synthesis: the largest processor (specular, including normalization) through
 # Debian's Yosys synth_ecp5 (PROOF_SMOKE_FAMILIES="ecp5 ice40" adds synth_ice40), no place and
@@ -55,6 +62,8 @@ designs=(
   "diff-simple|-chparam Unit 0 -chparam Normalize 0 -chparam Index 1|diffuse processor, without normalization"
   "amb-simple|-chparam Unit 0 -chparam Normalize 0 -chparam Index 0|ambient processor, without normalization"
   "spec-norm|-chparam Unit 0 -chparam Normalize 1 -chparam Index 2|specular processor, including normalization"
+  "diff-norm|-chparam Unit 0 -chparam Normalize 1 -chparam Index 1|diffuse processor, including normalization"
+  "amb-norm|-chparam Unit 0 -chparam Normalize 1 -chparam Index 0|ambient processor, including normalization"
   "pipe-simple-r1|-chparam Unit 1 -chparam Normalize 0 -chparam LightPairs 1|pipeline R = 1 (3 processors), without normalization"
   "pipe-norm-r1|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 1|pipeline P + R = 1 (3 processors), including normalization"
   "spec-norm-lm|-chparam Unit 0 -chparam Normalize 1 -chparam Index 2 -chparam LookupMuls 1|specular processor, including normalization, lookups on own multipliers (LookupMuls)"
@@ -70,7 +79,7 @@ designs=(
 devices=(
   "ice40|hx8k|--hx8k --package ct256||spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
   "ice40|up5k|--up5k --package sg48|-dsp|spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
-  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined"
+  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined"
 )
 
 venv_bin=""

@@ -98,6 +98,10 @@ pub fn header(p: &Profile, files: &[(&str, PathBuf)]) -> String {
         at += w;
     }
     ints.push(("BusBits".into(), at));
+    // Past the paper: a load's fields beyond Table 2, on fields a load leaves free.
+    for (name, o, _, _) in l.load_fields() {
+        ints.push((name.into(), o));
+    }
     for (name, v) in &ints {
         let _ = writeln!(s, "localparam integer {name:<24} = {v},");
     }

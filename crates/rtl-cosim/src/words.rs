@@ -65,7 +65,19 @@ impl BusLayout {
     /// `BInt` (`I_in` / `I_out`) and, past the paper (docs/rtl.md "Past the paper's light
     /// model"), what processors hand on with a surface: the local viewer's `E` from processor 0
     /// and a light pair's factor `f` from its diffuse to its specular processor.
-    pub fn fields(&self) -> [(&'static str, u32); 23] {
+    pub fn fields(&self) -> [(&'static str, u32); 20] {
+        let f = self.primary();
+        let more = self.load_fields().iter().filter(|l| l.3).map(|l| l.2).sum();
+        let mut v = [("", 0); 20];
+        // BLMore, before BInt: load fields that fit no free field (none in a shipped profile).
+        v[..15].copy_from_slice(&f[..15]);
+        v[15] = ("BLMore", more);
+        v[16..].copy_from_slice(&f[15..]);
+        v
+    }
+
+    /// [`BusLayout::fields`] but `BLMore`.
+    fn primary(&self) -> [(&'static str, u32); 19] {
         [
             ("BOp", 3),                // Op* below
             ("BFlags", 3),             // new pixel, new scanline, new frame
@@ -82,18 +94,59 @@ impl BusLayout {
             ("BVecB", 3 * self.vec),   // surface P; light H or E; ambient the eye point
             ("BM", self.exp),          // highlight exponent m
             ("BTag", TAG_BITS),
-            ("BLDir", 3 * self.vec),   // spot: D
-            ("BLSpotExp", self.exp),   // spot: s
-            ("BLCutoff", self.dot),    // spot: cos c
-            ("BLAtt", 3 * self.att),   // attenuation: k_c, k_l, k_q
             ("BInt", 3 * self.intensity), // I_in / I_out, 3 channels
             ("BEye", 3 * self.vec),    // surface: E = normalize(eye - P) (processor 0)
             ("BEyeOn", 1),             // surface: BEye holds E (a local viewer)
             ("BFactor", self.dot),     // surface: the light factor f (diffuse to specular)
         ]
     }
-    /// The offset of field `name` (one of [`BusLayout::fields`]).
+    /// Past the paper: what a load carries beyond Table 2, `(name, offset, width, in BLMore)`.
+    /// A load has no material, `m` or tag, so these ride on those fields (`BCoef`, then `BM`
+    /// and `BTag`, which lie side by side), each where it first fits in that order; one that
+    /// fits in neither goes to `BLMore` before `BInt` (no shipped profile has one). This keeps
+    /// the bus, registered in every processor, 65 bits wider than the paper's, not 187.
+    pub fn load_fields(&self) -> Vec<(&'static str, u32, u32, bool)> {
+        let at = |name: &str| {
+            let mut o = 0;
+            for (n, w) in self.primary() {
+                if n == name {
+                    return (o, w);
+                }
+                o += w;
+            }
+            unreachable!("{name}")
+        };
+        let (coef, coef_w) = at("BCoef");
+        let (m, m_w) = at("BM");
+        let (more, _) = at("BInt");
+        // Free spans [from, to) and the cursor of BLMore.
+        let mut spans = [(coef, coef + coef_w), (m, m + m_w + TAG_BITS)];
+        let mut more_at = more;
+        [
+            ("BLDir", 3 * self.vec),   // spot: D
+            ("BLSpotExp", self.exp),   // spot: s
+            ("BLCutoff", self.dot),    // spot: cos c
+            ("BLAtt", 3 * self.att),   // attenuation: k_c, k_l, k_q
+        ]
+        .into_iter()
+        .map(|(name, w)| match spans.iter_mut().find(|s| s.1 - s.0 >= w) {
+            Some(s) => {
+                s.0 += w;
+                (name, s.0 - w, w, false)
+            }
+            None => {
+                more_at += w;
+                (name, more_at - w, w, true)
+            }
+        })
+        .collect()
+    }
+
+    /// The offset of field `name` (one of [`BusLayout::fields`] or [`BusLayout::load_fields`]).
     pub fn offset(&self, name: &str) -> u32 {
+        if let Some(l) = self.load_fields().iter().find(|l| l.0 == name) {
+            return l.1;
+        }
         let mut at = 0;
         for (n, w) in self.fields() {
             if n == name {
@@ -139,6 +192,12 @@ impl Bits {
     }
     fn skip(&mut self, w: u32) {
         self.at += w;
+    }
+    /// `put` at bit `at`, the cursor left where it was.
+    fn put_at(&mut self, at: u32, v: u64, w: u32) {
+        let cursor = std::mem::replace(&mut self.at, at);
+        self.put(v, w);
+        self.at = cursor;
     }
     fn hex(&self, n: u32) -> String {
         let digits = n.div_ceil(4);
@@ -224,18 +283,17 @@ pub fn pack(c: &Command, flags: u64, l: &BusLayout) -> Option<String> {
                     vec3(&mut b, eye);
                 }
             }
-            b.skip(l.exp + TAG_BITS);
-            match spot {
-                Some(sp) => {
-                    vec3(&mut b, sp.direction);
-                    b.put(sp.exponent as u64, l.exp);
-                    b.put(sp.cutoff.0 as u64, l.dot);
+            // Past the paper: on the fields a load leaves free (BusLayout::load_fields).
+            if let Some(sp) = spot {
+                for (i, c) in sp.direction.raw().into_iter().enumerate() {
+                    b.put_at(l.offset("BLDir") + i as u32 * l.vec, c as i64 as u64, l.vec);
                 }
-                None => b.skip(3 * l.vec + l.exp + l.dot),
+                b.put_at(l.offset("BLSpotExp"), sp.exponent as u64, l.exp);
+                b.put_at(l.offset("BLCutoff"), sp.cutoff.0 as u64, l.dot);
             }
             if let Some(k) = attenuation {
-                for c in k {
-                    b.put(c.0 as u64, l.att);
+                for (i, c) in k.into_iter().enumerate() {
+                    b.put_at(l.offset("BLAtt") + i as u32 * l.att, c.0 as u64, l.att);
                 }
             }
         }
@@ -378,5 +436,29 @@ mod tests {
         let w = pack(&Command::Define { slot: 0, light: ambient }, 0, &l).unwrap();
         assert_eq!(field(&w, at("BViewer"), 1), 1);
         assert_eq!(field(&w, at("BVecB") + l.vec, l.vec), 42);
+        // Every shipped profile's load fields ride on free fields: none in BLMore, none over
+        // what a load uses (BLInt, BVecA, BVecB), none over another.
+        for name in ["paper", "wide", "narrow"] {
+            let l = BusLayout::new(&Profile::load(name).unwrap());
+            let used = [
+                (l.offset("BLInt"), l.offset("BCoef")),
+                (l.offset("BVecA"), l.offset("BM")),
+            ];
+            let spans: Vec<(u32, u32)> = l
+                .load_fields()
+                .iter()
+                .map(|f| {
+                    assert!(!f.3, "{name}: {} in BLMore", f.0);
+                    (f.1, f.1 + f.2)
+                })
+                .collect();
+            for (i, a) in spans.iter().enumerate() {
+                for b in spans[i + 1..].iter().chain(&used) {
+                    assert!(a.1 <= b.0 || b.1 <= a.0, "{name}: {a:?} overlaps {b:?}");
+                }
+                assert!(a.1 <= l.cmd_bits(), "{name}");
+            }
+            assert_eq!(l.offset("BLMore"), l.offset("BInt"));
+        }
     }
 }
