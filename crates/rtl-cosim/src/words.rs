@@ -104,7 +104,7 @@ impl BusLayout {
     /// A load has no material, `m` or tag, so these ride on those fields (`BCoef`, then `BM`
     /// and `BTag`, which lie side by side), each where it first fits in that order; one that
     /// fits in neither goes to `BLMore` before `BInt` (no shipped profile has one). This keeps
-    /// the bus, registered in every processor, 65 bits wider than the paper's, not 187.
+    /// the bus, registered in every processor, 68 bits wider than the paper's (403 bits, paper profile), not 190.
     pub fn load_fields(&self) -> Vec<(&'static str, u32, u32, bool)> {
         let at = |name: &str| {
             let mut o = 0;
