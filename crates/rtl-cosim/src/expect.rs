@@ -93,19 +93,26 @@ pub fn prepare(
 /// The first light of `stream` past the paper's light model (a spot cone, distance attenuation
 /// or a local viewer, docs/shading.md), as a message naming the command; `None` if it has none.
 pub fn past_the_paper(stream: &Stream) -> Option<String> {
-    stream.commands.iter().enumerate().find_map(|(i, c)| match c {
-        Command::Define { slot, light } | Command::Redefine { slot, light }
-            if light.has_factor() || light.viewer().is_some() =>
-        {
-            let what = if light.viewer().is_some() {
-                "a local viewer"
-            } else {
-                "a spot cone or distance attenuation"
-            };
-            Some(format!("command {i} ({}) loads slot {slot} with {what}", c.name()))
-        }
-        _ => None,
-    })
+    stream
+        .commands
+        .iter()
+        .enumerate()
+        .find_map(|(i, c)| match c {
+            Command::Define { slot, light } | Command::Redefine { slot, light }
+                if light.has_factor() || light.viewer().is_some() =>
+            {
+                let what = if light.viewer().is_some() {
+                    "a local viewer"
+                } else {
+                    "a spot cone or distance attenuation"
+                };
+                Some(format!(
+                    "command {i} ({}) loads slot {slot} with {what}",
+                    c.name()
+                ))
+            }
+            _ => None,
+        })
 }
 
 /// The refusal of the fully pipelined processors (rtl/proof_pipelined_processor.sv): they have

@@ -95,9 +95,9 @@ impl BusLayout {
             ("BM", self.exp),          // highlight exponent m
             ("BTag", TAG_BITS),
             ("BInt", 3 * self.intensity), // I_in / I_out, 3 channels
-            ("BEye", 3 * self.vec),    // surface: E = normalize(eye - P) (processor 0)
-            ("BEyeOn", 1),             // surface: BEye holds E (a local viewer)
-            ("BFactor", self.dot),     // surface: the light factor f (diffuse to specular)
+            ("BEye", 3 * self.vec),       // surface: E = normalize(eye - P) (processor 0)
+            ("BEyeOn", 1),                // surface: BEye holds E (a local viewer)
+            ("BFactor", self.dot),        // surface: the light factor f (diffuse to specular)
         ]
     }
     /// Past the paper: what a load carries beyond Table 2, `(name, offset, width, in BLMore)`.
@@ -123,22 +123,24 @@ impl BusLayout {
         let mut spans = [(coef, coef + coef_w), (m, m + m_w + TAG_BITS)];
         let mut more_at = more;
         [
-            ("BLDir", 3 * self.vec),   // spot: D
-            ("BLSpotExp", self.exp),   // spot: s
-            ("BLCutoff", self.dot),    // spot: cos c
-            ("BLAtt", 3 * self.att),   // attenuation: k_c, k_l, k_q
+            ("BLDir", 3 * self.vec), // spot: D
+            ("BLSpotExp", self.exp), // spot: s
+            ("BLCutoff", self.dot),  // spot: cos c
+            ("BLAtt", 3 * self.att), // attenuation: k_c, k_l, k_q
         ]
         .into_iter()
-        .map(|(name, w)| match spans.iter_mut().find(|s| s.1 - s.0 >= w) {
-            Some(s) => {
-                s.0 += w;
-                (name, s.0 - w, w, false)
-            }
-            None => {
-                more_at += w;
-                (name, more_at - w, w, true)
-            }
-        })
+        .map(
+            |(name, w)| match spans.iter_mut().find(|s| s.1 - s.0 >= w) {
+                Some(s) => {
+                    s.0 += w;
+                    (name, s.0 - w, w, false)
+                }
+                None => {
+                    more_at += w;
+                    (name, more_at - w, w, true)
+                }
+            },
+        )
         .collect()
     }
 
@@ -433,7 +435,15 @@ mod tests {
             intensity: [proof_fixed::LightIntensity(7); 3],
             viewer: Some(Vector::from_raw([-41, 42, -43])),
         };
-        let w = pack(&Command::Define { slot: 0, light: ambient }, 0, &l).unwrap();
+        let w = pack(
+            &Command::Define {
+                slot: 0,
+                light: ambient,
+            },
+            0,
+            &l,
+        )
+        .unwrap();
         assert_eq!(field(&w, at("BViewer"), 1), 1);
         assert_eq!(field(&w, at("BVecB") + l.vec, l.vec), 42);
         // Every shipped profile's load fields ride on free fields: none in BLMore, none over

@@ -315,7 +315,8 @@ fn rtl_past_the_paper_matches_golden_and_timing_models() {
     let root = verilator::repo_root();
     let pairs = s.header.light_pairs;
     let b = verilator::build(&p, &dir().join("past"), SIMPLE_PAIRS, pairs).unwrap();
-    let lint = verilator::lint_with(&root, &b.tables, &["-GNormalize=1", "-GLightPairs=5"]).unwrap();
+    let lint =
+        verilator::lint_with(&root, &b.tables, &["-GNormalize=1", "-GLightPairs=5"]).unwrap();
     assert!(
         lint.is_empty(),
         "verilator --lint-only -Wall (Normalize = 1) is not clean:\n{lint}"
@@ -326,7 +327,9 @@ fn rtl_past_the_paper_matches_golden_and_timing_models() {
     // not matter: the local viewer's per-object E replaces it).
     let mut half = s.clone();
     for c in &mut half.commands {
-        if let proof_stream::Command::Define { light, .. } | proof_stream::Command::Redefine { light, .. } = c {
+        if let proof_stream::Command::Define { light, .. }
+        | proof_stream::Command::Redefine { light, .. } = c
+        {
             if let proof_stream::LightData::Positional { highlight, .. } = light {
                 *highlight = proof_stream::Highlight::Half;
             }
@@ -336,7 +339,14 @@ fn rtl_past_the_paper_matches_golden_and_timing_models() {
 
     // The checker sees the attenuation: a wrong entry of the RTL's reciprocal table (the
     // golden model keeps the right one) must be caught.
-    let prep = prepare(&s, &p, &dir().join("past"), "past-mutant-recip", Mutation::None).unwrap();
+    let prep = prepare(
+        &s,
+        &p,
+        &dir().join("past"),
+        "past-mutant-recip",
+        Mutation::None,
+    )
+    .unwrap();
     let recip = b.tables.join("recip.hex");
     let good = std::fs::read_to_string(&recip).unwrap();
     let mut lines: Vec<String> = good.lines().map(String::from).collect();
