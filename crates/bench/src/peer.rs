@@ -179,8 +179,11 @@ impl Peer {
         };
         std::fs::create_dir_all(dir)
             .map_err(|e| fail(format!("cannot create {}: {e}", dir.display())))?;
-        // Compile to a private name and rename, so that concurrent builds never run half a file.
-        let tmp = dir.join(format!("peer.{}.tmp", std::process::id()));
+        // Compile to a private name and rename, so that concurrent builds never run half a file;
+        // the name is private to the thread too (two tests of one binary build side by side).
+        static BUILD: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = BUILD.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp = dir.join(format!("peer.{}.{n}.tmp", std::process::id()));
         let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
         let out = Command::new(&cc)
             .args(["-O2", "-std=c11", "-Wall", "-Wextra", "-o"])
