@@ -110,10 +110,10 @@ fn unknown_light_type() {
     refused(
         &doc(
             "simple",
-            r#"[{"type": "spot", "intensity": [1, 1, 1]}]"#,
+            r#"[{"type": "area", "intensity": [1, 1, 1]}]"#,
             "",
         ),
-        &["lights[0]", "spot"],
+        &["lights[0]", "area"],
     );
 }
 
