@@ -290,16 +290,14 @@ struct Context_<'a> {
 
 /// Table 5 for a frame's pixels, lights and measured `o` (surfaces and shadow polygons).
 fn formula(f: &FrameReport, stream: &Stream, profile: &Profile, fps: f64) -> Option<CostModel> {
-    let (r, p) = f.lights;
+    let (r, p, spot) = f.lights;
     let input = CostInput {
         pixels: f.pixels.max(1) as f64,
         fps,
         directional: r,
-        // Spot lights counted among the positional ones: Table 5's P with the positional
-        // pair's cycles (the same as a spot pair's in every built-in profile).
         positional: p,
-        spot: 0,
-        local_viewer: false,
+        spot,
+        local_viewer: f.local_viewer,
         objects: f.objects_mean(),
         clock_mhz: profile.timing.clock_mhz,
         version: stream.header.processor,
@@ -353,8 +351,18 @@ fn text(c: &Context_, single: &Report, results: &[FrameResult]) -> String {
         let par = r.parallel;
         let _ = writeln!(
             s,
-            "\nframe {}: {} x {}, {} pixels, R = {}, P = {}",
-            f.frame, f.width, f.height, f.pixels, f.lights.0, f.lights.1
+            "\nframe {}: {} x {}, {} pixels, R = {}, P = {}{}{}",
+            f.frame,
+            f.width,
+            f.height,
+            f.pixels,
+            f.lights.0,
+            f.lights.1,
+            match f.lights.2 {
+                0 => String::new(),
+                s => format!(", S = {s} (spot lights)"),
+            },
+            if f.local_viewer { ", local viewer" } else { "" }
         );
         let px = f.pixels.max(1) as f64;
         let _ = writeln!(
@@ -488,6 +496,8 @@ fn json(c: &Context_, single: &Report, results: &[FrameResult]) -> serde_json::V
                 "loads": f.loads,
                 "directional": f.lights.0,
                 "positional": f.lights.1,
+                "spot": f.lights.2,
+                "local_viewer": f.local_viewer,
                 "objects_per_pixel": f.objects_mean(),
                 "objects_histogram": f.objects_per_pixel,
                 "beat": f.beat,

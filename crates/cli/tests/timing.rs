@@ -308,7 +308,10 @@ fn simulate_without_arguments_renders_the_demo() {
         text.starts_with("demo: processor including normalization, 21 processors"),
         "{text}"
     );
-    assert!(text.contains("16 x 16, 256 pixels, R = 5, P = 5"), "{text}");
+    assert!(
+        text.contains("16 x 16, 256 pixels, R = 5, P = 4, S = 1 (spot lights)"),
+        "{text}"
+    );
 }
 
 #[test]

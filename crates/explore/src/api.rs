@@ -573,33 +573,18 @@ impl Explorer {
                 s.busy as f64 / all as f64
             })
             .collect();
-        // 3. Table 5 with the frame's M, R, P and o.
-        // Spot lights: positional lights with a cone or attenuation (a light factor).
-        let (mut dir, mut pos, mut spot) = (0, 0, 0);
-        for l in frame.lights() {
-            match l {
-                WorldLight::Directional { .. } => dir += 1,
-                WorldLight::Positional {
-                    spot: cone,
-                    attenuation,
-                    ..
-                } => {
-                    pos += 1;
-                    spot +=
-                        (cone.is_some_and(|c| c.cutoff != 180.0) || attenuation.is_some()) as u32;
-                }
-                WorldLight::Ambient { .. } => {}
-            }
-        }
+        // 3. Table 5 with the frame's M, R, P, S and o, the lights as the timing model
+        // counted them in the stream.
+        let (dir, pos, spot) = fr.lights;
         let pixels = scene.image.width as f64 * scene.image.height as f64;
         let objects = (r.stats.surfaces + r.stats.shadows) as f64 / pixels.max(1.0);
         let input = CostInput {
             pixels,
             fps: 30.0,
             directional: dir,
-            positional: pos - spot,
+            positional: pos,
             spot,
-            local_viewer: scene.shading.viewer == proof_scene::Viewer::Local,
+            local_viewer: fr.local_viewer,
             objects,
             clock_mhz: timing.clock_mhz,
             version: frame.header().processor,
@@ -607,7 +592,7 @@ impl Explorer {
         let t5 = table5(&input, timing).map_err(|e| Refused(e.to_string()))?;
         Ok(json!({
             "table5": {
-                "M": pixels, "fps": 30, "R": dir, "P": pos - spot, "S": spot, "o": objects,
+                "M": pixels, "fps": 30, "R": dir, "P": pos, "S": spot, "o": objects,
                 "clock_mhz": timing.clock_mhz,
                 "version": frame.header().processor.name(),
                 "cycle_ns": t5.cycle_ns,

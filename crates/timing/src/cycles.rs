@@ -137,13 +137,14 @@ impl Cycles {
         &self.slots
     }
 
-    /// `(R, P)`: the directional and positional lights loaded now (spot lights among the
-    /// positional ones).
-    pub fn lights(&self) -> (u32, u32) {
+    /// `(R, P, S)`: the directional, positional and (past the paper) spot lights loaded now,
+    /// a positional light with a cone or attenuation counted as a spot light.
+    pub fn lights(&self) -> (u32, u32, u32) {
         let count = |k| self.slots.iter().filter(|s| **s == k).count() as u32;
         (
             count(SlotKind::Directional),
-            count(SlotKind::Positional) + count(SlotKind::Spot),
+            count(SlotKind::Positional),
+            count(SlotKind::Spot),
         )
     }
 

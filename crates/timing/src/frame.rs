@@ -169,8 +169,10 @@ pub struct FrameReport {
     pub shadows: u64,
     /// Define, redefine and delete commands.
     pub loads: u64,
-    /// `(R, P)` loaded when the frame began.
-    pub lights: (u32, u32),
+    /// `(R, P, S)` loaded when the frame began (`Cycles::lights`).
+    pub lights: (u32, u32, u32),
+    /// Whether a local viewer's eye point was loaded when the frame began (past the paper).
+    pub local_viewer: bool,
     /// The beat (slowest processor per surface, with hand-over) when the frame began.
     pub beat: u32,
     /// The empty-pipeline latency of a surface when the frame began.
@@ -287,6 +289,7 @@ impl Run {
                 shadows: 0,
                 loads: 0,
                 lights: cycles.lights(),
+                local_viewer: cycles.local_viewer(),
                 beat,
                 surface_latency: cycles.latency(),
                 cycles: 0,
