@@ -1,8 +1,9 @@
 //! The lane kernels alone, one core: `cargo run --release -p proof-bench --example kernels --
-//! [WIDTH] [RUNS] [R] [P] [THREADS]` shades a WIDTH × WIDTH paper workload (o = 3, R = P = 5; default 256) RUNS
+//! [WIDTH] [RUNS] [R] [P] [THREADS] [spots]` shades a WIDTH × WIDTH paper workload (o = 3, R = P = 5; default 256) RUNS
 //! times (default 15) per path and SIMD level (`PROOF_SIMD` for one) and prints the minimum and
 //! median nanoseconds per fragment: the kernels' own speed, with no peer and no second core,
 //! for comparing kernel changes on a shared machine (the minimum is the least disturbed run).
+//! `spots`: the positional lights made spot lights with attenuation (`Workload::with_spots`).
 
 use proof_bench::fast::{bench_levels, prepare_exact, prepare_float};
 use proof_bench::{Workload, PAPER_SEED};
@@ -22,13 +23,26 @@ fn main() {
     let threads: usize = args
         .next()
         .map_or(1, |s| s.parse().expect("THREADS: a number"));
-    let w = Workload::new(side, side, 3, r, p, PAPER_SEED);
+    let spots = match args.next().as_deref() {
+        None => false,
+        Some("spots") => true,
+        Some(other) => panic!("the sixth argument is `spots` or nothing, not {other:?}"),
+    };
+    let mut w = Workload::new(side, side, 3, r, p, PAPER_SEED);
+    if spots {
+        w = w.with_spots();
+    }
     let profile = Profile::load("paper").expect("the paper profile");
     let frags = w.fragments() as f64;
     println!(
-        "CPU: {}; {} fragments, {threads} thread(s)",
+        "CPU: {}; {} fragments, {threads} thread(s){}",
         proof_bench::measure::cpu_model(),
-        w.fragments()
+        w.fragments(),
+        if spots {
+            ", the positional lights spot lights with attenuation"
+        } else {
+            ""
+        }
     );
     for simd in bench_levels() {
         for (name, prepare) in [

@@ -13,7 +13,7 @@ use proof_fixed::Profile;
 use proof_stream::random::Rng;
 use proof_stream::{
     Command, EncodeError, Encoder, Header, Highlight, Object, ProcessorVersion, Stream, WorldLight,
-    WorldSurface, FORMAT_VERSION,
+    WorldSpot, WorldSurface, FORMAT_VERSION,
 };
 use std::ops::Range;
 use std::path::Path;
@@ -133,6 +133,30 @@ impl Workload {
             normals,
             points,
         }
+    }
+
+    /// Past the paper (docs/shading.md): every positional light made a spot light aimed at the
+    /// cube's centre (exponent 8, cutoff 60°) with attenuation `[1, 0.5, 0.25]`, so that every
+    /// positional pair runs the light factor's steps; for the cost of those steps in the fast
+    /// paths (`kernels -- … spots`).
+    pub fn with_spots(mut self) -> Workload {
+        for l in &mut self.lights {
+            if let WorldLight::Positional {
+                position,
+                spot,
+                attenuation,
+                ..
+            } = l
+            {
+                *spot = Some(WorldSpot {
+                    direction: position.map(|c| -c),
+                    exponent: 8.0,
+                    cutoff: 60.0,
+                });
+                *attenuation = Some([1.0, 0.5, 0.25]);
+            }
+        }
+        self
     }
 
     /// Fragments: `width · height · objects_per_pixel`.
