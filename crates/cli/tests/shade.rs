@@ -279,3 +279,33 @@ fn spot_light_attenuation_and_local_viewer() {
         "{err}"
     );
 }
+
+/// A spot light's exponent and direction are checked with or without a cone (cutoff 180, the
+/// default, is none): OpenGL refuses a bad `GL_SPOT_EXPONENT` at any cutoff.
+#[test]
+fn a_spot_without_a_cone_still_refuses_a_bad_exponent() {
+    let spot = |extra: &str| {
+        doc(
+            "normalizing",
+            &format!(
+                r#"[{{"type": "spot", "position": [0, 1, 0], "intensity": [1, 1, 1], {extra}}}]"#
+            ),
+            "",
+        )
+    };
+    refused(
+        &spot(r#""direction": [0, -1, 0], "exponent": 1e9"#),
+        &["lights[0].exponent", "1000000000", "integer"],
+    );
+    refused(
+        &spot(r#""direction": [0, -1, 0], "exponent": 2.5"#),
+        &["lights[0].exponent", "2.5"],
+    );
+    // A zero direction is refused only where a cone uses it.
+    refused(
+        &spot(r#""direction": [0, 0, 0], "cutoff": 45"#),
+        &["lights[0].direction", "zero vector"],
+    );
+    let (code, _, err) = proof(&["shade"], &spot(r#""direction": [0, 0, 0]"#));
+    assert_eq!(code, 0, "{err}");
+}

@@ -311,14 +311,13 @@ impl Encoder {
         }
     }
 
-    /// A spot cone's data; a cutoff of 180° is no cone (a point light).
+    /// A spot cone's data; a cutoff of 180° is no cone (a point light). The exponent and
+    /// the direction are checked with or without a cone (OpenGL refuses a bad exponent at any
+    /// cutoff), the direction's length only where a cone uses it.
     fn spot(&self, s: &WorldSpot) -> Result<Option<Spot>, EncodeError> {
         let f = &self.profile.formats;
         finite("spot cutoff", &[s.cutoff])?;
-        if s.cutoff == 180.0 {
-            return Ok(None);
-        }
-        if !(0.0..=90.0).contains(&s.cutoff) {
+        if s.cutoff != 180.0 && !(0.0..=90.0).contains(&s.cutoff) {
             return Err(err(
                 "cutoff",
                 format!("{} degrees: a spot cutoff is in [0, 90], or 180 for no cone (as GL_SPOT_CUTOFF)", s.cutoff),
@@ -334,6 +333,10 @@ impl Encoder {
                 "exponent",
                 format!("{} must be an integer in [0, {s_max}] (the spot exponent is an integer of the exponent format, as m)", s.exponent),
             ));
+        }
+        finite("spot direction", &s.direction)?;
+        if s.cutoff == 180.0 {
+            return Ok(None);
         }
         let d = unit("direction", s.direction)?;
         Ok(Some(Spot {
