@@ -25,19 +25,25 @@ fn png(frame: &Frame, scene: &Scene) -> Vec<u8> {
     bytes
 }
 
-#[test]
-fn every_level_renders_the_same_png() {
-    let mut scene = Scene::demo().unwrap();
-    (scene.image.width, scene.image.height, scene.image.samples) = (120, 96, 4);
+/// `scene` at every level the CPU has, exact and float, against the portable level's PNG,
+/// and the portable exact PNG against the golden model's; `tag` names the failure evidence.
+/// The exact lanes must shade the frame's lights themselves (not hand them to the golden
+/// model), so that the comparison tests the lanes.
+fn levels_agree(mut scene: Scene, tag: &str) {
     let profile = Profile::load("paper").unwrap();
     let portable = Simd::new(Level::Portable).unwrap();
     for choice in [ShadingChoice::Exact, ShadingChoice::Float] {
         scene.shading.choice = choice;
         let frame = |simd| Frame::new(&scene, &profile, true).unwrap().with_simd(simd);
-        let want = png(&frame(portable), &scene);
+        let f = frame(portable);
+        let want = png(&f, &scene);
         if choice == ShadingChoice::Exact {
+            let fast = proof_fast::FastPipeline::new(&profile);
+            assert!(
+                fast.loaded(f.header(), f.defines().iter()).is_some(),
+                "{tag}: the lanes refuse the frame's lights"
+            );
             // The portable lanes are the golden model's integers (the PNG of its entries).
-            let f = frame(portable);
             let golden = f
                 .shade(
                     Options {
@@ -57,19 +63,31 @@ fn every_level_renders_the_same_png() {
             )
             .unwrap();
             // The golden model's image is the expected one.
-            proof_filter::evidence::assert_png("levels-exact-portable", &want, &bytes, None);
+            proof_filter::evidence::assert_png(
+                &format!("{tag}-exact-portable"),
+                &want,
+                &bytes,
+                None,
+            );
         }
         for simd in Simd::available() {
             let got = png(&frame(simd), &scene);
-            let name = format!("levels-{}-{}", choice.name(), simd.level());
+            let name = format!("{tag}-{}-{}", choice.name(), simd.level());
             proof_filter::evidence::assert_png(&name, &got, &want, None);
             println!(
-                "{choice:?}: {} gives the portable level's PNG ({} bytes)",
+                "{tag}: {choice:?}: {} gives the portable level's PNG ({} bytes)",
                 simd.level(),
                 got.len()
             );
         }
     }
+}
+
+#[test]
+fn every_level_renders_the_same_png() {
+    let mut scene = Scene::demo().unwrap();
+    (scene.image.width, scene.image.height, scene.image.samples) = (120, 96, 4);
+    levels_agree(scene, "levels");
 }
 
 /// The demo scene past the paper: a local viewer (with the half vector it needs), every
@@ -108,50 +126,7 @@ fn every_level_renders_the_same_png_past_the_paper() {
     // Spot cones, attenuation and the local viewer: the exact lanes (not the golden model:
     // `FastPipeline::loaded` takes the frame's lights) at every level give the golden model's
     // PNG, and the float lanes the portable level's.
-    let mut scene = past_the_paper_demo();
-    let profile = Profile::load("paper").unwrap();
-    let portable = Simd::new(Level::Portable).unwrap();
-    for choice in [ShadingChoice::Exact, ShadingChoice::Float] {
-        scene.shading.choice = choice;
-        let frame = |simd| Frame::new(&scene, &profile, true).unwrap().with_simd(simd);
-        let f = frame(portable);
-        let want = png(&f, &scene);
-        if choice == ShadingChoice::Exact {
-            let fast = proof_fast::FastPipeline::new(&profile);
-            assert!(
-                fast.loaded(f.header(), f.defines().iter()).is_some(),
-                "the lanes refuse the frame's lights"
-            );
-            let golden = f
-                .shade(
-                    Options {
-                        golden: true,
-                        record: false,
-                    },
-                    &|| {},
-                )
-                .unwrap();
-            let mut bytes = Vec::new();
-            encode_png(
-                &f.filter(&golden.resolved),
-                scene.image.width,
-                scene.image.height,
-                Encoding::Srgb8,
-                &mut bytes,
-            )
-            .unwrap();
-            proof_filter::evidence::assert_png("levels-past-exact-portable", &want, &bytes, None);
-        }
-        for simd in Simd::available() {
-            let got = png(&frame(simd), &scene);
-            let name = format!("levels-past-{}-{}", choice.name(), simd.level());
-            proof_filter::evidence::assert_png(&name, &got, &want, None);
-            println!(
-                "{choice:?} past the paper: {} gives the portable level's PNG",
-                simd.level()
-            );
-        }
-    }
+    levels_agree(past_the_paper_demo(), "levels-past");
 }
 
 #[test]
