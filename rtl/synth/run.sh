@@ -129,7 +129,9 @@ PY
     echo "- $what, $dname: $(python3 rtl/synth/critical_path.py "$base.pnr.log")" >"$row.path"
   else
     local lc
-    lc=$(grep -o -E "(ICESTORM_LC|TRELLIS_COMB|TRELLIS_SLICE|MULT18X18D): *[0-9]*/ *[0-9]*" "$base.pnr.log" | head -1 | tr -d ' ' || true)
+    # The resource over the device's count (nextpnr lists them all, the multipliers first on the ECP5).
+    lc=$(grep -o -E "(ICESTORM_LC|TRELLIS_COMB|TRELLIS_SLICE|MULT18X18D): *[0-9]*/ *[0-9]*" "$base.pnr.log" | tr -d ' ' \
+         | awk -F'[:/]' '$2 + 0 > $3 + 0 { print; found = 1; exit } NR == 1 { first = $0 } END { if (!found) print first }' || true)
     echo "| $what | $dname | does not fit ($lc) | | | | |" >"$row.row"; : >"$row.path"
   fi
   cat "$row.row" "$row.path"
