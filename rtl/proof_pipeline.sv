@@ -10,6 +10,10 @@ module proof_pipeline #(
   parameter integer LightPairs = 2,
   parameter integer Normalize  = 0,
   parameter integer LookupMuls = 0,   // proof_processor.sv
+  // 0: the paper's light model; 1: past it (spot cones, attenuation, a local viewer; the
+  // multi-cycle processors of the version including normalization). proof_processor.sv,
+  // docs/rtl-lightmodel.md. The fully pipelined processors have the paper's only.
+  parameter integer LightModel = 1,
   // 0: each processor's ready comes from the next one's (a chain through all processors);
   // 1: all of them at once by a parallel-prefix network over the processors' registered idle
   // and valid, ceil(log2(Processors + 1)) levels deep. The same function: the same cycles.
@@ -62,7 +66,8 @@ module proof_pipeline #(
         .idle_o(idle[i])
       );
     end else begin : g_multicycle
-      proof_processor #(.Index(i), .Normalize(Normalize), .LookupMuls(LookupMuls)) u_processor (
+      proof_processor #(.Index(i), .Normalize(Normalize), .LookupMuls(LookupMuls),
+                        .LightModel(LightModel)) u_processor (
         .clk_i, .rst_ni,
         .in_valid_i(in_valid[i]), .in_ready_o(in_ready[i]), .in_bus_i(in_bus[i]),
         .out_valid_o(out_valid[i]), .out_ready_i(out_ready[i]), .out_bus_o(out_bus[i]),

@@ -7,8 +7,9 @@
 // to the next processor. The steps of one surface, each one register stage deep:
 //   PREP  k.I per channel; P_p - P and E + (P_p - P) (vector adder)     every surface
 //   NDOT, NLUT, NMUL  the 1/sqrt unit normalizes a vector               N, or P_p - P, or E+..
-//         with the half vector (interpretation 8), NMUL of P_p - P also forms E + (P_p - P)/|P_p - P|
-//         (the step HADD of earlier versions, merged: docs/rtl.md), and a second NDOT NLUT NMUL follows
+//   HADD  E + (P_p - P)/|P_p - P| (half vector, interpretation 8)        positional, half only
+//         (LightModel = 0); with LightModel = 1, NMUL of P_p - P forms it (HADD merged, so that
+//         the spot's SCALE fits the 13 cycles: docs/rtl-lightmodel.md); a second NDOT NLUT NMUL follows
 //   DOT   N.A clamped and rounded                                        diffuse, specular
 //   PLUT  the log table's lookup (version without normalization only)  specular
 //   PLOG, PMUL, PEXP  the exponent unit: (N.A)^m                         specular
@@ -20,7 +21,9 @@
 // processor of a spot light or an attenuated light runs
 //   PREP(NDOT) NLUT NMUL SDOT SLOG+ADIST SMUL+APOLY SEXP+APOLY ARCP DOT SCALE SCALED TERM
 // (12 steps: k I is formed on the channels NLUT and SLOG leave free) and hands the light factor
-// f on; its specular processor scales (N.H)^m by f in SCALE before TERM.
+// f on; its specular processor scales (N.H)^m by f in SCALE before TERM. All of it only with
+// LightModel = 1: LightModel = 0 is the paper's light model, without that hardware (a load of
+// a spot light, attenuation or a local viewer is refused: NoFactorWithoutLightModel).
 // The profile (widths, tables, Table 4 cycles) and the command bus layout come from the one
 // generated include proof_profile.vh (`proof tables`, crates/rtl-cosim tables.rs).
 module proof_processor #(
@@ -31,6 +34,11 @@ module proof_processor #(
   // lookup through a shared multiplier into another step's consumer (paths no step takes) off
   // the timing (docs/rtl.md, "Chips for real time"). Same products, same steps, same cycles.
   parameter integer LookupMuls = 0,
+  // 0: the paper's light model (section 3.3, Table 2): no light factor path, reciprocal unit,
+  // ADIST or local viewer, and HADD a step of its own; 1: past the paper's light model (spot
+  // cones, distance attenuation, a local viewer; version including normalization only).
+  // docs/rtl-lightmodel.md.
+  parameter integer LightModel = 1,
   `include "proof_profile.vh"
 ) (
   input  logic               clk_i,
@@ -71,6 +79,17 @@ module proof_processor #(
   // k I (N.A)^x has CoefBits + LightBits + DotBits fraction bits; the bus has IntensityBits.
   localparam integer TermShift = CoefBits + LightBits + DotBits - IntensityBits;
   localparam [DotBits:0] DotOne = {1'b1, {DotBits{1'b0}}};
+  // Past the paper's light model in this build (LightModel): every condition, step and enable of
+  // its paths is ANDed with it, and the bus fields only it uses are cut to 0 (BusKeep), so that
+  // synthesis removes them where it is 0.
+  localparam bit PastLights = (Normalize != 0) && (LightModel != 0);
+  function automatic [BusBits-1:0] field_mask(input integer at, input integer width);
+    field_mask = (({{(BusBits-1){1'b0}}, 1'b1} << width) - 1'b1) << at;
+  endfunction
+  localparam [BusBits-1:0] PastFields = field_mask(BSpot, 1) | field_mask(BAtten, 1) |
+      field_mask(BViewer, 1) | field_mask(BEye, 3 * VecW) | field_mask(BEyeOn, 1) |
+      field_mask(BFactor, DotW);
+  localparam [BusBits-1:0] BusKeep = PastLights ? {BusBits{1'b1}} : ~PastFields;
 
   // ---- The multiplier bank (the paper's multi-cycle processor): three signed MulBits x
   // MulBits multipliers, one per channel, shared by all steps; each step drives them with its
@@ -103,24 +122,28 @@ module proof_processor #(
   typedef enum logic [4:0] {
     StPrep, StNdot, StNlut, StNmul, StDot, StPlog, StPmul, StPexp, StTerm, StDone, StPlut,
     // Past the paper: the light factor's steps (diffuse) and its scaling (both of a pair).
-    StSdot, StSlog, StSmul, StSexp, StArcp, StScale, StScaled
+    StSdot, StSlog, StSmul, StSexp, StArcp, StScale, StScaled,
+    // The paper's light model: the half vector's sum a step of its own (LightModel = 0).
+    StHadd
   } step_e;
 
-  // ---- Input fields.
+  // ---- Input fields (past the paper's fields cut to 0 where LightModel = 0).
+  logic [BusBits-1:0]  in_bus;
+  assign in_bus = in_bus_i & BusKeep;
   logic [2:0]          in_op;
   logic                in_pixel, in_mine, in_load;
   logic [SlotBits-1:0] in_slot;
   logic [1:0]          in_lkind;
-  assign in_op    = in_bus_i[BOp +: 3];
-  assign in_pixel = in_bus_i[BFlags];
-  assign in_slot  = in_bus_i[BSlot +: SlotBits];
-  assign in_lkind = in_bus_i[BLKind +: 2];
+  assign in_op    = in_bus[BOp +: 3];
+  assign in_pixel = in_bus[BFlags];
+  assign in_slot  = in_bus[BSlot +: SlotBits];
+  assign in_lkind = in_bus[BLKind +: 2];
   // Past the paper: what a load carries beyond Table 2, and whether a surface brings E.
   logic in_spot, in_atten, in_viewer, in_eye_on;
-  assign in_spot   = in_bus_i[BSpot];
-  assign in_atten  = in_bus_i[BAtten];
-  assign in_viewer = in_bus_i[BViewer];
-  assign in_eye_on = in_bus_i[BEyeOn];
+  assign in_spot   = in_bus[BSpot];
+  assign in_atten  = in_bus[BAtten];
+  assign in_viewer = in_bus[BViewer];
+  assign in_eye_on = in_bus[BEyeOn];
   assign in_mine  = (in_slot == Slot);
   assign in_load  = (in_op == OpDefine) || (in_op == OpRedefine);
 
@@ -164,7 +187,7 @@ module proof_processor #(
         .clk_i, .rst_ni,
         .clear_i(accept && in_pixel),
         .count_i(accept && (in_op == OpShadow) && in_mine),
-        .opens_i(in_bus_i[BOpens]),
+        .opens_i(in_bus[BOpens]),
         .lit_o(lit)
       );
     end
@@ -260,13 +283,15 @@ module proof_processor #(
   // Past the paper: the light has a factor f (a spot cone or attenuation); the diffuse
   // processor computes it (the factor path), the specular one scales by it.
   logic has_factor, factor_path, viewer_on, eye_on;
-  assign has_factor  = positional && (lspot_q || latten_q);
+  assign has_factor  = PastLights && positional && (lspot_q || latten_q);
   assign factor_path = (Role == RoleDiffuse) && has_factor;
-  assign viewer_on   = (Role == RoleAmbient) && (Normalize != 0) && loaded_q && lviewer_q;
-  assign eye_on      = (Normalize != 0) && bus_q[BEyeOn];   // the surface brings E
-  // A second normalization follows the first: E (processor 0), or the half vector.
-  logic again;
-  assign again = !second_q && (viewer_on || (Role == RoleSpecular && positional && lhalf_q));
+  assign viewer_on   = PastLights && (Role == RoleAmbient) && loaded_q && lviewer_q;
+  assign eye_on      = PastLights && bus_q[BEyeOn];   // the surface brings E
+  // A second normalization follows the first: E (processor 0), or the half vector; the
+  // paper's light model forms the half vector's sum in HADD (hadd), past it in NMUL (again).
+  logic again, hadd;
+  assign again = !second_q && (viewer_on || (PastLights && Role == RoleSpecular && positional && lhalf_q));
+  assign hadd  = !PastLights && !second_q && Role == RoleSpecular && positional && lhalf_q;
   step_e step_next;
   always_comb begin
     step_next = step_q;
@@ -278,8 +303,9 @@ module proof_processor #(
                           (Role == RoleAmbient) ? StTerm : StDot;
       StNdot: step_next = StNlut;
       StNlut: step_next = StNmul;
-      StNmul: step_next = again ? StNdot : (Role == RoleAmbient) ? StTerm :
+      StNmul: step_next = again ? StNdot : hadd ? StHadd : (Role == RoleAmbient) ? StTerm :
                           factor_path ? StSdot : StDot;
+      StHadd: step_next = StNdot;
       StSdot: step_next = StSlog;
       StSlog: step_next = StSmul;
       StSmul: step_next = StSexp;
@@ -319,6 +345,7 @@ module proof_processor #(
       if (busy_q && count_q != cost_q) count_d = count_q + 1'b1;
       if (busy_q) step_d = step_next;
       if (step_q == StNmul && again) second_d = 1'b1;
+      if (step_q == StHadd) second_d = 1'b1;
     end
   end
 
@@ -342,20 +369,20 @@ module proof_processor #(
 
   // Loaded data and the accepted command: no reset needed (guarded by loaded_q / busy_q).
   always_ff @(posedge clk_i) begin
-    if (accept) bus_q <= in_bus_i;
+    if (accept) bus_q <= in_bus;
     if (accept && in_mine && in_load) begin
       lkind_q  <= in_lkind;
-      lhalf_q  <= in_bus_i[BHalf];
-      lint_q   <= in_bus_i[BLInt +: 3*LightW];
-      lvec_a_q <= in_bus_i[BVecA +: 3*VecW];
-      lvec_b_q <= in_bus_i[BVecB +: 3*VecW];
+      lhalf_q  <= in_bus[BHalf];
+      lint_q   <= in_bus[BLInt +: 3*LightW];
+      lvec_a_q <= in_bus[BVecA +: 3*VecW];
+      lvec_b_q <= in_bus[BVecB +: 3*VecW];
       lspot_q   <= in_spot && (in_lkind == LKindPositional);
       latten_q  <= in_atten && (in_lkind == LKindPositional);
       lviewer_q <= in_viewer && (in_lkind == LKindAmbient);
-      ldir_q    <= in_bus_i[BLDir +: 3*VecW];
-      lsexp_q   <= in_bus_i[BLSpotExp +: ExpBits];
-      lcut_q    <= in_bus_i[BLCutoff +: DotW];
-      latt_q    <= in_bus_i[BLAtt +: 3*AttW];
+      ldir_q    <= in_bus[BLDir +: 3*VecW];
+      lsexp_q   <= in_bus[BLSpotExp +: ExpBits];
+      lcut_q    <= in_bus[BLCutoff +: DotW];
+      latt_q    <= in_bus[BLAtt +: 3*AttW];
     end
   end
 
@@ -393,7 +420,8 @@ module proof_processor #(
   wire [DotBits:0]  dot_d, pow_d;
   wire [3*VecW-1:0] normalized;  // the 1/sqrt unit's result, during NMUL
   logic [3*VecW-1:0] to_light, eye_plus;   // P_p - P, E + (P_p - P)
-  logic [3*VecW-1:0] half_sum;             // E + normalized (P_p - P), during NMUL
+  logic [3*VecW-1:0] half_sum;             // E + normalized (P_p - P), during NMUL (LightModel 1)
+  logic [3*VecW-1:0] hadd_sum;             // E + nvec_q, in HADD (LightModel 0)
   // Past the paper: E is the surface's (a local viewer) or the loaded one; eye - P (processor
   // 0, the eye point loaded with the ambient light) and L + E (a directional specular).
   logic [3*VecW-1:0] eye, eye_minus_p, light_plus_eye;
@@ -404,6 +432,7 @@ module proof_processor #(
       to_light[c*VecW +: VecW] = sat_vec($signed(lvec_a_q[c*VecW +: VecW]) - $signed(point[c*VecW +: VecW]));
       eye_plus[c*VecW +: VecW] = sat_vec($signed(eye[c*VecW +: VecW]) + $signed(to_light[c*VecW +: VecW]));
       half_sum[c*VecW +: VecW] = sat_vec($signed(eye[c*VecW +: VecW]) + $signed(normalized[c*VecW +: VecW]));
+      hadd_sum[c*VecW +: VecW] = sat_vec($signed(lvec_b_q[c*VecW +: VecW]) + $signed(nvec_q[c*VecW +: VecW]));
       eye_minus_p[c*VecW +: VecW] = sat_vec($signed(lvec_b_q[c*VecW +: VecW]) - $signed(point[c*VecW +: VecW]));
       light_plus_eye[c*VecW +: VecW] = sat_vec($signed(lvec_a_q[c*VecW +: VecW]) + $signed(eye[c*VecW +: VecW]));
     end
@@ -477,8 +506,8 @@ module proof_processor #(
                    .ExpIndexBits(ExpIndexBits), .TableFracBits(TableFracBits),
                    .Interpolation(Interpolation), .MulBits(MulBits), .LogStep(LogStep),
                    .LogFile(LogFile), .ExpFile(ExpFile)) u_exponent (
-    .clk_i, .plut_i(step_q == StPlut), .plog_i(step_q == StPlog || step_q == StSlog),
-    .pmul_i(step_q == StPmul || step_q == StSmul), .dot_i(pow_in),
+    .clk_i, .plut_i(step_q == StPlut), .plog_i(step_q == StPlog || (PastLights && step_q == StSlog)),
+    .pmul_i(step_q == StPmul || (PastLights && step_q == StSmul)), .dot_i(pow_in),
     .m_i(pow_m), .plog_a_o(plog_a), .plog_b_o(plog_b), .pmul_a_o(pmul_a),
     .pmul_b_o(pmul_b), .pexp_a_o(pexp_a), .pexp_b_o(pexp_b),
     .product_i(mul_p[0 +: 2*MulProdBits]), .plog_product_i(plog_p), .pexp_product_i(pexp_p),
@@ -527,12 +556,19 @@ module proof_processor #(
   end else begin : g_arcp_shared
     assign arcp_p = mul_p[2*MulProdBits +: MulProdBits];
   end
-  proof_recip #(.AttBits(AttW), .AttFracBits(AttFracBits), .DotBits(DotBits),
-                .IndexBits(RsqrtIndexBits), .TableFracBits(TableFracBits),
-                .Interpolation(Interpolation), .MulBits(MulBits), .File(RecipFile)) u_recip (
-    .clk_i, .arcp_i(step_q == StArcp), .q_i(q_q), .interp_a_o(arcp_a), .interp_b_o(arcp_b), .interp_i(arcp_p),
-    .factor_o(att_d)
-  );
+  if (PastLights) begin : g_recip
+    proof_recip #(.AttBits(AttW), .AttFracBits(AttFracBits), .DotBits(DotBits),
+                  .IndexBits(RsqrtIndexBits), .TableFracBits(TableFracBits),
+                  .Interpolation(Interpolation), .MulBits(MulBits), .File(RecipFile)) u_recip (
+      .clk_i, .arcp_i(step_q == StArcp), .q_i(q_q), .interp_a_o(arcp_a), .interp_b_o(arcp_b), .interp_i(arcp_p),
+      .factor_o(att_d)
+    );
+  end else begin : g_no_recip   // the paper's light model: no reciprocal unit
+    assign arcp_a = {MulBits{1'b0}};
+    assign arcp_b = {MulBits{1'b0}};
+    assign att_d  = {(DotBits+1){1'b0}};
+    wire unused_recip = ^{q_q, arcp_p};
+  end
   // f = spot att, or either alone (light_factor); the scaled (N.A)^x of TERM.
   wire [DotBits:0] f_d = (lspot_q && latten_q) ? scale_d :
                          lspot_q ? pow_q : att_q;
@@ -591,34 +627,34 @@ module proof_processor #(
       StPexp: if (Role == RoleSpecular && LookupMuls == 0) begin mul_a[0 +: MulBits] = pexp_a; mul_b[0 +: MulBits] = pexp_b; end
       // Past the paper: the factor path (diffuse) and the factor's scaling (both).
       StSdot:   // -L.D as L.(-D): a component -(-2^(VecW-1)) still fits MulBits
-        for (int c = 0; c < 3; c++) begin
+        if (PastLights) for (int c = 0; c < 3; c++) begin
           mul_a[c*MulBits +: MulBits] = sext_vec(nvec_q[c*VecW +: VecW]);
           mul_b[c*MulBits +: MulBits] = -sext_vec(ldir_q[c*VecW +: VecW]);
         end
-      StSlog: begin   // SLOG (channel 1), ADIST (0), k I of channel 2
+      StSlog: if (PastLights) begin   // SLOG (channel 1), ADIST (0), k I of channel 2
         if (LookupMuls == 0) begin mul_a[MulBits +: MulBits] = plog_a; mul_b[MulBits +: MulBits] = plog_b; end
         mul_a[0 +: MulBits] = dist_a; mul_b[0 +: MulBits] = dist_b;
         mul_a[2*MulBits +: MulBits] = {{(MulBits-CoefW){1'b0}}, coef[2*CoefW +: CoefW]};
         mul_b[2*MulBits +: MulBits] = {{(MulBits-LightW){1'b0}}, lint_q[2*LightW +: LightW]};
       end
-      StSmul: begin   // SMUL (channels 0, 1), k_q d (2)
+      StSmul: if (PastLights) begin   // SMUL (channels 0, 1), k_q d (2)
         mul_a[0 +: 2*MulBits] = pmul_a; mul_b[0 +: 2*MulBits] = pmul_b;
         mul_a[2*MulBits +: MulBits] = zext_att(k_q);
         mul_b[2*MulBits +: MulBits] = sext_vec(dist_q);
       end
-      StSexp: begin   // SEXP (channel 0), (k_q d) d (1), k_l d (2)
+      StSexp: if (PastLights) begin   // SEXP (channel 0), (k_q d) d (1), k_l d (2)
         if (LookupMuls == 0) begin mul_a[0 +: MulBits] = pexp_a; mul_b[0 +: MulBits] = pexp_b; end
         mul_a[MulBits +: MulBits] = zext_att(kqd_q);
         mul_b[MulBits +: MulBits] = sext_vec(dist_q);
         mul_a[2*MulBits +: MulBits] = zext_att(k_l);
         mul_b[2*MulBits +: MulBits] = sext_vec(dist_q);
       end
-      StArcp: if (LookupMuls == 0) begin mul_a[2*MulBits +: MulBits] = arcp_a; mul_b[2*MulBits +: MulBits] = arcp_b; end
-      StScale: begin   // diffuse: spot att; specular: (N.H)^m f
+      StArcp: if (PastLights && LookupMuls == 0) begin mul_a[2*MulBits +: MulBits] = arcp_a; mul_b[2*MulBits +: MulBits] = arcp_b; end
+      StScale: if (PastLights) begin   // diffuse: spot att; specular: (N.H)^m f
         mul_a[0 +: MulBits] = zext_dot(pow_q);
         mul_b[0 +: MulBits] = zext_dot((Role == RoleDiffuse) ? att_q : factor_in);
       end
-      StScaled: begin  // diffuse: (N.L) f
+      StScaled: if (PastLights) begin  // diffuse: (N.L) f
         mul_a[0 +: MulBits] = zext_dot(dot_q);
         mul_b[0 +: MulBits] = zext_dot(f_q);
       end
@@ -644,32 +680,34 @@ module proof_processor #(
             ki_q[c*(KiLow+1) +: KiLow+1] <= mul_p[c*MulProdBits +: KiLow+1];
       StNmul: begin
         // Processor 0's second normalization is E's; N stays.
-        if (Role == RoleAmbient && second_q) evec_q <= normalized;
+        if (PastLights && Role == RoleAmbient && second_q) evec_q <= normalized;
         else                                 nvec_q <= normalized;
         // The second normalization's vector: eye - P (processor 0) or the half vector's sum.
         if (again) xvec_q <= (Role == RoleAmbient) ? eye_minus_p : half_sum;
       end
+      // The paper's light model: the half vector's sum E + (P_p - P)/|P_p - P|.
+      StHadd: if (!PastLights) xvec_q <= hadd_sum;
       StDot:  dot_q  <= dot_d;
       StPexp: pow_q  <= pow_d;
-      StSdot: begin
+      StSdot: if (PastLights) begin
         cone_q  <= dot_d;
         below_q <= ({1'b0, dot_d} < {1'b0, lcut_q});
       end
-      StSlog: begin
+      StSlog: if (PastLights) begin
         ki_q[2*(KiLow+1) +: KiLow+1] <= mul_p[2*MulProdBits +: KiLow+1];
         dist_q <= length;
       end
-      StSmul: kqd_q <= att_cut(mul_p[2*MulProdBits +: MulProdBits]);
-      StSexp: begin
+      StSmul: if (PastLights) kqd_q <= att_cut(mul_p[2*MulProdBits +: MulProdBits]);
+      StSexp: if (PastLights) begin
         q_q   <= q_d;
         pow_q <= below_q ? {(DotBits+1){1'b0}} : pow_d;   // the cone: 0 outside
       end
-      StArcp: att_q <= att_d;
-      StScale: begin
+      StArcp: if (PastLights) att_q <= att_d;
+      StScale: if (PastLights) begin
         if (Role == RoleDiffuse) f_q <= f_d;
         else                     scaled_q <= scale_d;
       end
-      StScaled: scaled_q <= scale_d;
+      StScaled: if (PastLights) scaled_q <= scale_d;
       default: ;
     endcase
   end
@@ -726,7 +764,7 @@ module proof_processor #(
   always_ff @(posedge clk_i) begin
     if (rst_ni) begin
       // The step register holds a step (no encoding outside step_e).
-      StateValid: assert (step_q <= StScaled)
+      StateValid: assert (step_q <= StHadd)
         else $error("processor %0d: step %0d", Index, step_q);
       // Valid is held until ready, with the same result (the valid/ready contract).
       ValidHeldUntilReady: assert (!held_q || (out_valid_o && out_bus_o == held_bus_q))
@@ -740,9 +778,14 @@ module proof_processor #(
       // Table 3: no positional light in the version without normalization.
       NoPositionalWithoutNormalization: assert (!(accept && in_mine && in_load && Normalize == 0)
                                                 || in_lkind != LKindPositional);
-      // Past the paper: no spot light, attenuation or local viewer without normalization.
+      // Past the paper: no spot light, attenuation or local viewer without normalization, nor
+      // with the paper's light model (LightModel = 0; the co-simulation refuses such a stream:
+      // crates/rtl-cosim expect.rs check_light_model).
       NoFactorWithoutNormalization: assert (!(accept && in_mine && in_load && Normalize == 0)
-                                            || !(in_spot || in_atten || in_viewer));
+                                            || !(in_bus_i[BSpot] || in_bus_i[BAtten] || in_bus_i[BViewer]));
+      NoFactorWithoutLightModel: assert (!(accept && in_mine && in_load && LightModel == 0)
+                                         || !(in_bus_i[BSpot] || in_bus_i[BAtten] || in_bus_i[BViewer]))
+        else $error("processor %0d: a spot light, attenuation or local viewer with LightModel = 0", Index);
       // Slot 0 is the ambient light, the other slots are not.
       AmbientInSlotZero: assert (!(accept && in_mine && in_load)
                                  || ((Role == RoleAmbient) == (in_lkind == LKindAmbient)));

@@ -9,6 +9,7 @@ module proof_synth_top #(
   parameter integer Index      = 2,
   parameter integer LightPairs = 1,
   parameter integer LookupMuls = 0,
+  parameter integer LightModel = 1,   // proof_processor.sv: 0 the paper's light model
   parameter integer ReadyLookahead = 0,
   parameter integer Pipelined  = 0,
   `include "proof_profile.vh"
@@ -38,13 +39,15 @@ module proof_synth_top #(
           .clk_i, .rst_ni, .in_valid_i, .in_ready_o, .in_bus_i(in_q),
           .out_valid_o(valid), .out_ready_i, .out_bus_o(result), .idle_o());
       end else begin : g_multicycle
-        proof_processor #(.Index(Index), .Normalize(Normalize), .LookupMuls(LookupMuls)) u_unit (
+        proof_processor #(.Index(Index), .Normalize(Normalize), .LookupMuls(LookupMuls),
+                          .LightModel(LightModel)) u_unit (
           .clk_i, .rst_ni, .in_valid_i, .in_ready_o, .in_bus_i(in_q),
           .out_valid_o(valid), .out_ready_i, .out_bus_o(result), .idle_o());
       end
     end else begin : g_pipeline
       proof_pipeline #(.LightPairs(LightPairs), .Normalize(Normalize), .LookupMuls(LookupMuls),
-                       .ReadyLookahead(ReadyLookahead), .Pipelined(Pipelined)) u_unit (
+                       .LightModel(LightModel), .ReadyLookahead(ReadyLookahead),
+                       .Pipelined(Pipelined)) u_unit (
         .clk_i, .rst_ni, .cmd_valid_i(in_valid_i), .cmd_ready_o(in_ready_o), .cmd_i(in_q),
         .out_valid_o(valid), .out_ready_i, .out_intensity_o(result[3*IntW-1:0]),
         .out_tag_o(result[OutBits-1:3*IntW]), .tap_valid_o(), .tap_intensity_o());

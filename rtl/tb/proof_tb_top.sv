@@ -6,6 +6,7 @@ module proof_tb_top #(
   parameter integer SimplePairs      = 2,
   parameter integer NormalizingPairs = 3,
   parameter integer LookupMuls       = 0,   // both pipelines (proof_processor.sv)
+  parameter integer LightModel       = 1,   // both pipelines (proof_processor.sv)
   parameter integer ReadyLookahead   = 0,   // both pipelines (proof_pipeline.sv)
   parameter integer Pipelined        = 0,   // both pipelines (proof_pipeline.sv)
   localparam integer MaxProcessors = 2 * ((SimplePairs > NormalizingPairs) ? SimplePairs : NormalizingPairs) + 1,
@@ -35,6 +36,7 @@ module proof_tb_top #(
 
 `define PROOF_TB_PIPELINE(NAME, PAIRS, NORM, IDX, TV, TI) \
   proof_pipeline #(.LightPairs(PAIRS), .Normalize(NORM), .LookupMuls(LookupMuls), \
+    .LightModel(LightModel), \
     .ReadyLookahead(ReadyLookahead), .Pipelined(Pipelined)) NAME ( \
     .clk_i, .rst_ni, .cmd_valid_i(cmd_valid_i && (sel_i == IDX)), .cmd_ready_o(ready[IDX]), \
     .cmd_i, .out_valid_o(valid[IDX]), .out_ready_i(1'b1), .out_intensity_o(intensity[IDX]), \
