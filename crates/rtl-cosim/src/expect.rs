@@ -129,6 +129,22 @@ pub fn check_design(stream: &Stream, design: Design) -> Result<()> {
     Ok(())
 }
 
+/// The refusal of the multi-cycle processors built with the paper's light model only
+/// (`LightModel` = 0, rtl/proof_processor.sv: no factor path, reciprocal unit or local viewer;
+/// its assertion `NoFactorWithoutLightModel`): a stream past it is refused rather than shaded
+/// wrongly.
+pub fn check_light_model(stream: &Stream, light_model: u8) -> Result<()> {
+    if light_model == 0 {
+        if let Some(m) = past_the_paper(stream) {
+            bail!(
+                "the RTL built with LightModel = 0 has the paper's light model only: {m}; \
+                 LightModel = 1 shades it"
+            );
+        }
+    }
+    Ok(())
+}
+
 /// [`prepare`] (with a drain before command `drain` where given) for the processors of `design`.
 pub fn prepare_design(
     stream: &Stream,

@@ -215,6 +215,7 @@ pub fn run(
     if build.pipelined {
         crate::expect::check_design(stream, crate::expect::Design::Pipelined)?;
     }
+    crate::expect::check_light_model(stream, build.light_model)?;
     // Step 1: the timing model's frame, and each pipeline's share of the stream.
     let config = SimConfig {
         pipelines: p,

@@ -52,6 +52,10 @@ pub struct Build {
     /// (rtl/proof_pipelined_processor.sv), a command per cycle; its expectations come from
     /// [`crate::expect::Design::Pipelined`].
     pub pipelined: bool,
+    /// The processors' `LightModel` (rtl/proof_processor.sv): 0 the paper's light model (a
+    /// stream past it is refused: [`crate::expect::check_light_model`]), 1 past it (spot
+    /// cones, distance attenuation, a local viewer).
+    pub light_model: u8,
 }
 
 /// Generate the tables of `profile` into `dir/tables` and build the test bench into `dir/obj`
@@ -63,6 +67,27 @@ pub fn build(
     normalizing_pairs: u16,
 ) -> Result<Build> {
     build_variant(profile, dir, simple_pairs, normalizing_pairs, false, false)
+}
+
+/// [`build`] of the processors with `LightModel` = `light_model` (0: the paper's light model,
+/// without the hardware past it; 1: past it, as [`build`]).
+pub fn build_light_model(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+    light_model: u8,
+) -> Result<Build> {
+    build_inner(
+        profile,
+        dir,
+        simple_pairs,
+        normalizing_pairs,
+        false,
+        false,
+        false,
+        light_model,
+    )
 }
 
 /// [`build`] of the processors with `LookupMuls` = `lookup_muls` and the pipelines with
@@ -83,6 +108,7 @@ pub fn build_variant(
         lookup_muls,
         ready_lookahead,
         false,
+        1,
     )
 }
 
@@ -101,6 +127,7 @@ pub fn build_pipelined(
         false,
         false,
         true,
+        1,
     )
 }
 
@@ -112,6 +139,7 @@ fn build_inner(
     lookup_muls: bool,
     ready_lookahead: bool,
     pipelined: bool,
+    light_model: u8,
 ) -> Result<Build> {
     let root = repo_root();
     let tables = dir.join("tables");
@@ -137,6 +165,7 @@ fn build_inner(
     .arg(format!("-GLookupMuls={}", lookup_muls as u8))
     .arg(format!("-GReadyLookahead={}", ready_lookahead as u8))
     .arg(format!("-GPipelined={}", pipelined as u8))
+    .arg(format!("-GLightModel={light_model}"))
     .arg(format!("+incdir+{}", root.join("rtl").display()))
     .arg(format!("+incdir+{}", tables.display()))
     .arg("-CFLAGS")
@@ -165,6 +194,7 @@ fn build_inner(
         lookup_muls,
         ready_lookahead,
         pipelined,
+        light_model,
     })
 }
 
@@ -208,6 +238,7 @@ pub fn build_cached(
             lookup_muls: false,
             ready_lookahead: false,
             pipelined: false,
+            light_model: 1,
         });
     }
     let b = build(profile, dir, simple_pairs, normalizing_pairs)?;

@@ -5,7 +5,7 @@
 //! Skips, saying so, where `verilator` is not installed (scripts/install-deps installs it).
 
 use proof_fixed::Profile;
-use proof_rtl_cosim::expect::{prepare, prepare_design, Design, Mutation};
+use proof_rtl_cosim::expect::{check_light_model, prepare, prepare_design, Design, Mutation};
 use proof_rtl_cosim::verilator::{self, Build};
 use proof_stream::random::{random_stream, RandomConfig};
 use proof_stream::ProcessorVersion;
@@ -44,6 +44,7 @@ fn check(b: &Build, name: &str, stream: &proof_stream::Stream, p: &Profile, min_
     } else {
         Design::Multicycle
     };
+    check_light_model(stream, b.light_model).unwrap();
     let prep = prepare_design(stream, p, &dir(), name, Mutation::None, None, design).unwrap();
     assert!(
         prep.surfaces >= min_surfaces,
@@ -70,11 +71,24 @@ fn rtl_matches_golden_and_timing_models() {
     }
     let root = verilator::repo_root();
     let p = Profile::default_profile();
-    let b = verilator::build(&p, &dir(), SIMPLE_PAIRS, NORMALIZING_PAIRS).unwrap();
+    // The paper's machine: the paper's light model only (LightModel = 0, HADD a step of its
+    // own, no hardware past it); the variants below are built past it (LightModel = 1, the
+    // default), so these streams run on both.
+    let b = verilator::build_light_model(&p, &dir(), SIMPLE_PAIRS, NORMALIZING_PAIRS, 0).unwrap();
     let lint = verilator::lint(&root, &b.tables).unwrap();
     assert!(
         lint.is_empty(),
         "verilator --lint-only -Wall is not clean:\n{lint}"
+    );
+    let lint = verilator::lint_with(
+        &root,
+        &b.tables,
+        &["-GNormalize=1", "-GLightPairs=5", "-GLightModel=0"],
+    )
+    .unwrap();
+    assert!(
+        lint.is_empty(),
+        "verilator --lint-only -Wall (Normalize = 1, LightModel = 0) is not clean:\n{lint}"
     );
     // The elaboration check: a cost past the 8-bit cycle counter stops the build (a profile
     // that Profile::validate refuses, written by hand into a copy of the generated include).
@@ -111,7 +125,8 @@ fn rtl_matches_golden_and_timing_models() {
 
     // The variants: the table interpolations on multipliers of their own (LookupMuls = 1) and
     // the ready network (ReadyLookahead = 1): the same products in the same steps and the same
-    // ready function, so the same outputs in the same cycles.
+    // ready function, so the same outputs in the same cycles; built past the paper's light
+    // model (LightModel = 1, HADD merged into NMUL), so the paper's streams run on it too.
     let bv = verilator::build_variant(
         &p,
         &dir().join("variants"),
@@ -130,9 +145,11 @@ fn rtl_matches_golden_and_timing_models() {
     }
     check(&bv, "variants-scene-demo", &scene, &sp, 1000);
 
-    // A frame rendered by the RTL (docs/rtl.md): the demo scene (R = P = 5, shadows) at 48x48
-    // with 16 subsamples on 3 pipelines dealt by pixels; every processor checked, the PNG
-    // byte-identical to the shading path's, the RTL's frame cycles the timing model's.
+    // A frame rendered by the RTL (docs/rtl.md): the demo scene (R = P = 5, shadows, a spot
+    // light) at 48x48 with 16 subsamples on 3 pipelines dealt by pixels; every processor
+    // checked, the PNG byte-identical to the shading path's, the RTL's frame cycles the timing
+    // model's. Its spot light needs LightModel = 1 (the variants' build); the paper's machine
+    // refuses the frame.
     let mut demo = proof_scene::Scene::demo().unwrap();
     (demo.image.width, demo.image.height, demo.image.samples) = (48, 48, 16);
     let sp = Profile::load(&demo.shading.profile).unwrap();
@@ -146,8 +163,19 @@ fn rtl_matches_golden_and_timing_models() {
         header: frame.header().clone(),
         commands: shaded.commands.clone(),
     };
-    let run = proof_rtl_cosim::frame::run(
+    let refused = proof_rtl_cosim::frame::run(
         &b,
+        &stream,
+        &sp,
+        3,
+        proof_timing::Deal::Pixels,
+        &dir().join("frame-paper"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(refused.contains("LightModel = 0"), "{refused}");
+    let run = proof_rtl_cosim::frame::run(
+        &bv,
         &stream,
         &sp,
         3,
@@ -306,6 +334,12 @@ fn rtl_past_the_paper_matches_golden_and_timing_models() {
     .to_string();
     assert!(
         refused.contains("paper's light model only") && refused.contains("local viewer"),
+        "{refused}"
+    );
+    // So do the multi-cycle processors built with the paper's light model (LightModel = 0).
+    let refused = check_light_model(&s, 0).unwrap_err().to_string();
+    assert!(
+        refused.contains("LightModel = 0") && refused.contains("local viewer"),
         "{refused}"
     );
     if !verilator::available() {
