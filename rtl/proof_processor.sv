@@ -104,7 +104,7 @@ module proof_processor #(
   localparam integer Mul1    = (MulKI > MulVec) ? MulKI : MulVec;
   localparam integer Mul2    = (MulTerm > ExpBits + 1) ? MulTerm : ExpBits + 1;
   // Past the paper: an attenuation coefficient (unsigned) times a distance (APOLY).
-  localparam integer Mul3    = (Mul2 > AttW + 1) ? Mul2 : AttW + 1;
+  localparam integer Mul3    = (PastLights && AttW + 1 > Mul2) ? AttW + 1 : Mul2;
   localparam integer MulBits = (Mul1 > Mul3) ? Mul1 : Mul3;
   localparam integer MulProdBits = 2 * MulBits;
   // The version without normalization's ambient processor needs k I only: one channel, one
