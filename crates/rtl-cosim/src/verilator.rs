@@ -83,10 +83,10 @@ pub fn build_light_model(
         dir,
         simple_pairs,
         normalizing_pairs,
-        false,
-        false,
-        false,
-        light_model,
+        Params {
+            light_model,
+            ..Params::default()
+        },
     )
 }
 
@@ -105,10 +105,11 @@ pub fn build_variant(
         dir,
         simple_pairs,
         normalizing_pairs,
-        lookup_muls,
-        ready_lookahead,
-        false,
-        1,
+        Params {
+            lookup_muls,
+            ready_lookahead,
+            ..Params::default()
+        },
     )
 }
 
@@ -124,11 +125,31 @@ pub fn build_pipelined(
         dir,
         simple_pairs,
         normalizing_pairs,
-        false,
-        false,
-        true,
-        1,
+        Params {
+            pipelined: true,
+            ..Params::default()
+        },
     )
+}
+
+/// The structural parameters of a build besides the pipelines' sizes (the RTL's defaults:
+/// the shared bank, the ready chain, the multi-cycle processor, past the paper's light model).
+struct Params {
+    lookup_muls: bool,
+    ready_lookahead: bool,
+    pipelined: bool,
+    light_model: u8,
+}
+
+impl Default for Params {
+    fn default() -> Params {
+        Params {
+            lookup_muls: false,
+            ready_lookahead: false,
+            pipelined: false,
+            light_model: 1,
+        }
+    }
 }
 
 fn build_inner(
@@ -136,11 +157,14 @@ fn build_inner(
     dir: &Path,
     simple_pairs: u16,
     normalizing_pairs: u16,
-    lookup_muls: bool,
-    ready_lookahead: bool,
-    pipelined: bool,
-    light_model: u8,
+    params: Params,
 ) -> Result<Build> {
+    let Params {
+        lookup_muls,
+        ready_lookahead,
+        pipelined,
+        light_model,
+    } = params;
     let root = repo_root();
     let tables = dir.join("tables");
     crate::tables::write(profile, &tables).context("writing the RTL tables")?;
