@@ -654,7 +654,9 @@ module proof_processor #(
         mul_a[0 +: MulBits] = zext_dot(pow_q);
         mul_b[0 +: MulBits] = zext_dot((Role == RoleDiffuse) ? att_q : factor_in);
       end
-      StScaled: if (PastLights) begin  // diffuse: (N.L) f
+      // (Only the diffuse role takes SCALED; the guard keeps f_q, which only it writes, out of
+      // the other roles' netlists.)
+      StScaled: if (PastLights && Role == RoleDiffuse) begin  // diffuse: (N.L) f
         mul_a[0 +: MulBits] = zext_dot(dot_q);
         mul_b[0 +: MulBits] = zext_dot(f_q);
       end
@@ -707,7 +709,7 @@ module proof_processor #(
         if (Role == RoleDiffuse) f_q <= f_d;
         else                     scaled_q <= scale_d;
       end
-      StScaled: if (PastLights) scaled_q <= scale_d;
+      StScaled: if (PastLights && Role == RoleDiffuse) scaled_q <= scale_d;
       default: ;
     endcase
   end
