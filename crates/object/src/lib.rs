@@ -134,6 +134,26 @@ impl ObjectStage {
     /// Refused only past [`MAX_SCREEN_TRIANGLES`] screen triangles (surfaces or shadow
     /// polygons), far more than memory holds.
     pub fn new(scene: &Scene, shadows: bool) -> Result<ObjectStage, TooManyTriangles> {
+        Self::build(scene, shadows, true)
+    }
+
+    /// `new` with each wall's shadow polygons scanned over the whole wall, not only within
+    /// its reach (`raster::wall_reach`): the same lists, for the tests to show it.
+    #[doc(hidden)]
+    pub fn without_wall_reach(
+        scene: &Scene,
+        shadows: bool,
+    ) -> Result<ObjectStage, TooManyTriangles> {
+        Self::build(scene, shadows, false)
+    }
+
+    /// The (shadow polygon, band) pairs the bands scan (for the tests).
+    #[doc(hidden)]
+    pub fn shadow_pairs(&self) -> usize {
+        self.shadow_bins.iter().map(|b| b.len()).sum()
+    }
+
+    fn build(scene: &Scene, shadows: bool, reach: bool) -> Result<ObjectStage, TooManyTriangles> {
         let img = &scene.image;
         let cam = &scene.camera;
         // Clip-space transform: gluPerspective · gluLookAt.
@@ -226,6 +246,7 @@ impl ObjectStage {
             let centre = math::scale(math::add(lo, hi), 0.5);
             let diameter = scene_diameter(scene);
             let length = 2.0 * (diameter + math::length(math::sub(cam.eye, centre)));
+            let reach = reach.then(|| raster::ReachBox::new(lo, hi, cam.eye, cam.fov_y, h));
             // 1. The casting meshes, their open components numbered across the scene.
             let casting: Vec<usize> = (0..scene.objects.len())
                 .filter(|&o| scene.objects[o].casts_shadows)
@@ -252,9 +273,28 @@ impl ObjectStage {
                 let walls = c.walls(light, length);
                 let mut out = Chunk::with_capacity(walls.len());
                 for wall in &walls {
+                    // Only the screen triangles within the wall's reach, cut to it.
+                    let [cols, rows] = match &reach {
+                        Some(b) => match raster::wall_reach(&clip, wall.tri, b, w, h) {
+                            Some(r) => r,
+                            None => continue,
+                        },
+                        None => [(i32::MIN, i32::MAX); 2],
+                    };
                     let slot = Some((li as u16 + 1, true));
                     let from = out.tris.len();
                     raster::setup_into(&clip, wall.tri, w, h, wall.group, slot, &mut out.tris);
+                    let mut kept = from;
+                    for i in from..out.tris.len() {
+                        let mut t = out.tris[i];
+                        t.rows = (t.rows.0.max(rows.0), t.rows.1.min(rows.1));
+                        t.cols = cols;
+                        if t.rows.0 <= t.rows.1 {
+                            out.tris[kept] = t;
+                            kept += 1;
+                        }
+                    }
+                    out.tris.truncate(kept);
                     out.bin_from(from, bands);
                 }
                 let eye = c.containing(light, cam.eye);
@@ -368,9 +408,9 @@ impl Chunk {
     /// The bands of the triangles from `from` on, of `bins` bands.
     fn bin_from(&mut self, from: usize, bins: usize) {
         for t in &self.tris[from..] {
-            let first = (t.rows.0 / BAND_ROWS as i64).max(0);
-            let last = (t.rows.1 / BAND_ROWS as i64).min(bins as i64 - 1);
-            self.bands.push(if last < 0 {
+            let first = (t.rows.0 / BAND_ROWS as i32).max(0);
+            let last = (t.rows.1 / BAND_ROWS as i32).min(bins as i32 - 1);
+            self.bands.push(if last < first {
                 (1, 0)
             } else {
                 (first as u32, last as u32)

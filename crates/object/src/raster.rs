@@ -7,7 +7,7 @@
 //! triangles sharing an edge never both cover, nor both miss, a subsample on it.
 
 use crate::shadow::EVERYONE;
-use crate::{ObjectStage, BAND_ROWS};
+use crate::{Casting, ObjectStage, BAND_ROWS};
 use proof_fixed::round::round_half_away;
 use proof_scene::math::{mul_h, M4, V3};
 use proof_scene::samples::SUBPIXEL;
@@ -34,8 +34,11 @@ pub struct ScreenTri {
     pub src: u32,
     /// Shadow polygons: the light's slot and whether the polygon opens (front-facing).
     pub shadow: Option<(u16, bool)>,
-    /// First and last pixel rows touched.
-    pub rows: (i64, i64),
+    /// First and last pixel rows touched (a shadow polygon's: within its wall's reach).
+    pub rows: (i32, i32),
+    /// First and last pixel columns whose centre may take the triangle: every column for a
+    /// surface; a shadow polygon's within its wall's reach (`wall_reach`).
+    pub cols: (i32, i32),
     /// `z_ndc = zplane[0]·x + zplane[1]·y + zplane[2]` (pixel units): affine on screen.
     pub zplane: [f64; 3],
 }
@@ -134,6 +137,127 @@ pub(crate) fn setup_refs(
     emit(&poly[..len], width, height, src, shadow, out);
 }
 
+/// The box beyond which no wall puts a shadow polygon on a pixel (`wall_reach`): the bounds
+/// of every surface and of the eye, widened by `margin`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ReachBox {
+    pub lo: V3,
+    pub hi: V3,
+}
+
+impl ReachBox {
+    /// The box of `lo..hi` (every surface's bounds) and `eye`, widened by four pixels'
+    /// footprint at the box's diagonal from the eye (`fov_y` in degrees, `height` rows) and a
+    /// relative 1e-9 for rounding.
+    pub fn new(lo: V3, hi: V3, eye: V3, fov_y: f64, height: u32) -> ReachBox {
+        let (mut lo, mut hi) = (lo, hi);
+        for k in 0..3 {
+            lo[k] = lo[k].min(eye[k]);
+            hi[k] = hi[k].max(eye[k]);
+        }
+        let diag = (0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt();
+        let pixel = 2.0 * (fov_y.to_radians() / 2.0).tan() / height.max(1) as f64;
+        let margin = diag * (4.0 * pixel + 1e-9) + 1e-9;
+        ReachBox {
+            lo: lo.map(|v| v - margin),
+            hi: hi.map(|v| v + margin),
+        }
+    }
+}
+
+/// The pixel columns and rows (first, last) outside which the wall `tri` puts no shadow
+/// polygon on any pixel, or `None` where it puts none anywhere: the wall cut to the box `b`,
+/// projected, its extent two pixels wider each side.
+///
+/// Why it holds: a shadow polygon counts at a pixel where its depth at the centre is nearer
+/// than the pixel's last surface, whose depth is no farther than a surface sample `S` in the
+/// pixel. The snapped screen triangle's point there has a true wall point `W` at the same
+/// depth within 1/256 pixel of the centre; the point `W'` at that depth on the ray to `S` lies
+/// between the eye and `S`, so in the box of the surfaces and the eye; `W` and `W'` are at the
+/// same view depth (at most the box's diagonal) and within a pixel and a half on screen, so
+/// `W` is within the box's margin. So `W` is on the cut wall, and the pixel within a pixel of
+/// its projection.
+pub(crate) fn wall_reach(
+    clip: &M4,
+    tri: [V3; 3],
+    b: &ReachBox,
+    width: u32,
+    height: u32,
+) -> Option<[(i32, i32); 2]> {
+    // The wall cut to the box (Sutherland-Hodgman, world space, one plane per side).
+    let mut poly = [[0.0; 3]; MAX_CLIPPED];
+    poly[..3].copy_from_slice(&tri);
+    let mut len = 3;
+    for k in 0..6 {
+        let (axis, upper) = (k / 2, k % 2 == 1);
+        let d = |p: &V3| {
+            if upper {
+                b.hi[axis] - p[axis]
+            } else {
+                p[axis] - b.lo[axis]
+            }
+        };
+        let mut next = [[0.0; 3]; MAX_CLIPPED];
+        let mut n = 0;
+        for i in 0..len {
+            let (p, q) = (poly[i], poly[(i + 1) % len]);
+            let (dp, dq) = (d(&p), d(&q));
+            if dp >= 0.0 {
+                next[n] = p;
+                n += 1;
+            }
+            if (dp >= 0.0) != (dq >= 0.0) {
+                let t = dp / (dp - dq);
+                next[n] = [0, 1, 2].map(|j| p[j] + t * (q[j] - p[j]));
+                n += 1;
+            }
+        }
+        (poly, len) = (next, n);
+        if len < 3 {
+            return None;
+        }
+    }
+    // In clip space, cut to the near plane (`z + w >= 0`, where `w > 0`), projected.
+    let mut c = [[0.0; 4]; MAX_CLIPPED];
+    for (ci, &p) in c.iter_mut().zip(&poly[..len]) {
+        *ci = mul_h(clip, p);
+    }
+    let c = &c[..len];
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let (w, h) = (width as f64, height as f64);
+    let mut add = |c: [f64; 4]| {
+        let iw = 1.0 / c[3];
+        let q = [(c[0] * iw * 0.5 + 0.5) * w, (0.5 - c[1] * iw * 0.5) * h];
+        for k in 0..2 {
+            lo[k] = lo[k].min(q[k]);
+            hi[k] = hi[k].max(q[k]);
+        }
+    };
+    let near = |c: &[f64; 4]| c[2] + c[3];
+    for i in 0..c.len() {
+        let (p, q) = (c[i], c[(i + 1) % c.len()]);
+        let (dp, dq) = (near(&p), near(&q));
+        if dp >= 0.0 {
+            add(p);
+        }
+        if (dp >= 0.0) != (dq >= 0.0) {
+            let t = dp / (dp - dq);
+            add([0, 1, 2, 3].map(|j| p[j] + t * (q[j] - p[j])));
+        }
+    }
+    if !(lo[0] <= hi[0] && lo[1] <= hi[1]) {
+        return None; // behind the eye, or not finite
+    }
+    // A pixel whose centre `x + 1/2` is within a pixel of `[lo, hi]`: `x` in
+    // `[lo - 3/2, hi + 1/2]`, widened to whole pixels, two each side; within i32.
+    let span = |lo: f64, hi: f64, n: f64| {
+        let a = (lo.floor() - 2.0).clamp(-1.0, n);
+        let b = (hi.floor() + 2.0).clamp(-1.0, n);
+        (a as i32, b as i32)
+    };
+    Some([span(lo[0], hi[0], w), span(lo[1], hi[1], h)])
+}
+
 /// A clip-space vertex with its barycentric coordinates in the source triangle.
 type Vertex = ([f64; 4], [f64; 3]);
 
@@ -218,7 +342,8 @@ fn fan_triangle(
     if rows.1 < 0 || rows.0 >= height as i64 {
         return;
     }
-    // The depth plane through the three snapped vertices.
+    let rows = (rows.0 as i32, rows.1 as i32); // (within the guard band)
+                                               // The depth plane through the three snapped vertices.
     let s = SUBPIXEL as f64;
     let q = |v: &Projected| [v.0[0] as f64 / s, v.0[1] as f64 / s, v.1];
     let p = [q(&t[0]), q(&t[1]), q(&t[2])];
@@ -240,6 +365,7 @@ fn fan_triangle(
         src,
         shadow: shadow.map(|(slot, _)| (slot, front)),
         rows,
+        cols: (i32::MIN, i32::MAX),
     });
 }
 
@@ -889,12 +1015,17 @@ impl ObjectStage {
                 continue;
             };
             let depth_at = |x: i64, zy: f64| t.zplane[0] * centre(x) + zy + t.zplane[2];
-            let (ya, yb) = (t.rows.0.max(y0 as i64), t.rows.1.min(y1 as i64 - 1));
+            let (ya, yb) = (
+                (t.rows.0 as i64).max(y0 as i64),
+                (t.rows.1 as i64).min(y1 as i64 - 1),
+            );
             if ya > yb {
                 continue;
             }
-            // The columns of the pixels whose centre it may cover in these rows.
+            // The columns of the pixels whose centre it may cover in these rows, within the
+            // wall's reach.
             let (xa, xb) = t.slab_columns(ya, yb, w);
+            let (xa, xb) = (xa.max(t.cols.0 as i64), xb.min(t.cols.1 as i64));
             if xa > xb {
                 continue;
             }
@@ -1052,7 +1183,7 @@ impl ObjectStage {
             .casting
             .as_ref()
             .expect("shadow polygons without casting data");
-        let mut counts = Counts::new(casting.lights);
+        let mut counts = Counts::new(casting);
         for (i, &(pix, first)) in touched.iter().enumerate() {
             let pix = pix as usize;
             offsets.resize(pix, fragments.len() as u32);
@@ -1117,7 +1248,10 @@ impl ObjectStage {
                 prefetch(self.surfaces.get(next));
             }
             let t = self.surfaces.get(ti);
-            let (ya, yb) = (t.rows.0.max(y0 as i64), t.rows.1.min(y1 as i64 - 1));
+            let (ya, yb) = (
+                (t.rows.0 as i64).max(y0 as i64),
+                (t.rows.1 as i64).min(y1 as i64 - 1),
+            );
             if ya > yb {
                 continue;
             }
@@ -1318,24 +1452,51 @@ struct Counts {
     groups: Vec<(u32, u16, i32)>,
     /// Per light, a surface's own group's net count (`surface`'s working vector).
     own: Vec<i32>,
+    /// Bit per light: a wall of it met since the pixel began (`walls`, `groups`, `depth` and
+    /// `counter` are their initial values for every other light).
+    met: Vec<u64>,
+    /// Bit per light: a volume of it contains the eye (`Casting::eye_total` or `eye_group`
+    /// not zero). A light in neither set needs no shadow polygon: its count is 0.
+    eye: Vec<u64>,
 }
 
 impl Counts {
-    fn new(lights: usize) -> Counts {
+    fn new(casting: &Casting) -> Counts {
+        let lights = casting.lights;
+        let words = lights.div_ceil(64).max(1);
+        let mut eye = vec![0u64; words];
+        for l in 0..lights {
+            let groups = casting.eye_group.len() / lights.max(1);
+            if casting.eye_total[l] != 0
+                || (0..groups).any(|g| casting.eye_group[g * lights + l] != 0)
+            {
+                eye[l / 64] |= 1 << (l % 64);
+            }
+        }
         Counts {
             walls: vec![0; lights],
             counter: vec![0; lights],
             depth: vec![f64::NEG_INFINITY; lights],
             groups: Vec::new(),
             own: vec![0; lights],
+            met: vec![0; words],
+            eye,
         }
     }
 
-    /// A new pixel: the counters are reset.
+    /// A new pixel: the counters are reset (those of the lights met or containing the eye:
+    /// the others' are).
     fn clear(&mut self) {
-        self.walls.fill(0);
-        self.counter.fill(0);
-        self.depth.fill(f64::NEG_INFINITY);
+        for (w, m) in self.met.iter_mut().enumerate() {
+            let mut bits = std::mem::take(m) | self.eye[w];
+            while bits != 0 {
+                let l = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                self.walls[l] = 0;
+                self.counter[l] = 0;
+                self.depth[l] = f64::NEG_INFINITY;
+            }
+        }
         self.groups.clear();
     }
 
@@ -1345,6 +1506,7 @@ impl Counts {
     fn wall(&mut self, s: &ShadowFragment) {
         let l = s.light as usize - 1;
         let k = if s.opens { 1 } else { -1 };
+        self.met[l / 64] |= 1 << (l % 64);
         self.depth[l] = self.depth[l].max(s.depth);
         if s.group == EVERYONE {
             self.walls[l] += k;
@@ -1371,44 +1533,53 @@ impl Counts {
             .as_ref()
             .expect("shadow polygons without casting data");
         let tri = sf.tri as usize;
-        // Which lights its smooth normal faces (only where it could be spared anything).
-        let faces = if casting.spares(tri) {
-            stage.faces_lights(sf)
-        } else {
-            0
-        };
+        // Which lights its smooth normal faces (only where it could be spared anything, and
+        // found at the first light that asks).
+        let spares = casting.spares(tri);
+        let mut faces: Option<u64> = None;
         let group = casting.group[tri];
         // Per light, the net count of its own group's walls so far (one pass over them).
-        self.own.fill(0);
-        if group != EVERYONE {
+        if group != EVERYONE && !self.groups.is_empty() {
+            self.own.fill(0);
             for g in self.groups.iter().filter(|g| g.0 == group) {
                 self.own[g.1 as usize - 1] += g.2;
             }
         }
         let first = out.len();
-        for l in 0..self.walls.len() {
-            let own = self.own[l];
-            // Only zero or not matters to the counter (section 3.3): a surface in several
-            // volumes needs it at 1, not at their number (interpretation 23).
-            let want = casting
-                .count(tri, l, self.walls[l], own, (faces >> l) & 1 == 1)
-                .min(1);
-            // (The counter and `want` are 0 or 1: one shadow polygon at most.)
-            let step = want - self.counter[l];
-            if step != 0 {
-                let depth = match self.depth[l] {
-                    d if d == f64::NEG_INFINITY => sf.depth,
-                    d => d,
+        // Only the lights met or containing the eye: every other light's count is 0, its
+        // counter 0, so it takes no shadow polygon.
+        for w in 0..self.met.len() {
+            let mut bits = self.met[w] | self.eye[w];
+            while bits != 0 {
+                let l = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let own = if group != EVERYONE && !self.groups.is_empty() {
+                    self.own[l]
+                } else {
+                    0
                 };
-                out.push(Fragment::Shadow(ShadowFragment {
-                    light: l as u16 + 1,
-                    opens: step > 0,
-                    depth,
-                    group: EVERYONE,
-                }));
+                let lit =
+                    spares && (*faces.get_or_insert_with(|| stage.faces_lights(sf)) >> l) & 1 == 1;
+                // Only zero or not matters to the counter (section 3.3): a surface in several
+                // volumes needs it at 1, not at their number (interpretation 23).
+                let want = casting.count(tri, l, self.walls[l], own, lit).min(1);
+                // (The counter and `want` are 0 or 1: one shadow polygon at most.)
+                let step = want - self.counter[l];
+                if step != 0 {
+                    let depth = match self.depth[l] {
+                        d if d == f64::NEG_INFINITY => sf.depth,
+                        d => d,
+                    };
+                    out.push(Fragment::Shadow(ShadowFragment {
+                        light: l as u16 + 1,
+                        opens: step > 0,
+                        depth,
+                        group: EVERYONE,
+                    }));
+                }
+                self.counter[l] = want;
+                self.depth[l] = f64::NEG_INFINITY;
             }
-            self.counter[l] = want;
-            self.depth[l] = f64::NEG_INFINITY;
         }
         if out.len() - first > 1 {
             sort_stable(&mut out[first..], |a, b| a.depth().total_cmp(&b.depth()));
@@ -1485,6 +1656,7 @@ mod tests {
             src: 0,
             shadow: None,
             rows: (0, 0),
+            cols: (i32::MIN, i32::MAX),
             zplane: [0.0; 3],
         })
     }
@@ -1508,7 +1680,11 @@ mod tests {
             bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             src,
             shadow: None,
-            rows: (*ys.iter().min().unwrap(), *ys.iter().max().unwrap()),
+            rows: (
+                *ys.iter().min().unwrap() as i32,
+                *ys.iter().max().unwrap() as i32,
+            ),
+            cols: (i32::MIN, i32::MAX),
             zplane: [0.0, 0.0, z],
         })
     }
@@ -1669,7 +1845,7 @@ mod tests {
                 let z = (lcg(&mut seed) % 1000) as f64 / 1000.0 + tris.len() as f64 * 1e-6;
                 // (Within the image's rows, as `fan_triangle` keeps them.)
                 match flat_tri(t.v, z, tris.len() as u32) {
-                    Some(t) if t.rows.1 >= 0 && t.rows.0 < h as i64 => tris.push(t),
+                    Some(t) if t.rows.1 >= 0 && (t.rows.0 as i64) < h as i64 => tris.push(t),
                     _ => {}
                 }
             }
