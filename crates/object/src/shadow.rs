@@ -41,6 +41,41 @@ use proof_scene::math::{add, cross, dot, normalize, scale, sub, V3};
 use proof_scene::Mesh;
 use proof_stream::WorldLight;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// The maps of this module are keyed by vertex and group numbers and by coordinates' bits, and
+/// none of their results depends on their order: a multiplicative hash (FxHash's) serves, at a
+/// fraction of the default SipHash's cost (the walls are found again for every frame).
+#[derive(Default)]
+struct NumberHasher(u64);
+
+impl Hasher for NumberHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for c in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..c.len()].copy_from_slice(c);
+            self.write_u64(u64::from_le_bytes(w));
+        }
+    }
+    #[inline]
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(i as u64);
+    }
+    #[inline]
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    #[inline]
+    fn write_usize(&mut self, i: usize) {
+        self.write_u64(i as u64);
+    }
+    fn finish(&self) -> u64 {
+        // (The product's high bits carry the key's; the table indexes by the low ones.)
+        self.0.rotate_left(26)
+    }
+}
+
+type Map<K, V> = HashMap<K, V, BuildHasherDefault<NumberHasher>>;
 
 /// No group: a wall that counts for every surface.
 pub const EVERYONE: u32 = u32::MAX;
@@ -99,7 +134,7 @@ impl Casters {
         // 0. Vertices welded by exact position: meshes built from patches (the teapot) repeat
         //    a seam's vertices, and an edge between two triangles must be one edge whatever
         //    indices the file gave its ends (and whichever sign its zero coordinates have).
-        let mut canonical: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut canonical: Map<[u64; 3], u32> = Map::default();
         let weld: Vec<u32> = mesh
             .positions
             .iter()
@@ -155,7 +190,7 @@ impl Casters {
         }
         // 3. A component is closed when every directed edge of its triangles is met once, and
         //    its reverse once (a consistently wound, closed, manifold surface).
-        let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
+        let mut edges: Map<(u32, u32), i32> = Map::default();
         for (t, g) in tris.iter().zip(&normals) {
             if *g == [0.0; 3] {
                 continue;
@@ -164,7 +199,7 @@ impl Casters {
                 *edges.entry((u, v)).or_insert(0) += 1;
             }
         }
-        let mut root_open: HashMap<u32, bool> = HashMap::new();
+        let mut root_open: Map<u32, bool> = Map::default();
         for t in tris.iter().zip(&normals).filter(|(_, g)| **g != [0.0; 3]) {
             let r = find(&mut parent, t.0[0]);
             root_open.entry(r).or_insert(false);
@@ -176,7 +211,7 @@ impl Casters {
             }
         }
         // 4. Components numbered in order of their first triangle.
-        let mut numbers: HashMap<u32, u32> = HashMap::new();
+        let mut numbers: Map<u32, u32> = Map::default();
         let mut group = Vec::with_capacity(n);
         let mut open = Vec::new();
         for (t, g) in tris.iter().zip(&normals) {
@@ -249,7 +284,7 @@ impl Casters {
         }
         // 1. Directed edges of each set's triangles, wound counter-clockwise as seen from the
         //    light; opposite pairs cancel, equal ones add (a fold: multiplicity 2).
-        let mut edges: HashMap<(u32, u32, u32), i32> = HashMap::new();
+        let mut edges: Map<(u32, u32, u32), i32> = Map::default();
         for i in 0..self.tris.len() {
             // Every set's walls count for every surface (`EVERYONE`); the band and front sets'
             // again, tagged with the group, for the group's lit surfaces to take off.
