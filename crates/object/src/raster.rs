@@ -994,9 +994,12 @@ impl ObjectStage {
     /// pixel's last surface, appended to `sc.shadows` with their pixel, polygon by polygon.
     ///
     /// A polygon's computed depth `fl(fl(fl(a·X) + fl(b·Y)) + c)` is monotone in X and in Y
-    /// (each rounding is), so over a rectangle of pixel centres its least value is at a
-    /// corner: where that is no nearer than every last surface of the rectangle's tiles, no
-    /// pixel would take it, and it is skipped whole (per band, then per row and tile).
+    /// (each rounding is), so over a rectangle of pixel centres its least value is at the
+    /// corner its slopes rise from (left where `a >= 0`, top where `b >= 0`): where that value
+    /// is finite and no nearer than every last surface of the rectangle's tiles, no pixel
+    /// would take it, and it is skipped whole (per band, then per row and tile). (A finite
+    /// corner has finite terms, so every other centre's depth is no less, or NaN: and a NaN
+    /// depth is nearer than nothing.)
     #[inline(never)]
     fn shadow_hits(&self, b: u32, y0: u32, y1: u32, sc: &mut Scratch) {
         let w = self.width as usize;
@@ -1030,26 +1033,15 @@ impl ObjectStage {
                 continue;
             }
             // Skipped where every tile's farthest last surface is no farther than the nearest
-            // corner (where a corner is not finite, where every tile is empty).
+            // corner (where that is not finite, where every tile is empty).
             let (za, zb) = (t.zplane[1] * centre(ya), t.zplane[1] * centre(yb));
-            let corners = [
-                depth_at(xa, za),
-                depth_at(xb, za),
-                depth_at(xa, zb),
-                depth_at(xb, zb),
-            ];
-            let finite = corners.iter().fold(true, |ok, d| ok & d.is_finite());
+            let (right, low) = (t.zplane[0] < 0.0, t.zplane[1] < 0.0);
+            let z_near = if low { zb } else { za };
+            let nearest = |x0: i64, x1: i64| depth_at(if right { x1 } else { x0 }, z_near);
             let everyone = t.src == EVERYONE;
-            let near = if finite {
-                let [a, b, c, d] = corners;
-                let (ab, cd) = (if a < b { a } else { b }, if c < d { c } else { d });
-                if ab < cd {
-                    ab
-                } else {
-                    cd
-                }
-            } else {
-                f64::NEG_INFINITY
+            let near = match nearest(xa, xb) {
+                d if d.is_finite() => d,
+                _ => f64::NEG_INFINITY,
             };
             let (ta, tb) = (xa as usize / TILE, xb as usize / TILE);
             if tile_max[ta..=tb].iter().all(|&far| far <= near) {
@@ -1065,14 +1057,8 @@ impl ObjectStage {
                 }
                 let x0 = ((tx * TILE) as i64).max(xa);
                 let x1 = ((tx * TILE + TILE - 1) as i64).min(xb);
-                let c = [
-                    depth_at(x0, za),
-                    depth_at(x1, za),
-                    depth_at(x0, zb),
-                    depth_at(x1, zb),
-                ];
-                let finite = c.iter().fold(true, |ok, d| ok & d.is_finite());
-                if finite && c.iter().fold(true, |ok, &d| ok & (d >= far)) {
+                let d = nearest(x0, x1);
+                if d.is_finite() && d >= far {
                     continue;
                 }
                 cols = (cols.0.min(x0), x1);
@@ -1102,9 +1088,8 @@ impl ObjectStage {
                     // The rest of this tile.
                     let end = (((x as usize / TILE) + 1) * TILE - 1).min(xb as usize) as i64;
                     let far = row_tiles[x as usize / TILE];
-                    if far == f64::NEG_INFINITY
-                        || (finite && depth_at(x, zy).min(depth_at(end, zy)) >= far)
-                    {
+                    let d = depth_at(if right { end } else { x }, zy);
+                    if far == f64::NEG_INFINITY || (d.is_finite() && d >= far) {
                         x = end + 1;
                         continue;
                     }
