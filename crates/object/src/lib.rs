@@ -281,7 +281,11 @@ impl ObjectStage {
                         },
                         None => [(i32::MIN, i32::MAX); 2],
                     };
-                    let slot = Some((li as u16 + 1, true));
+                    let slot = Some(raster::Slot {
+                        light: li as u16 + 1,
+                        opens: true,
+                        shared: wall.shared,
+                    });
                     let from = out.tris.len();
                     raster::setup_into(&clip, wall.tri, w, h, wall.group, slot, &mut out.tris);
                     let mut kept = from;
@@ -301,7 +305,8 @@ impl ObjectStage {
                 let back: Vec<bool> = (0..c.tris.len())
                     .map(|i| c.set(i, light) == shadow::Set::Deep)
                     .collect();
-                (walls.len(), out, eye, back)
+                let triangles = walls.iter().map(|w| w.triangles()).sum::<usize>();
+                (triangles, out, eye, back)
             });
             // 3. Per source triangle: the side the eye sees, its group, its back set lights.
             let words = nl.div_ceil(64).max(1);

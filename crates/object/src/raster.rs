@@ -32,8 +32,8 @@ pub struct ScreenTri {
     pub bary: [[f64; 3]; 3],
     /// The source triangle (surfaces) or the wall's group (shadow polygons, `shadow::Wall`).
     pub src: u32,
-    /// Shadow polygons: the light's slot and whether the polygon opens (front-facing).
-    pub shadow: Option<(u16, bool)>,
+    /// Shadow polygons: the light's slot, whether the polygon opens, and whether it is shared.
+    pub shadow: Option<Slot>,
     /// First and last pixel rows touched (a shadow polygon's: within its wall's reach).
     pub rows: (i32, i32),
     /// First and last pixel columns whose centre may take the triangle: every column for a
@@ -41,6 +41,16 @@ pub struct ScreenTri {
     pub cols: (i32, i32),
     /// `z_ndc = zplane[0]·x + zplane[1]·y + zplane[2]` (pixel units): affine on screen.
     pub zplane: [f64; 3],
+}
+
+/// A shadow polygon's light slot; whether it opens (front-facing: found from its winding on
+/// screen); and whether it is shared (`shadow::Wall::shared`): a tagged wall that counts for
+/// every surface as well.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slot {
+    pub light: u16,
+    pub opens: bool,
+    pub shared: bool,
 }
 
 /// The most vertices of a clipped triangle: 3, and one more per clipping plane.
@@ -56,7 +66,7 @@ pub fn setup_into(
     width: u32,
     height: u32,
     src: u32,
-    shadow: Option<(u16, bool)>,
+    shadow: Option<Slot>,
     out: &mut Vec<ScreenTri>,
 ) {
     setup_refs(clip, [&p[0], &p[1], &p[2]], width, height, src, shadow, out);
@@ -70,7 +80,7 @@ pub(crate) fn setup_refs(
     width: u32,
     height: u32,
     src: u32,
-    shadow: Option<(u16, bool)>,
+    shadow: Option<Slot>,
     out: &mut Vec<ScreenTri>,
 ) {
     // Clip-space vertices.
@@ -302,7 +312,7 @@ fn emit(
     width: u32,
     height: u32,
     src: u32,
-    shadow: Option<(u16, bool)>,
+    shadow: Option<Slot>,
     out: &mut Vec<ScreenTri>,
 ) {
     let (w, h) = (width as f64, height as f64);
@@ -322,7 +332,7 @@ fn fan_triangle(
     mut t: [Projected; 3],
     height: u32,
     src: u32,
-    shadow: Option<(u16, bool)>,
+    shadow: Option<Slot>,
     out: &mut Vec<ScreenTri>,
 ) {
     let area2 = edge(t[0].0, t[1].0, t[2].0);
@@ -363,7 +373,7 @@ fn fan_triangle(
         inv_w: [t[0].2, t[1].2, t[2].2],
         bary: [t[0].3, t[1].3, t[2].3],
         src,
-        shadow: shadow.map(|(slot, _)| (slot, front)),
+        shadow: shadow.map(|s| Slot { opens: front, ..s }),
         rows,
         cols: (i32::MIN, i32::MAX),
     });
@@ -1014,7 +1024,12 @@ impl ObjectStage {
                 prefetch(self.shadows.get(next));
             }
             let t = self.shadows.get(ti);
-            let Some((light, opens)) = t.shadow else {
+            let Some(Slot {
+                light,
+                opens,
+                shared,
+            }) = t.shadow
+            else {
                 continue;
             };
             let depth_at = |x: i64, zy: f64| t.zplane[0] * centre(x) + zy + t.zplane[2];
@@ -1038,7 +1053,10 @@ impl ObjectStage {
             let (right, low) = (t.zplane[0] < 0.0, t.zplane[1] < 0.0);
             let z_near = if low { zb } else { za };
             let nearest = |x0: i64, x1: i64| depth_at(if right { x1 } else { x0 }, z_near);
-            let everyone = t.src == EVERYONE;
+            // Whether it counts for every surface (its group's walls are found where the group
+            // shows), and whether for its group (a tagged wall, shared or not).
+            let everyone = t.src == EVERYONE || shared;
+            let tagged = t.src != EVERYONE;
             let near = match nearest(xa, xb) {
                 d if d.is_finite() => d,
                 _ => f64::NEG_INFINITY,
@@ -1103,16 +1121,24 @@ impl ObjectStage {
                         cx += 1.0;
                         // (No depth is nearer than a pixel without surfaces' -inf.) A tagged
                         // wall counts only where its group shows.
-                        if depth < last && (everyone || (shown >> (t.src % 64)) & 1 == 1) {
-                            shadows.push((
-                                pix as u32,
-                                ShadowFragment {
-                                    light,
-                                    opens,
-                                    depth,
-                                    group: t.src,
-                                },
-                            ));
+                        if depth < last {
+                            let hit = |group| {
+                                (
+                                    pix as u32,
+                                    ShadowFragment {
+                                        light,
+                                        opens,
+                                        depth,
+                                        group,
+                                    },
+                                )
+                            };
+                            if everyone {
+                                shadows.push(hit(EVERYONE));
+                            }
+                            if tagged && (shown >> (t.src % 64)) & 1 == 1 {
+                                shadows.push(hit(t.src));
+                            }
                         }
                     }
                     x = end + 1;

@@ -30,7 +30,9 @@
 //! its count: a smooth surface lit by its interpolated normal is not cut by its own faceted
 //! silhouette nor by the coarse mesh's bumps (the terminator; the object stage,
 //! `Casting::count`). No other surface sees a tagged wall, so the object stage collects them
-//! only in pixels where the component shows.
+//! only in pixels where the component shows. Where a tagged wall has the same edge and
+//! multiplicity as a wall of every set (most of a silhouette), one wall is made for both
+//! (`Wall::shared`): the object stage scans it once and counts it for both.
 //!
 //! The walls are finite: they reach `length` beyond the mesh, which the caller chooses past
 //! every surface and past the eye. No caps are made: the near caps are the casting triangles
@@ -88,6 +90,15 @@ pub const EVERYONE: u32 = u32::MAX;
 pub struct Wall {
     pub tri: [V3; 3],
     pub group: u32,
+    /// A tagged wall that is also the wall of every set on its edge (the two made once).
+    pub shared: bool,
+}
+
+impl Wall {
+    /// The wall triangles it stands for: two where it is shared.
+    pub fn triangles(&self) -> usize {
+        1 + self.shared as usize
+    }
 }
 
 /// A mesh prepared for casting shadows: vertices welded by position, triangles with their
@@ -310,8 +321,21 @@ impl Casters {
         let mut boundary: Vec<((u32, u32, u32), i32)> =
             edges.into_iter().filter(|e| e.1 != 0).collect();
         boundary.sort_unstable();
-        let mut out = Vec::with_capacity(boundary.len() * 2);
-        for ((lo, hi, group), m) in boundary {
+        // A tagged edge and the same edge of every set, with the same multiplicity, one wall:
+        // an edge is of one component, so its tagged entry is just before its `EVERYONE` one.
+        let mut merged: Vec<((u32, u32, u32), i32, bool)> = Vec::with_capacity(boundary.len());
+        for (key, m) in boundary {
+            match merged.last_mut() {
+                Some((k, n, shared))
+                    if key.2 == EVERYONE && !*shared && (k.0, k.1) == (key.0, key.1) && *n == m =>
+                {
+                    *shared = true;
+                }
+                _ => merged.push((key, m, false)),
+            }
+        }
+        let mut out = Vec::with_capacity(merged.len() * 2);
+        for ((lo, hi, group), m, shared) in merged {
             // The edge a → b as its triangles traverse it (counter-clockwise from the light).
             let (ia, ib) = if m > 0 { (lo, hi) } else { (hi, lo) };
             let (a, b) = (self.positions[ia as usize], self.positions[ib as usize]);
@@ -323,10 +347,12 @@ impl Casters {
                 out.push(Wall {
                     tri: [b, a, a2],
                     group,
+                    shared,
                 });
                 out.push(Wall {
                     tri: [b, a2, b2],
                     group,
+                    shared,
                 });
             }
         }
