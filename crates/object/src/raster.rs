@@ -207,6 +207,10 @@ pub(crate) fn wall_reach(
                 p[axis] - b.lo[axis]
             }
         };
+        // Every vertex inside: the side changes nothing.
+        if poly[..len].iter().all(|p| d(p) >= 0.0) {
+            continue;
+        }
         let mut next = [[0.0; 3]; MAX_CLIPPED];
         let mut n = 0;
         for i in 0..len {
