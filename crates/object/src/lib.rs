@@ -270,7 +270,8 @@ impl ObjectStage {
                 .collect();
             let walls = par_map(&pairs, |&(li, ci)| {
                 let (light, c) = (&stage.lights[li], &casters[ci]);
-                let walls = c.walls(light, length);
+                let sets = c.sets(light);
+                let walls = c.walls_of(&sets, light, length);
                 let mut out = Chunk::with_capacity(walls.len());
                 for wall in &walls {
                     // Only the screen triangles within the wall's reach, cut to it.
@@ -301,10 +302,8 @@ impl ObjectStage {
                     out.tris.truncate(kept);
                     out.bin_from(from, bands);
                 }
-                let eye = c.containing(light, cam.eye);
-                let back: Vec<bool> = (0..c.tris.len())
-                    .map(|i| c.set(i, light) == shadow::Set::Deep)
-                    .collect();
+                let eye = c.containing_of(&sets, light, cam.eye);
+                let back: Vec<bool> = sets.iter().map(|&s| s == shadow::Set::Deep).collect();
                 let triangles = walls.iter().map(|w| w.triangles()).sum::<usize>();
                 (triangles, out, eye, back)
             });

@@ -288,8 +288,18 @@ impl Casters {
         }
     }
 
+    /// Every triangle's set for `light` (`set`, once for `walls_of` and `containing_of`).
+    pub fn sets(&self, light: &WorldLight) -> Vec<Set> {
+        (0..self.tris.len()).map(|i| self.set(i, light)).collect()
+    }
+
     /// The walls of the deep, band and (open components only) front sets for `light`.
     pub fn walls(&self, light: &WorldLight, length: f64) -> Vec<Wall> {
+        self.walls_of(&self.sets(light), light, length)
+    }
+
+    /// `walls`, the triangles' sets given (`sets`).
+    pub fn walls_of(&self, sets: &[Set], light: &WorldLight, length: f64) -> Vec<Wall> {
         if matches!(light, WorldLight::Ambient { .. }) {
             return Vec::new();
         }
@@ -299,7 +309,7 @@ impl Casters {
         for i in 0..self.tris.len() {
             // Every set's walls count for every surface (`EVERYONE`); the band and front sets'
             // again, tagged with the group, for the group's lit surfaces to take off.
-            let (back, tagged) = match self.set(i, light) {
+            let (back, tagged) = match sets[i] {
                 Set::None => continue, // (a closed component's front set: redundant)
                 Set::Deep => (true, None),
                 Set::Band => (true, Some(self.group[i])),
@@ -363,6 +373,16 @@ impl Casters {
     /// band and front sets' per group (`(group, count)`, non-zero counts only): the number of
     /// triangles of each set that the segment from `eye` towards the light crosses.
     pub fn containing(&self, light: &WorldLight, eye: V3) -> (i32, Vec<(u32, i32)>) {
+        self.containing_of(&self.sets(light), light, eye)
+    }
+
+    /// `containing`, the triangles' sets given (`sets`).
+    pub fn containing_of(
+        &self,
+        sets: &[Set],
+        light: &WorldLight,
+        eye: V3,
+    ) -> (i32, Vec<(u32, i32)>) {
         let (dir, reach) = match *light {
             WorldLight::Ambient { .. } => return (0, Vec::new()),
             WorldLight::Directional { direction, .. } => (direction, f64::INFINITY),
@@ -370,7 +390,7 @@ impl Casters {
         };
         let (mut back_count, mut front) = (0, Vec::<(u32, i32)>::new());
         for i in 0..self.tris.len() {
-            let group = match self.set(i, light) {
+            let group = match sets[i] {
                 Set::None => continue,
                 Set::Deep => EVERYONE,
                 Set::Band | Set::Front => self.group[i],
