@@ -306,10 +306,10 @@ impl Casters {
         // 1. Directed edges of each set's triangles, wound counter-clockwise as seen from the
         //    light; opposite pairs cancel, equal ones add (a fold: multiplicity 2).
         let mut edges: Map<(u32, u32, u32), i32> = Map::default();
-        for i in 0..self.tris.len() {
+        for (i, set) in sets.iter().enumerate() {
             // Every set's walls count for every surface (`EVERYONE`); the band and front sets'
             // again, tagged with the group, for the group's lit surfaces to take off.
-            let (back, tagged) = match sets[i] {
+            let (back, tagged) = match set {
                 Set::None => continue, // (a closed component's front set: redundant)
                 Set::Deep => (true, None),
                 Set::Band => (true, Some(self.group[i])),
@@ -389,8 +389,8 @@ impl Casters {
             WorldLight::Positional { position, .. } => (sub(position, eye), 1.0),
         };
         let (mut back_count, mut front) = (0, Vec::<(u32, i32)>::new());
-        for i in 0..self.tris.len() {
-            let group = match sets[i] {
+        for (i, set) in sets.iter().enumerate() {
+            let group = match set {
                 Set::None => continue,
                 Set::Deep => EVERYONE,
                 Set::Band | Set::Front => self.group[i],
