@@ -107,19 +107,18 @@ impl Lanes for I32x8 {
     fn lzcnt(self) -> Self {
         // Clearing each bit 8 places below a set bit leaves a zero among the 24 bits below
         // the leading one, so the conversion to f32 cannot round up to the next power of two:
-        // its exponent is the leading one's position (+127). Lanes with bit 31 set (negative
-        // as i32, whose conversion says nothing) have no leading zeros; 0 converts to 0.0,
-        // exponent 0, clamped to 32.
+        // its exponent is the leading one's position (+127). A lane with bit 31 set converts
+        // to a negative f32, whose sign puts its exponent field past 255 and the count below
+        // 0, which the signed max takes to 0; 0 converts to 0.0, exponent 0, clamped to 32.
         unsafe {
             let x = self.0;
             let y = _mm256_andnot_si256(_mm256_srli_epi32::<8>(x), x);
-            let bits = _mm256_castps_si256(_mm256_cvtepi32_ps(y));
-            let e = _mm256_and_si256(_mm256_srli_epi32::<23>(bits), _mm256_set1_epi32(0xff));
-            let lz = _mm256_min_epu32(
+            let e = _mm256_srli_epi32::<23>(_mm256_castps_si256(_mm256_cvtepi32_ps(y)));
+            let lz = _mm256_max_epi32(
                 _mm256_sub_epi32(_mm256_set1_epi32(158), e),
-                _mm256_set1_epi32(32),
+                _mm256_setzero_si256(),
             );
-            I32x8(_mm256_andnot_si256(_mm256_srai_epi32::<31>(x), lz))
+            I32x8(opaque(_mm256_min_epu32(lz, _mm256_set1_epi32(32))))
         }
     }
     #[inline(always)]
@@ -129,7 +128,7 @@ impl Lanes for I32x8 {
             let bits = _mm256_castps_si256(_mm256_cvtepi32_ps(self.0));
             let e = _mm256_srli_epi32::<23>(bits);
             let lz = _mm256_sub_epi32(_mm256_set1_epi32(158), e);
-            I32x8(_mm256_min_epu32(lz, _mm256_set1_epi32(32)))
+            I32x8(opaque(_mm256_min_epu32(lz, _mm256_set1_epi32(32))))
         }
     }
     #[inline(always)]
@@ -157,6 +156,10 @@ impl Lanes for I32x8 {
         unsafe { lookup64_permutes(self.0, t) }
     }
     #[inline(always)]
+    fn lookup64_top(self, hi: Self, t: &Table64) -> Self {
+        unsafe { lookup64_top(self.0, hi.0, t) }
+    }
+    #[inline(always)]
     fn gather16(self, t: &Table16) -> Self {
         // 32-bit reads at byte offset 2·i, i clamped to the table: the padding entry keeps the
         // last read inside it; the high half (the next entry) is masked off.
@@ -175,6 +178,30 @@ impl Lanes for I32x8 {
 /// each moved to the sign bit that `vblendvps` reads: 18 instructions, no memory gather.
 #[inline(always)]
 unsafe fn lookup64_permutes(idx: __m256i, t: &Table64) -> I32x8 {
+    let b3 = _mm256_slli_epi32::<28>(idx);
+    let b4 = _mm256_slli_epi32::<27>(idx);
+    let b5 = _mm256_slli_epi32::<26>(idx);
+    lookup64_signs(idx, b3, b4, b5, t)
+}
+
+/// [`Lanes::lookup64_top`]: the index's bits 3 and 4 are bits 30 and 31 of the lane, so the
+/// first two levels of blends need one shift between them.
+#[inline(always)]
+unsafe fn lookup64_top(x: __m256i, hi: __m256i, t: &Table64) -> I32x8 {
+    let idx = _mm256_srli_epi32::<27>(x);
+    lookup64_signs(idx, _mm256_slli_epi32::<1>(x), x, hi, t)
+}
+
+/// The entries at the low 3 bits of `idx` of the eight registers of `t`, the register chosen
+/// by the signs of `b3`, `b4` and `b5` (its bits 0, 1 and 2).
+#[inline(always)]
+unsafe fn lookup64_signs(
+    idx: __m256i,
+    b3: __m256i,
+    b4: __m256i,
+    b5: __m256i,
+    t: &Table64,
+) -> I32x8 {
     let p = t.0.as_ptr() as *const __m256i;
     // (A macro, not a closure: a closure is a function of its own, compiled without the
     // caller's target features, and its intrinsics would become calls.)
@@ -186,9 +213,11 @@ unsafe fn lookup64_permutes(idx: __m256i, t: &Table64) -> I32x8 {
             ))
         };
     }
-    let b3 = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(idx));
-    let b4 = _mm256_castsi256_ps(_mm256_slli_epi32::<27>(idx));
-    let b5 = _mm256_castsi256_ps(_mm256_slli_epi32::<26>(idx));
+    let (b3, b4, b5) = (
+        _mm256_castsi256_ps(opaque(b3)),
+        _mm256_castsi256_ps(opaque(b4)),
+        _mm256_castsi256_ps(opaque(b5)),
+    );
     let q0 = _mm256_blendv_ps(part!(0), part!(1), b3);
     let q1 = _mm256_blendv_ps(part!(2), part!(3), b3);
     let q2 = _mm256_blendv_ps(part!(4), part!(5), b3);
@@ -196,6 +225,17 @@ unsafe fn lookup64_permutes(idx: __m256i, t: &Table64) -> I32x8 {
     let h0 = _mm256_blendv_ps(q0, q1, b4);
     let h1 = _mm256_blendv_ps(q2, q3, b4);
     I32x8(_mm256_castps_si256(_mm256_blendv_ps(h0, h1, b5)))
+}
+
+/// `x`, hidden from LLVM by an empty `asm!` (no instruction): knowing that only a shifted
+/// selector's sign is read, it rewrites the blend into an AND and a compare (two instructions
+/// for one), and a shift by a count it can bound into the shift and a mask.
+#[inline]
+#[target_feature(enable = "avx")]
+unsafe fn opaque(mut x: __m256i) -> __m256i {
+    // (The template is empty; `x` stays in its register.)
+    std::arch::asm!("/* {0} */", inout(ymm_reg) x, options(pure, nomem, nostack, preserves_flags));
+    x
 }
 
 /// The same lookup by one `vpgatherdd` (kept to measure against the permutes).

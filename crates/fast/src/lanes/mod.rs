@@ -82,6 +82,14 @@ pub(crate) trait Lanes: Copy {
     fn any(m: Self::M) -> bool;
     /// Lanes of `t` at the indices `self & 63`.
     fn lookup64(self, t: &Table64) -> Self;
+    /// Lanes of `t` at the indices `(self >> 27) + 32·(hi < 0)`: the top five bits of each
+    /// lane, in the upper half where `hi` is negative (an index whose bits are already at the
+    /// top of a lane and a sign, which AVX2's blends read without extracting them).
+    #[inline(always)]
+    fn lookup64_top(self, hi: Self, t: &Table64) -> Self {
+        let upper = hi.sra(Self::splat(31)).and(Self::splat(32));
+        self.srl(Self::splat(27)).or(upper).lookup64(t)
+    }
     /// Entries of `t` at the indices `self`, each clamped to `0..=t.last()` (a table of any
     /// length in memory: a gather).
     fn gather16(self, t: &Table16) -> Self;
@@ -416,10 +424,31 @@ mod tests {
         b: &'a [i32],
     }
 
-    const OPS: [&str; 23] = [
-        "add", "sub", "mul", "madd16", "subs16", "adds16", "sra", "srl", "sll", "and", "or", "min",
-        "max", "min_u", "lzcnt", "eq", "gt", "lookup64", "bit0", "bit17", "bit31", "lzcnt24",
+    const OPS: [&str; 24] = [
+        "add",
+        "sub",
+        "mul",
+        "madd16",
+        "subs16",
+        "adds16",
+        "sra",
+        "srl",
+        "sll",
+        "and",
+        "or",
+        "min",
+        "max",
+        "min_u",
+        "lzcnt",
+        "eq",
+        "gt",
+        "lookup64",
+        "bit0",
+        "bit17",
+        "bit31",
+        "lzcnt24",
         "gather16",
+        "lookup64_top",
     ];
 
     /// The tables the lookups read: distinct entries, the 16-bit one with high bits set (the
@@ -463,7 +492,8 @@ mod tests {
             20 => V::select(a.bit(31), one, zero),
             21 => a.and(V::splat(0xff_ffff)).lzcnt24(),
             // Indices from -100 to 923 into 700 entries.
-            _ => a.and(V::splat(0x3ff)).sub(V::splat(100)).gather16(t16),
+            22 => a.and(V::splat(0x3ff)).sub(V::splat(100)).gather16(t16),
+            _ => a.lookup64_top(b, t),
         }
     }
 
