@@ -91,6 +91,52 @@ impl LaneTable {
     }
 }
 
+/// The two 32-entry 1/sqrt tables for [`Lanes::lookup64_top`], read at the whole `ft`-bit
+/// mantissa `m = j·2^rbits + r` of segment `j`: per segment the slope in the low half and
+/// `base − slope·j`, offset by −2^15, in the high half, so that one `vpmaddwd` with `m` in the
+/// low half and `2^rbits` in the high one gives `(base − 2^15)·2^rbits + slope·r`. `None`
+/// unless each table has 32 segments, `m` is a positive signed half (`ft <= 15`) and the
+/// entries pack.
+#[derive(Debug, Clone)]
+struct TopTable {
+    packed: Table64,
+    rbits: i32,
+}
+
+impl TopTable {
+    fn new(lower: &Table, upper: &Table) -> Option<TopTable> {
+        let rbits = lower.frac_bits as i32 - 5;
+        if lower.base.len() != 32 || upper.base.len() != 32 || lower.frac_bits > 15 || rbits < 1 {
+            return None;
+        }
+        let mut packed = Table64([0; 64]);
+        for (k, t) in [lower, upper].iter().enumerate() {
+            for (j, (&b, &sl)) in t.base.iter().zip(&t.slope).enumerate() {
+                let hi = b as i64 - sl as i64 * j as i64 - 0x8000;
+                if !(-0x8000..=0x7fff).contains(&hi) || !(-0x8000..=0x7fff).contains(&sl) {
+                    return None;
+                }
+                packed.0[k * 32 + j] = ((hi as i32) << 16) | (sl & 0xffff);
+            }
+        }
+        Some(TopTable { packed, rbits })
+    }
+}
+
+/// A [`TopTable`] with its constants in lanes.
+struct TopLookup<'a, V> {
+    table: &'a Table64,
+    rbits: V,
+    /// `2^rbits` in the high half.
+    scale: V,
+    /// The rounding half plus the base's offset: `2^(rbits-1) + 2^15·2^rbits`.
+    bias: V,
+    /// `ft − fv + 15` and `2^(ft − fv + 14)`: the normalization's shift and its half at
+    /// `floor(lz/2) = 0`.
+    shift: V,
+    half: V,
+}
+
 /// A [`LaneTable`] with its constants in lanes.
 struct LaneLookup<'a, V> {
     table: &'a Table64,
@@ -142,6 +188,9 @@ pub struct Layout {
     term_shift: i32,
     rsqrt: LaneTable,
     rsqrt_odd_offset: i32,
+    /// The 1/sqrt tables for the range reduction by `lookup64_top`, where they fit (odd `e`
+    /// in the lower half).
+    rsqrt_top: Option<TopTable>,
     /// The vector format is exactly 16 signed bits: its saturating adder and subtracter are
     /// `vpaddsw` / `vpsubsw` on packed pairs.
     vec16: bool,
@@ -212,6 +261,7 @@ impl Layout {
                 - f.intensity_bits) as i32,
             rsqrt: LaneTable::new(&[&u.rsqrt.even, &u.rsqrt.odd])?,
             rsqrt_odd_offset: u.rsqrt.even.base.len() as i32,
+            rsqrt_top: TopTable::new(&u.rsqrt.odd, &u.rsqrt.even),
             vec16: f.vector_int_bits + f.vector_frac_bits == 15,
             log: LaneTable::new(&[&u.exponent.log])?,
             exp: LaneTable::new(&[&u.exponent.exp])?,
@@ -406,6 +456,7 @@ struct Lane<'a, V> {
     /// Dot products are below 2^24 (`Lanes::lzcnt24` serves them).
     small_dot: bool,
     rsqrt: LaneLookup<'a, V>,
+    rsqrt_top: Option<TopLookup<'a, V>>,
     log: LaneLookup<'a, V>,
     exp: LaneLookup<'a, V>,
     vec16: bool,
@@ -463,6 +514,17 @@ impl<'a, V: Lanes> Lane<'a, V> {
             rsqrt_odd: V::splat(lay.rsqrt_odd_offset.trailing_zeros() as i32),
             small_dot: lay.fd < 24,
             rsqrt: LaneLookup::new(&lay.rsqrt),
+            rsqrt_top: match &lay.rsqrt_top {
+                Some(t) => Some(TopLookup {
+                    table: &t.packed,
+                    rbits: V::splat(t.rbits),
+                    scale: V::splat(1 << (t.rbits + 16)),
+                    bias: V::splat((1 << (t.rbits - 1)) + (1 << (15 + t.rbits))),
+                    shift: V::splat(lay.ft - lay.fv + 15),
+                    half: V::splat(1 << (lay.ft - lay.fv + 14)),
+                }),
+                None => None,
+            },
             log: LaneLookup::new(&lay.log),
             exp: LaneLookup::new(&lay.exp),
             vec16: lay.vec16,
@@ -575,9 +637,34 @@ impl<'a, V: Lanes> Lane<'a, V> {
     /// [`Lane::normalize`] of `v` whose `v·v` (as the golden model's wrapping i32 sum) is `s`.
     #[inline(always)]
     fn normalize_sq(&self, v: [V; 3], s: V) -> [V; 3] {
+        if let Some(top) = &self.rsqrt_top {
+            // `x`: the mantissa at the top (the leading one shifted out). `e = 31 − lz` is
+            // even where `lz` is odd, which picks the even table in the upper half.
+            let lz = s.lzcnt();
+            let x = s.add(s).sll(lz);
+            let t = x
+                .lookup64_top(lz.sll(self.c31), top.table)
+                .madd16(x.srl(self.mant_shift).or(top.scale))
+                .add(top.bias)
+                .sra(top.rbits);
+            // shift = ft − fv + floor(e/2) = ft − fv + 15 − floor(lz/2). The zero vector (the
+            // only `s = 0`: `v·v < 2^32`) needs no select: its products are 0, and at
+            // `lz = 32` the half is below the shift (`2^(ft−fv−2) >> (ft−fv−1)` is 0).
+            let h = lz.srl(self.one);
+            return self.normalize_by(v, top.shift.sub(h), top.half.srl(h), t);
+        }
         let (e, mant) = self.leading(s);
         let t = self.rsqrt_of(e, mant);
-        self.normalize_by(v, s, e, t)
+        let (shift, half) = self.norm_shift_of(e);
+        self.zero_where(s, self.normalize_by(v, shift, half, t))
+    }
+
+    /// The normalization's shift `ft − fv + floor(e/2)` (at least 0: `Layout::new` has
+    /// `ft >= fv`) and its rounding half.
+    #[inline(always)]
+    fn norm_shift_of(&self, e: V) -> (V, V) {
+        let shift = self.norm_shift.add(e.sra(self.one));
+        (shift, self.one.sll(shift).srl(self.one))
     }
 
     /// `RsqrtUnit::rsqrt`'s mantissa `T` of `s = 2^e (1 + mant/2^ft)`.
@@ -588,13 +675,10 @@ impl<'a, V: Lanes> Lane<'a, V> {
         self.rsqrt.lookup(mant, parity)
     }
 
-    /// The normalization of `v` (`v·v = s = 2^e (1 + f)`) by the 1/sqrt mantissa `t`.
+    /// The normalization of `v` by the 1/sqrt mantissa `t`, shifted back by `shift` and
+    /// rounded half up (`half`).
     #[inline(always)]
-    fn normalize_by(&self, v: [V; 3], s: V, e: V, t: V) -> [V; 3] {
-        let zero = s.eq(self.zero);
-        // shift = frac_bits + floor(e/2) - vector_frac_bits >= 0 (Layout::new: ft >= fv)
-        let shift = self.norm_shift.add(e.sra(self.one));
-        let half = self.one.sll(shift).srl(self.one);
+    fn normalize_by(&self, v: [V; 3], shift: V, half: V, t: V) -> [V; 3] {
         // No closures or `array::map` in the kernel: LLVM does not inline them into the
         // target-feature function, and the intrinsics inside them then become calls.
         let mut u = [
@@ -609,6 +693,13 @@ impl<'a, V: Lanes> Lane<'a, V> {
                 self.clamp_vec(u[2]),
             ];
         }
+        u
+    }
+
+    /// `u` with 0 where `s = v·v` is (the zero vector stays zero).
+    #[inline(always)]
+    fn zero_where(&self, s: V, u: [V; 3]) -> [V; 3] {
+        let zero = s.eq(self.zero);
         if !V::any(zero) {
             return u; // no zero vector among the lanes (nearly always)
         }
@@ -628,7 +719,8 @@ impl<'a, V: Lanes> Lane<'a, V> {
         let s = v[0].mul(v[0]).add(v[1].mul(v[1])).add(v[2].mul(v[2]));
         let (e, mant) = self.leading(s);
         let t = self.rsqrt_of(e, mant);
-        let l = self.normalize_by(v, s, e, t);
+        let (shift, half) = self.norm_shift_of(e);
+        let l = self.zero_where(s, self.normalize_by(v, shift, half, t));
         let shift = self.len_shift.sub(e.add(self.one).sra(self.one));
         let half = self.one.sll(shift).srl(self.one);
         let d = mant
@@ -822,8 +914,8 @@ impl<'a, V: Lanes> Lane<'a, V> {
         let all = V::all(lit);
         for c in 0..3 {
             let acc = V::load(&b.acc[c], k);
-            let kd = V::load(inp.kd[c], k);
-            let ks = V::load(inp.ks[c], k);
+            let kd = V::load(&b.kd[c], k);
+            let ks = V::load(&b.ks[c], k);
             let after = acc
                 .add(self.term(kd.madd16(intensity[c]), d))
                 .add(self.term(ks.madd16(intensity[c]), dm))
@@ -834,6 +926,34 @@ impl<'a, V: Lanes> Lane<'a, V> {
                 V::select(lit, after, acc)
             };
             acc.store(&mut b.acc[c], k);
+        }
+    }
+
+    /// [`Lane::pair`] over the block's vectors with a lit object (bit `bit` of `word`), from
+    /// the dot products `N·L` and `N·H` in `b.d`: the second pass over the block of a
+    /// positional light, whose first pass normalized and made the dot products. One loop
+    /// body with both normalizations, the power and the terms is longer than the window of
+    /// the out-of-order core (about 200 vector instructions on AVX2), which then runs the
+    /// vectors' dependency chains one after the other; two short bodies let it overlap them.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn pairs_from_dots(
+        &self,
+        inp: &Inputs,
+        b: &mut Scratch,
+        len: usize,
+        word: &[i32],
+        bit: u32,
+        intensity: &[V; 3],
+    ) {
+        let mut k = 0;
+        while k + V::N <= len {
+            let lit = V::load(word, k).bit(bit);
+            if V::any(lit) {
+                let (d, d_s) = (V::load(&b.d[0], k), V::load(&b.d[1], k));
+                self.pair(inp, b, k, intensity, lit, d, d_s, None);
+            }
+            k += V::N;
         }
     }
 }
@@ -1084,6 +1204,12 @@ struct Scratch {
     acc: [[i32; BLOCK]; 3],
     /// Past the paper: a local viewer's `E = normalize(eye − P)` from processor 0.
     e: [[i32; BLOCK]; 3],
+    /// The block's `k_d` and `k_s`: read by every light pair, and the scratch's loads need
+    /// no bounds check of their own.
+    kd: [[i32; BLOCK]; 3],
+    ks: [[i32; BLOCK]; 3],
+    /// A light pair's dot products `N·L` and `N·H`, between its two passes.
+    d: [[i32; BLOCK]; 2],
 }
 
 impl Scratch {
@@ -1094,15 +1220,15 @@ impl Scratch {
             p_packed: [[0; BLOCK]; 2],
             acc: [[0; BLOCK]; 3],
             e: [[0; BLOCK]; 3],
+            kd: [[0; BLOCK]; 3],
+            ks: [[0; BLOCK]; 3],
+            d: [[0; BLOCK]; 2],
         }
     }
 }
 
-/// A block's columns of the surfaces, each exactly the block's length (so that the loops'
-/// loads need no bounds checks of their own).
+/// A block's exponents (exactly the block's length) and exponent tables.
 struct Inputs<'a> {
-    kd: [&'a [i32]; 3],
-    ks: [&'a [i32]; 3],
     m: &'a [i32],
     /// Per vector of the block, the exponent table its objects share, if any.
     pow: [Option<&'a PowTable>; BLOCK],
@@ -1133,9 +1259,11 @@ fn shade_block<'a, V: Lanes>(
     b: &mut Scratch,
 ) {
     let block = |col: &'a [i32]| &col[i..i + len];
+    for c in 0..3 {
+        b.kd[c][..len].copy_from_slice(block(&s.kd[c]));
+        b.ks[c][..len].copy_from_slice(block(&s.ks[c]));
+    }
     let mut inp = Inputs {
-        kd: [block(&s.kd[0]), block(&s.kd[1]), block(&s.kd[2])],
-        ks: [block(&s.ks[0]), block(&s.ks[1]), block(&s.ks[2])],
         m: block(&s.m),
         pow: [None; BLOCK],
     };
@@ -1283,25 +1411,24 @@ fn shade_block<'a, V: Lanes>(
                 );
                 let mut k = 0;
                 while k + V::N <= len {
-                    let lit = V::load(word, k).bit(bit);
-                    if V::any(lit) {
+                    if V::any(V::load(word, k).bit(bit)) {
                         let p = load2::<V>(&b.p_packed, k);
                         let v = [pp[0].subs16(p[0]), pp[1].subs16(p[1])];
                         let w = [ep[0].adds16(v[0]), ep[1].adds16(v[1])];
                         let (l, h) = (ln.normalize_packed(v), ln.normalize_packed(w));
                         let n = load3::<V>(&b.n, k);
-                        let (d, d_s) = (ln.dot(&n, &l), ln.dot(&n, &h));
-                        ln.pair(&inp, b, k, &intensity, lit, d, d_s, None);
+                        ln.dot(&n, &l).store(&mut b.d[0], k);
+                        ln.dot(&n, &h).store(&mut b.d[1], k);
                     }
                     k += V::N;
                 }
+                ln.pairs_from_dots(&inp, b, len, word, bit, &intensity);
             }
             PairLight::Positional { p: pp, e, half, .. } => {
                 let (pp, e) = (V::splat3(pp), V::splat3(e));
                 let mut k = 0;
                 while k + V::N <= len {
-                    let lit = V::load(word, k).bit(bit);
-                    if V::any(lit) {
+                    if V::any(V::load(word, k).bit(bit)) {
                         let p = V::load3(&s.point, i + k);
                         let v = [
                             ln.clamp_vec(pp[0].sub(p[0])),
@@ -1316,11 +1443,12 @@ fn shade_block<'a, V: Lanes>(
                             ln.clamp_vec(e[2].add(w_in[2])),
                         ];
                         let n = load3::<V>(&b.n, k);
-                        let (d, d_s) = (ln.dot(&n, &l), ln.dot(&n, &ln.normalize(w)));
-                        ln.pair(&inp, b, k, &intensity, lit, d, d_s, None);
+                        ln.dot(&n, &l).store(&mut b.d[0], k);
+                        ln.dot(&n, &ln.normalize(w)).store(&mut b.d[1], k);
                     }
                     k += V::N;
                 }
+                ln.pairs_from_dots(&inp, b, len, word, bit, &intensity);
             }
         }
     }
@@ -1427,6 +1555,104 @@ pub fn table_powers_at(simd: Simd, lay: &Layout, m: u32) -> Option<Vec<i32>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `Lane::normalize_sq` at every level against the golden `RsqrtUnit` (its `rsqrt` and the
+    /// rounding of `normalize`), at every `s` below 2^20, every segment boundary and its
+    /// neighbours for each exponent, and the ends of the range, for components of both signs.
+    #[test]
+    fn the_normalization_is_the_golden_units_at_every_level() {
+        struct Norm<'a> {
+            lay: &'a Layout,
+            s: &'a [i32],
+            v: [i32; 3],
+        }
+        impl Kernel for Norm<'_> {
+            type Output = Vec<[i32; 3]>;
+            #[inline(always)]
+            fn run<S: Isa>(self) -> Vec<[i32; 3]> {
+                let ln = Lane::<S::I>::new(self.lay);
+                let v = S::I::splat3(self.v);
+                let mut out = vec![[0; 3]; self.s.len()];
+                let mut c = [
+                    vec![0; self.s.len()],
+                    vec![0; self.s.len()],
+                    vec![0; self.s.len()],
+                ];
+                let mut i = 0;
+                while i + S::I::N <= self.s.len() {
+                    let u = ln.normalize_sq(v, S::I::load(self.s, i));
+                    for k in 0..3 {
+                        u[k].store(&mut c[k], i);
+                    }
+                    i += S::I::N;
+                }
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = [c[0][i], c[1][i], c[2][i]];
+                }
+                out
+            }
+        }
+        for name in ["paper", "narrow", "wide"] {
+            let p = Profile::load(name).unwrap();
+            let Some(lay) = Layout::new(&p) else { continue };
+            let f = &p.formats;
+            let u = Units::new(&p);
+            let mut s: Vec<u32> = (1..1 << 20).collect();
+            for e in 0..32 {
+                for j in 0..=64u64 {
+                    let b = (1u64 << e) + ((j << e) >> 6);
+                    for d in [-1i64, 0, 1] {
+                        s.push((b as i64 + d).clamp(1, u32::MAX as i64) as u32);
+                    }
+                }
+            }
+            s.extend([3 << 30, u32::MAX, i32::MAX as u32]);
+            s.truncate(s.len() / MAX_LANES * MAX_LANES);
+            let s: Vec<i32> = s.iter().map(|&x| x as i32).collect();
+            let v = [
+                0x1234,
+                -0x4321,
+                -(1 << (f.vector_int_bits + f.vector_frac_bits)),
+            ];
+            let want: Vec<[i32; 3]> = s
+                .iter()
+                .map(|&x| {
+                    let (t, k) = u.rsqrt.rsqrt(x as u32 as u64, f);
+                    let shift = u.rsqrt.even.frac_bits as i32 + k;
+                    v.map(|c| {
+                        let n = proof_fixed::round::shift_round(c as i64 * t, shift);
+                        match lay.norm_fits {
+                            true => n as i32,
+                            false => n.clamp(lay.vec_lo as i64, lay.vec_hi as i64) as i32,
+                        }
+                    })
+                })
+                .collect();
+            for simd in Simd::available() {
+                let zeros = [0; MAX_LANES];
+                let zero = simd.dispatch(Norm {
+                    lay: &lay,
+                    s: &zeros,
+                    v: [0; 3],
+                });
+                assert!(zero.iter().all(|u| *u == [0; 3]), "{name} {}", simd.level());
+                let got = simd.dispatch(Norm {
+                    lay: &lay,
+                    s: &s,
+                    v,
+                });
+                if let Some(i) = (0..s.len()).find(|&i| got[i] != want[i]) {
+                    panic!(
+                        "{name} {}: s = {:#x}: {:?}, golden {:?}",
+                        simd.level(),
+                        s[i],
+                        got[i],
+                        want[i]
+                    );
+                }
+            }
+        }
+    }
 
     /// Rule 6 on the profiles: the bound covers every normalized component's magnitude, found
     /// here by brute force over every mantissa of both parities, and it admits the lane
