@@ -914,8 +914,8 @@ impl<'a, V: Lanes> Lane<'a, V> {
         let all = V::all(lit);
         for c in 0..3 {
             let acc = V::load(&b.acc[c], k);
-            let kd = V::load(&b.kd[c], k);
-            let ks = V::load(&b.ks[c], k);
+            let kd = V::load(inp.kd[c], k);
+            let ks = V::load(inp.ks[c], k);
             let after = acc
                 .add(self.term(kd.madd16(intensity[c]), d))
                 .add(self.term(ks.madd16(intensity[c]), dm))
@@ -1204,10 +1204,6 @@ struct Scratch {
     acc: [[i32; BLOCK]; 3],
     /// Past the paper: a local viewer's `E = normalize(eye − P)` from processor 0.
     e: [[i32; BLOCK]; 3],
-    /// The block's `k_d` and `k_s`: read by every light pair, and the scratch's loads need
-    /// no bounds check of their own.
-    kd: [[i32; BLOCK]; 3],
-    ks: [[i32; BLOCK]; 3],
     /// A light pair's dot products `N·L` and `N·H`, between its two passes.
     d: [[i32; BLOCK]; 2],
 }
@@ -1220,15 +1216,16 @@ impl Scratch {
             p_packed: [[0; BLOCK]; 2],
             acc: [[0; BLOCK]; 3],
             e: [[0; BLOCK]; 3],
-            kd: [[0; BLOCK]; 3],
-            ks: [[0; BLOCK]; 3],
             d: [[0; BLOCK]; 2],
         }
     }
 }
 
-/// A block's exponents (exactly the block's length) and exponent tables.
+/// A block's columns of the surfaces, each exactly the block's length (so that the loops'
+/// loads need no bounds checks of their own).
 struct Inputs<'a> {
+    kd: [&'a [i32]; 3],
+    ks: [&'a [i32]; 3],
     m: &'a [i32],
     /// Per vector of the block, the exponent table its objects share, if any.
     pow: [Option<&'a PowTable>; BLOCK],
@@ -1259,11 +1256,9 @@ fn shade_block<'a, V: Lanes>(
     b: &mut Scratch,
 ) {
     let block = |col: &'a [i32]| &col[i..i + len];
-    for c in 0..3 {
-        b.kd[c][..len].copy_from_slice(block(&s.kd[c]));
-        b.ks[c][..len].copy_from_slice(block(&s.ks[c]));
-    }
     let mut inp = Inputs {
+        kd: [block(&s.kd[0]), block(&s.kd[1]), block(&s.kd[2])],
+        ks: [block(&s.ks[0]), block(&s.ks[1]), block(&s.ks[2])],
         m: block(&s.m),
         pow: [None; BLOCK],
     };
