@@ -110,9 +110,13 @@ run_one() {
     echo "$what, $dname, Yosys only: $(grep -A40 '=== design hierarchy ===' "$base.yosys.log" | grep -E -o '[0-9]+ +(LUT4|CCU2C|TRELLIS_FF|MULT18X18D|DP16KD)$' | tr -s ' ' | paste -sd ',' -)"
     return
   fi
-  if timeout "${PROOF_SYNTH_TIMEOUT:-3600}" $pnr $dflags --json "$base.json" --freq 40 \
+  # nextpnr's stderr (a WebAssembly trap, a kill) kept beside its log.
+  local rc=0
+  rm -f "$base.report.json"
+  timeout "${PROOF_SYNTH_TIMEOUT:-3600}" $pnr $dflags --json "$base.json" --freq 40 \
        --timing-allow-fail --seed 1 --report "$base.report.json" -l "$base.pnr.log" \
-       $([[ $fam == ice40 ]] && echo --pcf-allow-unconstrained) >/dev/null 2>&1; then
+       $([[ $fam == ice40 ]] && echo --pcf-allow-unconstrained) >/dev/null 2>"$base.pnr.err" || rc=$?
+  if ((rc == 0)); then
     python3 - "$base.report.json" "$fam" "$what" "$dname" >"$row.row" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
@@ -133,10 +137,21 @@ PY
     echo "- $what, $dname: $(python3 rtl/synth/critical_path.py "$base.pnr.log")" >"$row.path"
   else
     local lc
-    # The resource over the device's count (nextpnr lists them all, the multipliers first on the ECP5).
+    # "Does not fit" only where a resource is over the device's count (nextpnr lists them all)
+    # or the placer says so; any other failure (the timeout, a kill, a trap: the log just stops)
+    # is a run that did not finish, not a measurement.
     lc=$(grep -o -E "(ICESTORM_LC|TRELLIS_COMB|TRELLIS_SLICE|MULT18X18D): *[0-9]*/ *[0-9]*" "$base.pnr.log" | tr -d ' ' \
-         | awk -F'[:/]' '$2 + 0 > $3 + 0 { print; found = 1; exit } NR == 1 { first = $0 } END { if (!found) print first }' || true)
-    echo "| $what | $dname | does not fit ($lc) | | | | |" >"$row.row"; : >"$row.path"
+         | awk -F'[:/]' '$2 + 0 > $3 + 0 { print; exit }' || true)
+    if [[ -z $lc ]] && grep -q "Unable to find legal placement" "$base.pnr.log"; then lc="no legal placement"; fi
+    if [[ -n $lc ]]; then
+      echo "| $what | $dname | does not fit ($lc) | | | | |" >"$row.row"
+    else
+      local why="exit $rc"
+      ((rc == 124)) && why="timed out after ${PROOF_SYNTH_TIMEOUT:-3600} s"
+      echo "run.sh: $name-$dname: place and route did not finish ($why; $base.pnr.log, $base.pnr.err): its row not written" >&2
+      return
+    fi
+    : >"$row.path"
   fi
   cat "$row.row" "$row.path"
 }
