@@ -78,12 +78,16 @@ designs=(
   "spec-norm-pipelined|-chparam Unit 0 -chparam Normalize 1 -chparam Index 2 -chparam Pipelined 1|specular processor, including normalization, fully pipelined (a command per cycle, 35 stages)"
   "pipe-norm-r1-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 1 -chparam Pipelined 1|pipeline P + R = 1 (3 processors), including normalization, fully pipelined"
   "pipe-norm-r10-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10 -chparam Pipelined 1|pipeline R = P = 5 (21 processors), including normalization, fully pipelined"
+  # One chip's share of the fully pipelined R = P = 5 pipeline split at processor boundaries
+  # (proof_synth_top's Unit = 2: the decoder, processor 0 and the first pairs, the whole bus out).
+  "seg-norm-r3-pipelined|-chparam Unit 2 -chparam Normalize 1 -chparam LightPairs 3 -chparam Pipelined 1|segment of a fully pipelined pipeline: the decoder, processor 0 and 3 light pairs (7 processors), including normalization, the whole bus out"
+  "seg-norm-r2-pipelined|-chparam Unit 2 -chparam Normalize 1 -chparam LightPairs 2 -chparam Pipelined 1|segment of a fully pipelined pipeline: the decoder, processor 0 and 2 light pairs (5 processors), including normalization, the whole bus out"
 )
 # family | device | nextpnr flags | synthesis flags | designs (the R = 10 pipelines fit no iCE40)
 devices=(
   "ice40|hx8k|--hx8k --package ct256||spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
   "ice40|up5k|--up5k --package sg48|-dsp|spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
-  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined"
+  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined seg-norm-r3-pipelined"
 )
 
 venv_bin=""
