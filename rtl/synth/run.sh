@@ -8,8 +8,9 @@
 # places and routes, and its fmax is what nextpnr reports). Each design's row and condensed
 # critical path is kept in $out/rows; the tables of docs/rtl.md (one per family, between their
 # markers) are rewritten from the rows of every design of the family once all of them exist.
-# Not part of CI except the smoke run (minutes per design; the full R = P = 5 pipelines about
-# 20 minutes each on the ECP5). By hand:
+# Not part of CI except the smoke run (minutes per design; the full R = P = 5 pipelines 40 to
+# 70 minutes each on the ECP5 on two shared cores; PROOF_SYNTH_TIMEOUT, 3 h by default, bounds
+# each place and route). By hand:
 #   rtl/synth/run.sh                                   # every design of both families
 #   PROOF_SYNTH_FAMILY=ecp5 rtl/synth/run.sh           # one family
 #   PROOF_SYNTH_ONLY=spec-norm,pipe-norm-r10 rtl/synth/run.sh   # some designs (rows kept)
@@ -114,10 +115,11 @@ run_one() {
     echo "$what, $dname, Yosys only: $(grep -A40 '=== design hierarchy ===' "$base.yosys.log" | grep -E -o '[0-9]+ +(LUT4|CCU2C|TRELLIS_FF|MULT18X18D|DP16KD)$' | tr -s ' ' | paste -sd ',' -)"
     return
   fi
-  # nextpnr's stderr (a WebAssembly trap, a kill) kept beside its log.
+  # nextpnr's warnings and errors (-q; the log has everything) and a WebAssembly trap's message
+  # kept beside its log.
   local rc=0
   rm -f "$base.report.json"
-  timeout "${PROOF_SYNTH_TIMEOUT:-3600}" $pnr $dflags --json "$base.json" --freq 40 \
+  timeout "${PROOF_SYNTH_TIMEOUT:-10800}" $pnr -q $dflags --json "$base.json" --freq 40 \
        --timing-allow-fail --seed 1 --report "$base.report.json" -l "$base.pnr.log" \
        $([[ $fam == ice40 ]] && echo --pcf-allow-unconstrained) >/dev/null 2>"$base.pnr.err" || rc=$?
   if ((rc == 0)); then
@@ -151,7 +153,7 @@ PY
       echo "| $what | $dname | does not fit ($lc) | | | | |" >"$row.row"
     else
       local why="exit $rc"
-      ((rc == 124)) && why="timed out after ${PROOF_SYNTH_TIMEOUT:-3600} s"
+      ((rc == 124)) && why="timed out after ${PROOF_SYNTH_TIMEOUT:-10800} s"
       echo "run.sh: $name-$dname: place and route did not finish ($why; $base.pnr.log, $base.pnr.err): its row not written" >&2
       return
     fi
