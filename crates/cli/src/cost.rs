@@ -192,6 +192,7 @@ pub fn run(a: Args) -> Result<()> {
                 "pipeline": { "lut4": c.pipeline.lut4, "ff": c.pipeline.ff, "multipliers": c.pipeline.multipliers },
                 "pipelines_per_chip": c.per_chip,
                 "chips_per_pipeline": c.chips_per_pipeline,
+                "segment_pairs": c.segment_pairs,
                 "chips": c.chips,
             });
         }
@@ -355,6 +356,11 @@ pub fn chips_text(c: &proof_timing::device::Chips, dev: &Device, d: &Design, fil
     let m = &c.model;
     let fit = if c.per_chip >= 1 {
         format!("{} pipelines per chip", c.per_chip)
+    } else if let Some(pairs) = c.segment_pairs {
+        format!(
+            "a pipeline over {} chips ({pairs} light pairs a chip, from the measured segment)",
+            c.chips_per_pipeline
+        )
     } else {
         format!("a pipeline over {} chips", c.chips_per_pipeline)
     };

@@ -10,7 +10,9 @@
 //! multipliers per pipeline)⌋` pipelines; where a pipeline does not fit one chip it is split at
 //! processor boundaries over `⌈max(LUT4s / (fill · chip LUT4s), FFs / (fill · chip FFs),
 //! multipliers / chip multipliers)⌉` chips (the bus between two processors crosses between
-//! chips). A design's throughput is Table 4's cycles per object, or one object per cycle for
+//! chips), or, where a segment of the design (the decoder, processor 0 and `k` pairs, the whole
+//! bus out) was measured on the device, `⌈n / j⌉` chips of `j <= k` whole pairs, the most that
+//! fit within the fill (the segment less `k - j` of the line's pairs). A design's throughput is Table 4's cycles per object, or one object per cycle for
 //! the fully pipelined processor (crate::pipelined). The clock is the design's measured fmax for the
 //! full R = P = 5 pipeline at every pipeline size (the critical path lies inside a processor).
 
@@ -87,6 +89,19 @@ pub struct Design {
     /// How fast its processors take objects: Table 4's cycles (the paper's multi-cycle
     /// processor) or one per cycle (the fully pipelined processor, crate::pipelined).
     pub throughput: Throughput,
+    /// One chip's share of a pipeline too large for one chip, measured on its own (`None`:
+    /// the split comes from the line's resources alone).
+    pub segment: Option<Segment>,
+}
+
+/// A measured segment of a pipeline split at processor boundaries: the decoder, processor 0
+/// and `pairs` light pairs, with the whole bus out (the next chip's input). The chips after
+/// it hold as many pairs without processor 0 (less than the segment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    pub device: &'static str,
+    pub pairs: u32,
+    pub resources: Resources,
 }
 
 /// Cycles per object of a design's processors.
@@ -121,45 +136,51 @@ pub const DESIGNS: &[Design] = &[
         name: "multicycle-normalizing",
         description: "the paper's multi-cycle processor including normalization (Table 4 cycles, one shared bank of 3 multipliers)",
         version: ProcessorVersion::Normalizing,
+        // Measured: rtl/synth/run.sh pipe-norm-r1 and pipe-norm-r10 (LightModel = 0, the
+        // paper's light model; RTL of commit 4a09035), placed and routed.
         one_pair: Resources {
-            lut4: 8_439.0,
-            ff: 2_267.0,
+            lut4: 8_208.0,
+            ff: 2_270.0,
             multipliers: 9.0,
         },
         ten_pairs: Resources {
-            lut4: 59_652.0,
-            ff: 14_813.0,
+            lut4: 61_195.0,
+            ff: 14_816.0,
             multipliers: 63.0,
         },
-        fmax_mhz: 26.4,
-        measured: "the run of Yosys 0.71 / nextpnr-ecp5 0.11 on the LFE5U-85F (docs/rtl.md, \"Chips for real time\"), the flow of rtl/synth/run.sh (designs pipe-norm-r1, pipe-norm-r10)",
+        fmax_mhz: 25.9,
+        measured: "Yosys 0.71 / nextpnr-ecp5 0.11 on the LFE5U-85F, rtl/synth/run.sh pipe-norm-r1 and pipe-norm-r10 (LightModel = 0), both placed and routed (docs/rtl.md, \"Chips for real time\")",
         estimated: false,
         throughput: Throughput::Table4,
+        segment: None,
     },
     Design {
         name: "multicycle-normalizing-lm",
         description: "the multi-cycle processor including normalization with LookupMuls (the table interpolations on multipliers of their own) and ReadyLookahead; same Table 4 cycles",
         version: ProcessorVersion::Normalizing,
-        // Measured: rtl/synth/run.sh pipe-norm-r1-lm (commit e754cbd), 37.3 MHz.
+        // Measured: rtl/synth/run.sh pipe-norm-r1-lm (LightModel = 0, RTL of commit 4a09035),
+        // placed and routed, 36.0 MHz.
         one_pair: Resources {
-            lut4: 8_365.0,
-            ff: 2_267.0,
+            lut4: 8_698.0,
+            ff: 2_270.0,
             multipliers: 14.0,
         },
-        // Synthesized (Yosys 0.71, pipe-norm-r10-fast, not placed and routed): 40,231 LUT4 +
-        // 7,734 CCU2C, 14,813 FF, 104 MULT18X18D, against 40,806 + 7,802, 14,813, 63 of the
-        // shared-bank pipeline; LUT4 after packing estimated as multicycle-normalizing's 59,652
-        // times the ratio of LUT4 + 2 CCU2C (55,699 / 56,410). fmax the one-pair pipeline's,
-        // which the ten-pair one keeps only if its ready chain is not critical (ReadyLookahead).
+        // rtl/synth/run.sh pipe-norm-r10-fast (LookupMuls, ReadyLookahead, LightModel = 0):
+        // Yosys 45,203 LUT4 + 7,754 CCU2C; packed and placed by nextpnr-ecp5 (63,937
+        // TRELLIS_COMB, 14,816 TRELLIS_FF, 104 MULT18X18D), its routing cut off by run.sh's
+        // bound of one hour with 43,407 of 240,280 arcs left. fmax nextpnr's estimate after
+        // placement, 20.9 MHz (the shared-bank pipe-norm-r10 gave 23.2 there, 25.9 routed):
+        // ESTIMATED. The one pair's 36.0 MHz is not kept by ten pairs.
         ten_pairs: Resources {
-            lut4: 58_900.0,
-            ff: 14_813.0,
+            lut4: 63_937.0,
+            ff: 14_816.0,
             multipliers: 104.0,
         },
-        fmax_mhz: 37.3,
-        measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-lm); ten pairs synthesized only (pipe-norm-r10-fast): LUT4 and fmax ESTIMATED",
+        fmax_mhz: 20.9,
+        measured: "rtl/synth/run.sh pipe-norm-r1-lm placed and routed; pipe-norm-r10-fast packed and placed, not routed (cut off): fmax nextpnr's post-placement ESTIMATE",
         estimated: true,
         throughput: Throughput::Table4,
+        segment: None,
     },
     PIPELINED_NORMALIZING,
 ];
@@ -190,9 +211,22 @@ pub const PIPELINED_NORMALIZING: Design = Design {
         multipliers: 440.0,
     },
     fmax_mhz: 64.0,
-    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined): packed LUT4 and fmax ESTIMATED",
+    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined); one chip's segment of 3 pairs packed, not placed (seg-norm-r3-pipelined): the split ESTIMATED from it, fmax the one pair's",
     estimated: true,
     throughput: Throughput::OnePerCycle,
+    // rtl/synth/run.sh seg-norm-r3-pipelined (RTL of commit 4a09035, the wrapper's Unit = 2):
+    // the decoder, processor 0 and 3 pairs with the whole bus out, packed by nextpnr-ecp5
+    // (Yosys: 24,852 LUT4 + 2,876 CCU2C, 79,614 TRELLIS_FF, 139 MULT18X18D): 95 % of the
+    // flip-flops, over the 90 %; so 2 pairs a chip at 90 % (3 with every flip-flop used).
+    segment: Some(Segment {
+        device: "ecp5-85f",
+        pairs: 3,
+        resources: Resources {
+            lut4: 31_694.0,
+            ff: 79_614.0,
+            multipliers: 139.0,
+        },
+    }),
 };
 
 /// A design by name.
@@ -209,6 +243,9 @@ pub struct Chips {
     pub per_chip: u32,
     /// Chips per pipeline where one does not fit (1 otherwise).
     pub chips_per_pipeline: u32,
+    /// The light pairs a chip holds where a measured segment split the pipeline (`None`: the
+    /// split is the line's resources over the chip's).
+    pub segment_pairs: Option<u32>,
     /// Chips for `model.pipelines_min` pipelines.
     pub chips: u64,
 }
@@ -249,14 +286,37 @@ pub fn chips(
         .min(ffs / pipe.ff)
         .min(device.multipliers as f64 / pipe.multipliers);
     let per = per_chip.unwrap_or(fits.floor() as u32);
-    let (per, split) = if per >= 1 {
-        (per, 1)
+    // A measured segment on this device: the most whole pairs `k <= pairs` a chip holds within
+    // the fill, the segment less `pairs - k` of the line's pairs (measured where k = pairs).
+    let pairs = input.directional + input.positional;
+    let per_pair = design.pipeline(1);
+    let step = Resources {
+        lut4: design.pipeline(2).lut4 - per_pair.lut4,
+        ff: design.pipeline(2).ff - per_pair.ff,
+        multipliers: design.pipeline(2).multipliers - per_pair.multipliers,
+    };
+    let segment_k = design
+        .segment
+        .filter(|s| s.device == device.name)
+        .and_then(|s| {
+            (1..=s.pairs).rev().find(|&k| {
+                let less = (s.pairs - k) as f64;
+                s.resources.lut4 - less * step.lut4 <= luts
+                    && s.resources.ff - less * step.ff <= ffs
+                    && s.resources.multipliers - less * step.multipliers
+                        <= device.multipliers as f64
+            })
+        });
+    let (per, split, segment_pairs) = if per >= 1 {
+        (per, 1, None)
+    } else if let Some(k) = segment_k {
+        (0, pairs.div_ceil(k).max(1), Some(k))
     } else {
         let n = (pipe.lut4 / luts)
             .max(pipe.ff / ffs)
             .max(pipe.multipliers / device.multipliers as f64)
             .ceil() as u32;
-        (0, n.max(1))
+        (0, n.max(1), None)
     };
     let chips = if per >= 1 {
         model.pipelines_min.div_ceil(per as u64)
@@ -268,6 +328,7 @@ pub fn chips(
         pipeline: pipe,
         per_chip: per,
         chips_per_pipeline: split,
+        segment_pairs,
         chips,
     })
 }
@@ -282,29 +343,30 @@ mod tests {
 
     #[test]
     fn the_paper_machine_on_ecp5_85f() {
-        // R = P = 5, o = 3, 10^6 pixels at 30 frames/s, 13 cycles per object at 26.4 MHz:
-        // p = 39 · 30 · 10^6 / 26.4 · 10^6 = 44.3, 45 pipelines, one per chip (71 % of LUT4s).
+        // R = P = 5, o = 3, 10^6 pixels at 30 frames/s, 13 cycles per object at 25.9 MHz:
+        // p = 39 · 30 · 10^6 / 25.9 · 10^6 = 45.2, 46 pipelines, one per chip (73 % of LUT4s).
         let d = design("multicycle-normalizing").unwrap();
         let input = CostInput {
             clock_mhz: d.fmax_mhz,
             ..CostInput::paper_example()
         };
         let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
-        assert_eq!(c.model.pipelines_min, 45);
-        assert_eq!((c.per_chip, c.chips), (1, 45));
+        assert_eq!(c.model.pipelines_min, 46);
+        assert_eq!((c.per_chip, c.chips), (1, 46));
         // The measured ten-pair pipeline is the line's end.
-        assert!((c.pipeline.lut4 - 59_652.0).abs() < 1e-6);
-        // On the 25F a pipeline needs several chips (63 multipliers of its 28).
+        assert!((c.pipeline.lut4 - 61_195.0).abs() < 1e-6);
+        // On the 25F a pipeline needs several chips (63 multipliers of its 28: 2.25; 61,195
+        // LUT4 of 0.9 · 24,288 = 21,859: 2.8).
         let c = chips(&input, &paper(), device("ecp5-25f").unwrap(), d, None, 0.9).unwrap();
         assert_eq!((c.per_chip, c.chips_per_pipeline), (0, 3));
-        assert_eq!(c.chips, 45 * 3);
+        assert_eq!(c.chips, 46 * 3);
     }
 
     #[test]
     fn the_paper_machine_fully_pipelined() {
         // One object per cycle at 64.0 MHz: Δt_pixel = 3 cycles = 46.9 ns > 33.3 ns, so
-        // p = 3 · 30 · 10^6 / 64 · 10^6 = 1.41, 2 pipelines; a pipeline's 229,631 flip-flops
-        // take 4 chips at 90 % (its 440 multipliers 3): 8 chips.
+        // p = 3 · 30 · 10^6 / 64 · 10^6 = 1.41, 2 pipelines; a pipeline takes 5 chips of 2
+        // pairs (the measured segment: below): 10 chips.
         let d = design("pipelined-normalizing").unwrap();
         assert_eq!(d.throughput, Throughput::OnePerCycle);
         let input = CostInput {
@@ -315,14 +377,14 @@ mod tests {
         assert_eq!(c.model.beat, 1);
         assert_eq!(c.model.pipelines_min, 2);
         assert!((c.pipeline.multipliers - 440.0).abs() < 1e-6);
-        assert_eq!((c.per_chip, c.chips_per_pipeline, c.chips), (0, 4, 8));
-        // At 90 MHz one pipeline meets the due time: 4 chips.
+        assert_eq!((c.per_chip, c.chips_per_pipeline, c.chips), (0, 5, 10));
+        // At 90 MHz one pipeline meets the due time: 5 chips.
         let fast = CostInput {
             clock_mhz: 90.0,
             ..input
         };
         let c = chips(&fast, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
-        assert_eq!((c.model.pipelines_min, c.chips), (1, 4));
+        assert_eq!((c.model.pipelines_min, c.chips), (1, 5));
         // One pair (53 multipliers, 22,028 FF): two pipelines a chip.
         let one = CostInput {
             directional: 1,
@@ -331,6 +393,56 @@ mod tests {
         };
         let c = chips(&one, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
         assert_eq!(c.per_chip, 2);
+    }
+
+    #[test]
+    fn lookup_multipliers_ten_pairs() {
+        // 20.9 MHz (the placed ten-pair pipeline's estimate): p = 39 · 30 / 20.9 = 55.98, 56
+        // pipelines; 63,937 of 75,276 LUT4s and 104 of 156 multipliers: one a chip, 56 chips.
+        let d = design("multicycle-normalizing-lm").unwrap();
+        assert!(d.estimated);
+        let input = CostInput {
+            clock_mhz: d.fmax_mhz,
+            ..CostInput::paper_example()
+        };
+        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        assert_eq!(c.model.pipelines_min, 56);
+        assert_eq!((c.per_chip, c.chips), (1, 56));
+    }
+
+    #[test]
+    fn the_measured_segment_splits_by_whole_pairs() {
+        // The segment of 3 pairs has 79,614 FF, over 0.9 · 83,640 = 75,276; less a pair of
+        // the line (23,067 FF, (96,600 - 12,281) / 9 = 9,368.8 LUT4, 43 multipliers) it is
+        // 56,547 FF, 22,325 LUT4, 96 multipliers: 2 pairs a chip, ⌈10 / 2⌉ = 5 chips a
+        // pipeline. With every flip-flop (fill 1) the 3 pairs fit: ⌈10 / 3⌉ = 4 chips.
+        let d = design("pipelined-normalizing").unwrap();
+        let input = CostInput {
+            clock_mhz: d.fmax_mhz,
+            ..CostInput::paper_example()
+        };
+        let dev = device("ecp5-85f").unwrap();
+        let c = chips(&input, &paper(), dev, d, None, 0.9).unwrap();
+        assert_eq!(
+            (c.chips_per_pipeline, c.segment_pairs, c.chips),
+            (5, Some(2), 10)
+        );
+        let c = chips(&input, &paper(), dev, d, None, 1.0).unwrap();
+        assert_eq!(
+            (c.chips_per_pipeline, c.segment_pairs, c.chips),
+            (4, Some(3), 8)
+        );
+        // Seven pairs at 90 %: ⌈7 / 2⌉ = 4.
+        let seven = CostInput {
+            directional: 4,
+            positional: 3,
+            ..input
+        };
+        let c = chips(&seven, &paper(), dev, d, None, 0.9).unwrap();
+        assert_eq!((c.chips_per_pipeline, c.segment_pairs), (4, Some(2)));
+        // On the 45F (not the segment's device) the line: 440 multipliers over 72 = 6.1, 7.
+        let c = chips(&input, &paper(), device("ecp5-45f").unwrap(), d, None, 0.9).unwrap();
+        assert_eq!((c.chips_per_pipeline, c.segment_pairs), (7, None));
     }
 
     #[test]
@@ -343,8 +455,8 @@ mod tests {
             ..CostInput::paper_example()
         };
         let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
-        // 8,439 LUT4s and 9 multipliers a pipeline: 8 fit the 75,276 LUT4s of 90 %.
-        assert_eq!(c.per_chip, 8);
-        assert_eq!(c.chips, c.model.pipelines_min.div_ceil(8));
+        // 8,208 LUT4s and 9 multipliers a pipeline: 9 fit the 75,276 LUT4s of 90 % (9.17).
+        assert_eq!(c.per_chip, 9);
+        assert_eq!(c.chips, c.model.pipelines_min.div_ceil(9));
     }
 }
