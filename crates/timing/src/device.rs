@@ -102,6 +102,8 @@ pub struct Segment {
     pub device: &'static str,
     pub pairs: u32,
     pub resources: Resources,
+    /// Whether it placed (false: nextpnr found no legal placement; a chip holds fewer pairs).
+    pub places: bool,
 }
 
 /// Cycles per object of a design's processors.
@@ -211,13 +213,13 @@ pub const PIPELINED_NORMALIZING: Design = Design {
         multipliers: 440.0,
     },
     fmax_mhz: 64.0,
-    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined); one chip's segment of 3 pairs packed, not placed (seg-norm-r3-pipelined): the split ESTIMATED from it, fmax the one pair's",
+    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined); one chip's segment of 3 pairs packed, no legal placement (seg-norm-r3-pipelined, 95 % of the FF): 2 pairs a chip ESTIMATED from it, fmax the one pair's",
     estimated: true,
     throughput: Throughput::OnePerCycle,
     // rtl/synth/run.sh seg-norm-r3-pipelined (RTL of commit 4a09035, the wrapper's Unit = 2):
     // the decoder, processor 0 and 3 pairs with the whole bus out, packed by nextpnr-ecp5
     // (Yosys: 24,852 LUT4 + 2,876 CCU2C, 79,614 TRELLIS_FF, 139 MULT18X18D): 95 % of the
-    // flip-flops, over the 90 %; so 2 pairs a chip at 90 % (3 with every flip-flop used).
+    // flip-flops, over the 90 %, and nextpnr finds no legal placement for it: 2 pairs a chip.
     segment: Some(Segment {
         device: "ecp5-85f",
         pairs: 3,
@@ -226,6 +228,7 @@ pub const PIPELINED_NORMALIZING: Design = Design {
             ff: 79_614.0,
             multipliers: 139.0,
         },
+        places: false,
     }),
 };
 
@@ -299,7 +302,8 @@ pub fn chips(
         .segment
         .filter(|s| s.device == device.name)
         .and_then(|s| {
-            (1..=s.pairs).rev().find(|&k| {
+            let most = if s.places { s.pairs } else { s.pairs - 1 };
+            (1..=most).rev().find(|&k| {
                 let less = (s.pairs - k) as f64;
                 s.resources.lut4 - less * step.lut4 <= luts
                     && s.resources.ff - less * step.ff <= ffs
@@ -415,7 +419,7 @@ mod tests {
         // The segment of 3 pairs has 79,614 FF, over 0.9 · 83,640 = 75,276; less a pair of
         // the line (23,067 FF, (96,600 - 12,281) / 9 = 9,368.8 LUT4, 43 multipliers) it is
         // 56,547 FF, 22,325 LUT4, 96 multipliers: 2 pairs a chip, ⌈10 / 2⌉ = 5 chips a
-        // pipeline. With every flip-flop (fill 1) the 3 pairs fit: ⌈10 / 3⌉ = 4 chips.
+        // pipeline. With every flip-flop (fill 1) still 2: the 3 pairs did not place.
         let d = design("pipelined-normalizing").unwrap();
         let input = CostInput {
             clock_mhz: d.fmax_mhz,
@@ -428,6 +432,14 @@ mod tests {
             (5, Some(2), 10)
         );
         let c = chips(&input, &paper(), dev, d, None, 1.0).unwrap();
+        assert_eq!(
+            (c.chips_per_pipeline, c.segment_pairs, c.chips),
+            (5, Some(2), 10)
+        );
+        // Had it placed, 3 pairs a chip at fill 1: ⌈10 / 3⌉ = 4 chips.
+        let mut placed = *d;
+        placed.segment = d.segment.map(|s| Segment { places: true, ..s });
+        let c = chips(&input, &paper(), dev, &placed, None, 1.0).unwrap();
         assert_eq!(
             (c.chips_per_pipeline, c.segment_pairs, c.chips),
             (4, Some(3), 8)
