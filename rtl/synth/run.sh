@@ -88,7 +88,7 @@ designs=(
 devices=(
   "ice40|hx8k|--hx8k --package ct256||spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
   "ice40|up5k|--up5k --package sg48|-dsp|spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
-  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined seg-norm-r3-pipelined"
+  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined seg-norm-r3-pipelined seg-norm-r2-pipelined"
 )
 
 venv_bin=""
