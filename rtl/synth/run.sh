@@ -8,8 +8,9 @@
 # places and routes, and its fmax is what nextpnr reports). Each design's row and condensed
 # critical path is kept in $out/rows; the tables of docs/rtl.md (one per family, between their
 # markers) are rewritten from the rows of every design of the family once all of them exist.
-# Not part of CI except the smoke run (minutes per design; the full R = P = 5 pipelines about
-# 20 minutes each on the ECP5). By hand:
+# Not part of CI except the smoke run (minutes per design; the full R = P = 5 pipelines 40 to
+# 70 minutes each on the ECP5 on two shared cores; PROOF_SYNTH_TIMEOUT, 3 h by default, bounds
+# each place and route). By hand:
 #   rtl/synth/run.sh                                   # every design of both families
 #   PROOF_SYNTH_FAMILY=ecp5 rtl/synth/run.sh           # one family
 #   PROOF_SYNTH_ONLY=spec-norm,pipe-norm-r10 rtl/synth/run.sh   # some designs (rows kept)
@@ -78,12 +79,16 @@ designs=(
   "spec-norm-pipelined|-chparam Unit 0 -chparam Normalize 1 -chparam Index 2 -chparam Pipelined 1|specular processor, including normalization, fully pipelined (a command per cycle, 35 stages)"
   "pipe-norm-r1-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 1 -chparam Pipelined 1|pipeline P + R = 1 (3 processors), including normalization, fully pipelined"
   "pipe-norm-r10-pipelined|-chparam Unit 1 -chparam Normalize 1 -chparam LightPairs 10 -chparam Pipelined 1|pipeline R = P = 5 (21 processors), including normalization, fully pipelined"
+  # One chip's share of the fully pipelined R = P = 5 pipeline split at processor boundaries
+  # (proof_synth_top's Unit = 2: the decoder, processor 0 and the first pairs, the whole bus out).
+  "seg-norm-r3-pipelined|-chparam Unit 2 -chparam Normalize 1 -chparam LightPairs 3 -chparam Pipelined 1|segment of a fully pipelined pipeline: the decoder, processor 0 and 3 light pairs (7 processors), including normalization, the whole bus out"
+  "seg-norm-r2-pipelined|-chparam Unit 2 -chparam Normalize 1 -chparam LightPairs 2 -chparam Pipelined 1|segment of a fully pipelined pipeline: the decoder, processor 0 and 2 light pairs (5 processors), including normalization, the whole bus out"
 )
 # family | device | nextpnr flags | synthesis flags | designs (the R = 10 pipelines fit no iCE40)
 devices=(
   "ice40|hx8k|--hx8k --package ct256||spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
   "ice40|up5k|--up5k --package sg48|-dsp|spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
-  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined"
+  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined seg-norm-r3-pipelined seg-norm-r2-pipelined"
 )
 
 venv_bin=""
@@ -110,9 +115,14 @@ run_one() {
     echo "$what, $dname, Yosys only: $(grep -A40 '=== design hierarchy ===' "$base.yosys.log" | grep -E -o '[0-9]+ +(LUT4|CCU2C|TRELLIS_FF|MULT18X18D|DP16KD)$' | tr -s ' ' | paste -sd ',' -)"
     return
   fi
-  if timeout "${PROOF_SYNTH_TIMEOUT:-3600}" $pnr $dflags --json "$base.json" --freq 40 \
+  # nextpnr's warnings and errors (-q; the log has everything) and a WebAssembly trap's message
+  # kept beside its log.
+  local rc=0
+  rm -f "$base.report.json"
+  timeout "${PROOF_SYNTH_TIMEOUT:-10800}" $pnr -q $dflags --json "$base.json" --freq 40 \
        --timing-allow-fail --seed 1 --report "$base.report.json" -l "$base.pnr.log" \
-       $([[ $fam == ice40 ]] && echo --pcf-allow-unconstrained) >/dev/null 2>&1; then
+       $([[ $fam == ice40 ]] && echo --pcf-allow-unconstrained) >/dev/null 2>"$base.pnr.err" || rc=$?
+  if ((rc == 0)); then
     python3 - "$base.report.json" "$fam" "$what" "$dname" >"$row.row" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
@@ -133,10 +143,21 @@ PY
     echo "- $what, $dname: $(python3 rtl/synth/critical_path.py "$base.pnr.log")" >"$row.path"
   else
     local lc
-    # The resource over the device's count (nextpnr lists them all, the multipliers first on the ECP5).
+    # "Does not fit" only where a resource is over the device's count (nextpnr lists them all)
+    # or the placer says so; any other failure (the timeout, a kill, a trap: the log just stops)
+    # is a run that did not finish, not a measurement.
     lc=$(grep -o -E "(ICESTORM_LC|TRELLIS_COMB|TRELLIS_SLICE|MULT18X18D): *[0-9]*/ *[0-9]*" "$base.pnr.log" | tr -d ' ' \
-         | awk -F'[:/]' '$2 + 0 > $3 + 0 { print; found = 1; exit } NR == 1 { first = $0 } END { if (!found) print first }' || true)
-    echo "| $what | $dname | does not fit ($lc) | | | | |" >"$row.row"; : >"$row.path"
+         | awk -F'[:/]' '$2 + 0 > $3 + 0 { print; exit }' || true)
+    if [[ -z $lc ]] && grep -q "Unable to find legal placement" "$base.pnr.log"; then lc="no legal placement"; fi
+    if [[ -n $lc ]]; then
+      echo "| $what | $dname | does not fit ($lc) | | | | |" >"$row.row"
+    else
+      local why="exit $rc"
+      ((rc == 124)) && why="timed out after ${PROOF_SYNTH_TIMEOUT:-10800} s"
+      echo "run.sh: $name-$dname: place and route did not finish ($why; $base.pnr.log, $base.pnr.err): its row not written" >&2
+      return
+    fi
+    : >"$row.path"
   fi
   cat "$row.row" "$row.path"
 }
