@@ -345,16 +345,27 @@ mod tests {
         proof_fixed::Profile::default_profile().timing
     }
 
-    #[test]
-    fn the_paper_machine_on_ecp5_85f() {
-        // R = P = 5, o = 3, 10^6 pixels at 30 frames/s, 13 cycles per object at 25.9 MHz:
-        // p = 39 · 30 · 10^6 / 25.9 · 10^6 = 45.2, 46 pipelines, one per chip (73 % of LUT4s).
-        let d = design("multicycle-normalizing").unwrap();
+    /// Design `name` and the paper's example configuration at the design's own fmax.
+    fn at_fmax(name: &str) -> (&'static Design, CostInput) {
+        let d = design(name).unwrap();
         let input = CostInput {
             clock_mhz: d.fmax_mhz,
             ..CostInput::paper_example()
         };
-        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        (d, input)
+    }
+
+    /// `chips` on the LFE5U-85F at 90 % fill, the paper's timing.
+    fn on_85f(input: &CostInput, d: &Design) -> Chips {
+        chips(input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap()
+    }
+
+    #[test]
+    fn the_paper_machine_on_ecp5_85f() {
+        // R = P = 5, o = 3, 10^6 pixels at 30 frames/s, 13 cycles per object at 25.9 MHz:
+        // p = 39 · 30 · 10^6 / 25.9 · 10^6 = 45.2, 46 pipelines, one per chip (73 % of LUT4s).
+        let (d, input) = at_fmax("multicycle-normalizing");
+        let c = on_85f(&input, d);
         assert_eq!(c.model.pipelines_min, 46);
         assert_eq!((c.per_chip, c.chips), (1, 46));
         // The measured ten-pair pipeline is the line's end.
@@ -377,7 +388,7 @@ mod tests {
             clock_mhz: d.fmax_mhz,
             ..CostInput::paper_example()
         };
-        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        let c = on_85f(&input, d);
         assert_eq!(c.model.beat, 1);
         assert_eq!(c.model.pipelines_min, 2);
         assert!((c.pipeline.multipliers - 440.0).abs() < 1e-6);
@@ -387,7 +398,7 @@ mod tests {
             clock_mhz: 90.0,
             ..input
         };
-        let c = chips(&fast, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        let c = on_85f(&fast, d);
         assert_eq!((c.model.pipelines_min, c.chips), (1, 5));
         // One pair (53 multipliers, 22,028 FF): two pipelines a chip.
         let one = CostInput {
@@ -395,7 +406,7 @@ mod tests {
             positional: 0,
             ..input
         };
-        let c = chips(&one, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        let c = on_85f(&one, d);
         assert_eq!(c.per_chip, 2);
     }
 
@@ -409,7 +420,7 @@ mod tests {
             clock_mhz: d.fmax_mhz,
             ..CostInput::paper_example()
         };
-        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        let c = on_85f(&input, d);
         assert_eq!(c.model.pipelines_min, 56);
         assert_eq!((c.per_chip, c.chips), (1, 56));
     }
@@ -420,11 +431,7 @@ mod tests {
         // the line (23,067 FF, (96,600 - 12,281) / 9 = 9,368.8 LUT4, 43 multipliers) it is
         // 56,547 FF, 22,325 LUT4, 96 multipliers: 2 pairs a chip, ⌈10 / 2⌉ = 5 chips a
         // pipeline. With every flip-flop (fill 1) still 2: the 3 pairs did not place.
-        let d = design("pipelined-normalizing").unwrap();
-        let input = CostInput {
-            clock_mhz: d.fmax_mhz,
-            ..CostInput::paper_example()
-        };
+        let (d, input) = at_fmax("pipelined-normalizing");
         let dev = device("ecp5-85f").unwrap();
         let c = chips(&input, &paper(), dev, d, None, 0.9).unwrap();
         assert_eq!(
@@ -459,14 +466,13 @@ mod tests {
 
     #[test]
     fn small_pipelines_share_a_chip() {
-        let d = design("multicycle-normalizing").unwrap();
+        let (d, paper_input) = at_fmax("multicycle-normalizing");
         let input = CostInput {
             directional: 1,
             positional: 0,
-            clock_mhz: d.fmax_mhz,
-            ..CostInput::paper_example()
+            ..paper_input
         };
-        let c = chips(&input, &paper(), device("ecp5-85f").unwrap(), d, None, 0.9).unwrap();
+        let c = on_85f(&input, d);
         // 8,208 LUT4s and 9 multipliers a pipeline: 9 fit the 75,276 LUT4s of 90 % (9.17).
         assert_eq!(c.per_chip, 9);
         assert_eq!(c.chips, c.model.pipelines_min.div_ceil(9));
