@@ -113,33 +113,15 @@ pub(crate) fn setup_refs(
     poly[..3].copy_from_slice(&id);
     let mut len = 3;
     for k in 0..6 {
-        let d = |c: &[f64; 4]| plane(k, c);
         if len == 0 {
             return;
         }
-        // Every vertex inside: the plane changes nothing.
-        if poly[..len].iter().all(|(c, _)| d(c) >= 0.0) {
-            continue;
-        }
-        let mut next: [Vertex; MAX_CLIPPED] = [([0.0; 4], [0.0; 3]); MAX_CLIPPED];
-        let mut n = 0;
-        for i in 0..len {
-            let (a, ba) = poly[i];
-            let (b, bb) = poly[(i + 1) % len];
-            let (da, db) = (d(&a), d(&b));
-            if da >= 0.0 {
-                next[n] = (a, ba);
-                n += 1;
-            }
-            if (da >= 0.0) != (db >= 0.0) {
-                let t = da / (da - db);
-                let lerp4 = [0, 1, 2, 3].map(|k| a[k] + t * (b[k] - a[k]));
-                let lerp3 = [0, 1, 2].map(|k| ba[k] + t * (bb[k] - ba[k]));
-                next[n] = (lerp4, lerp3);
-                n += 1;
-            }
-        }
-        (poly, len) = (next, n);
+        len = clip_polygon(
+            &mut poly,
+            len,
+            |v| plane(k, &v.0),
+            |(a, ba), (b, bb), t| (lerp(a, b, t), lerp(ba, bb, t)),
+        );
     }
     if len < 3 {
         return;
@@ -194,7 +176,7 @@ pub(crate) fn wall_reach(
     width: u32,
     height: u32,
 ) -> Option<[(i32, i32); 2]> {
-    // The wall cut to the box (Sutherland-Hodgman, world space, one plane per side).
+    // The wall cut to the box (world space, one plane per side).
     let mut poly = [[0.0; 3]; MAX_CLIPPED];
     poly[..3].copy_from_slice(&tri);
     let mut len = 3;
@@ -207,56 +189,26 @@ pub(crate) fn wall_reach(
                 p[axis] - b.lo[axis]
             }
         };
-        // Every vertex inside: the side changes nothing.
-        if poly[..len].iter().all(|p| d(p) >= 0.0) {
-            continue;
-        }
-        let mut next = [[0.0; 3]; MAX_CLIPPED];
-        let mut n = 0;
-        for i in 0..len {
-            let (p, q) = (poly[i], poly[(i + 1) % len]);
-            let (dp, dq) = (d(&p), d(&q));
-            if dp >= 0.0 {
-                next[n] = p;
-                n += 1;
-            }
-            if (dp >= 0.0) != (dq >= 0.0) {
-                let t = dp / (dp - dq);
-                next[n] = [0, 1, 2].map(|j| p[j] + t * (q[j] - p[j]));
-                n += 1;
-            }
-        }
-        (poly, len) = (next, n);
+        len = clip_polygon(&mut poly, len, d, lerp);
         if len < 3 {
             return None;
         }
     }
-    // In clip space, cut to the near plane (`z + w >= 0`, where `w > 0`), projected.
-    let mut c = [[0.0; 4]; MAX_CLIPPED];
+    // In clip space, cut to the near plane (`z + w >= 0`, where `w > 0`: one vertex more at
+    // most), projected.
+    let mut c = [[0.0; 4]; MAX_CLIPPED + 1];
     for (ci, &p) in c.iter_mut().zip(&poly[..len]) {
         *ci = mul_h(clip, p);
     }
-    let c = &c[..len];
+    let len = clip_polygon(&mut c, len, |c| c[2] + c[3], lerp);
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     let (w, h) = (width as f64, height as f64);
-    let mut add = |c: [f64; 4]| {
+    for c in &c[..len] {
         let iw = 1.0 / c[3];
         let q = [(c[0] * iw * 0.5 + 0.5) * w, (0.5 - c[1] * iw * 0.5) * h];
         for k in 0..2 {
             lo[k] = lo[k].min(q[k]);
             hi[k] = hi[k].max(q[k]);
-        }
-    };
-    let near = |c: &[f64; 4]| c[2] + c[3];
-    for i in 0..c.len() {
-        let (p, q) = (c[i], c[(i + 1) % c.len()]);
-        let (dp, dq) = (near(&p), near(&q));
-        if dp >= 0.0 {
-            add(p);
-        }
-        if (dp >= 0.0) != (dq >= 0.0) {
-            let t = dp / (dp - dq);
-            add([0, 1, 2, 3].map(|j| p[j] + t * (q[j] - p[j])));
         }
     }
     if !(lo[0] <= hi[0] && lo[1] <= hi[1]) {
@@ -274,6 +226,43 @@ pub(crate) fn wall_reach(
 
 /// A clip-space vertex with its barycentric coordinates in the source triangle.
 type Vertex = ([f64; 4], [f64; 3]);
+
+/// One step of Sutherland-Hodgman: the convex polygon `poly[..len]` cut in place to the side
+/// where `d >= 0`, its new length returned; `lerp(a, b, t)` is the point `t` of the way from
+/// `a` to `b` (`t = d(a) / (d(a) - d(b))`). Where every vertex is inside, nothing changes.
+#[inline(always)]
+fn clip_polygon<V: Copy, const N: usize>(
+    poly: &mut [V; N],
+    len: usize,
+    d: impl Fn(&V) -> f64,
+    lerp: impl Fn(&V, &V, f64) -> V,
+) -> usize {
+    if poly[..len].iter().all(|v| d(v) >= 0.0) {
+        return len;
+    }
+    let mut next = *poly;
+    let mut n = 0;
+    for i in 0..len {
+        let (a, b) = (poly[i], poly[(i + 1) % len]);
+        let (da, db) = (d(&a), d(&b));
+        if da >= 0.0 {
+            next[n] = a;
+            n += 1;
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            next[n] = lerp(&a, &b, da / (da - db));
+            n += 1;
+        }
+    }
+    *poly = next;
+    n
+}
+
+/// `a + t·(b - a)` per coordinate.
+#[inline(always)]
+fn lerp<const N: usize>(a: &[f64; N], b: &[f64; N], t: f64) -> [f64; N] {
+    std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+}
 
 /// The clipping planes, inside where `>= 0`: near, far, then the guard band's right, left,
 /// top and bottom.
