@@ -1459,8 +1459,8 @@ struct Counts {
     /// Bit per light: a wall of it met since the pixel began (`walls`, `groups`, `depth` and
     /// `counter` are their initial values for every other light).
     met: Vec<u64>,
-    /// Bit per light: a volume of it contains the eye (`Casting::eye_total` or `eye_group`
-    /// not zero). A light in neither set needs no shadow polygon: its count is 0.
+    /// Bit per light: a volume of it contains the eye (`Casting::eye_total` not zero). A
+    /// light in neither set needs no shadow polygon: its count is 0.
     eye: Vec<u64>,
 }
 
@@ -1468,14 +1468,11 @@ impl Counts {
     fn new(casting: &Casting) -> Counts {
         let lights = casting.lights;
         let words = lights.div_ceil(64).max(1);
+        // (`eye_group` counts triangles crossed, each part of `eye_total`: where the total is
+        // 0 so is every group's.)
         let mut eye = vec![0u64; words];
-        for l in 0..lights {
-            let groups = casting.eye_group.len() / lights.max(1);
-            if casting.eye_total[l] != 0
-                || (0..groups).any(|g| casting.eye_group[g * lights + l] != 0)
-            {
-                eye[l / 64] |= 1 << (l % 64);
-            }
+        for (l, _) in casting.eye_total.iter().enumerate().filter(|e| *e.1 != 0) {
+            eye[l / 64] |= 1 << (l % 64);
         }
         Counts {
             walls: vec![0; lights],
