@@ -211,20 +211,35 @@ impl Loaded<'_> {
     }
 }
 
-/// Run `f(start, out_part)` over `threads` contiguous parts of `out`, each a multiple of 16
-/// objects (whole lane vectors at every level), on scoped threads; small jobs stay on one thread.
+/// Run `f(start, out_part)` over contiguous parts of `out` on `threads` scoped threads, each
+/// part a multiple of 16 objects (whole lane vectors at every level); small jobs stay on one
+/// thread. The parts are dealt out as the threads ask for them (about 16 a thread), not one
+/// fixed half each: a core that is slower for a while (another process on it, a smaller core)
+/// then takes fewer parts instead of holding up the frame.
 pub fn split<T: Send>(out: &mut [T], threads: usize, f: impl Fn(usize, &mut [T]) + Sync) {
     const MIN_PER_THREAD: usize = 4096;
+    const MIN_PART: usize = 2048;
+    const PARTS_PER_THREAD: usize = 16;
     let n = out.len();
     let threads = threads.min(n.div_ceil(MIN_PER_THREAD)).max(1);
     if threads == 1 {
         return f(0, out);
     }
-    let per = n.div_ceil(threads).div_ceil(16) * 16;
-    let f = &f;
+    let per = n
+        .div_ceil(threads * PARTS_PER_THREAD)
+        .max(MIN_PART)
+        .div_ceil(16)
+        * 16;
+    let parts = std::sync::Mutex::new(out.chunks_mut(per).enumerate());
+    let (f, parts) = (&f, &parts);
     std::thread::scope(|scope| {
-        for (k, chunk) in out.chunks_mut(per).enumerate() {
-            scope.spawn(move || f(k * per, chunk));
+        for _ in 0..threads {
+            scope.spawn(move || loop {
+                // (The lock is held only to take the next part.)
+                let next = parts.lock().unwrap_or_else(|e| e.into_inner()).next();
+                let Some((k, part)) = next else { break };
+                f(k * per, part);
+            });
         }
     });
 }
@@ -241,4 +256,42 @@ pub fn shade_parallel(
     split(out, threads, |start, part| {
         exact::shade_at(simd, layout, lights, s, start, part)
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::split;
+
+    /// Every element is written once, by the part that starts at a whole lane vector and
+    /// holds it, whatever the threads and the length.
+    #[test]
+    fn split_covers_every_element_once_in_whole_vectors() {
+        for (n, threads) in [
+            (0, 2),
+            (17, 2),
+            (4096, 2),
+            (100_003, 2),
+            (100_003, 3),
+            (9000, 8),
+        ] {
+            let mut out = vec![usize::MAX; n];
+            let calls = std::sync::atomic::AtomicUsize::new(0);
+            split(&mut out, threads, |start, part| {
+                assert_eq!(start % 16, 0, "part at {start}");
+                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                for (i, v) in part.iter_mut().enumerate() {
+                    assert_eq!(*v, usize::MAX, "element {} written twice", start + i);
+                    *v = start + i;
+                }
+            });
+            assert!(out.iter().enumerate().all(|(i, &v)| v == i), "n = {n}");
+            let parts = calls.into_inner();
+            if n >= 100_000 {
+                assert!(
+                    parts > threads,
+                    "{parts} parts for {threads} threads: not dealt out"
+                );
+            }
+        }
+    }
 }
