@@ -326,13 +326,21 @@ struct LaneLights<V: FloatLanes> {
     eye: [V; 3],
     viewer: Option<[V; 3]>,
     pairs: Vec<LanePair<V>>,
+    /// Per lit column, the bits of every pair in it (a vector all of whose lanes have them
+    /// is lit by every pair: the pairs' own tests are skipped).
+    need: Vec<V::I>,
 }
+
+/// The lit columns a vector keeps in registers (64 light pairs; more load theirs per pair).
+const LIT_COLUMNS: usize = 2;
 
 impl<V: FloatLanes> LaneLights<V> {
     #[inline(always)]
     fn new(l: &FloatLights) -> Self {
         let mut pairs = Vec::with_capacity(l.pairs.len());
+        let mut need = vec![0u32; l.pairs.len().div_ceil(32)];
         for (bit, &(intensity, light)) in l.pairs.iter().enumerate() {
+            need[bit / 32] |= 1 << (bit % 32);
             let light = match light {
                 FloatLight::Directional { l, h } => LaneLight::Directional {
                     l: V::splat3(l),
@@ -371,16 +379,23 @@ impl<V: FloatLanes> LaneLights<V> {
             eye: V::splat3(l.eye),
             viewer: l.viewer.map(V::splat3),
             pairs,
+            need: need
+                .iter()
+                .map(|&m| <V::I as Lanes>::splat(m as i32))
+                .collect(),
         }
     }
 }
 
 /// Samples `i..i + V::N` into `out[i - base..]`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn shade_lanes<V: FloatLanes>(
     lights: &FloatLights,
     ll: &LaneLights<V>,
     s: &FloatSurfaces,
+    lit: &[&[i32]],
+    pairs: usize,
     i: usize,
     out: &mut [[f32; 3]],
     base: usize,
@@ -415,16 +430,33 @@ fn shade_lanes<V: FloatLanes>(
         None => ll.eye,
     };
     let one = V::splat(1.0);
-    for pair in &ll.pairs {
-        let (intensity, light, mask) = (&pair.intensity, &pair.light, pair.mask);
-        let Some(column) = s.lit.get(pair.column) else {
-            break;
-        };
-        let on = V::I::load(column, i).and(mask).eq(mask);
-        if !V::I::any(on) {
-            continue;
+    // The lit words, loaded once; where every lane has every pair's bit (no shadow here, the
+    // usual case) no pair tests its own.
+    let mut words = [V::I::splat(0); LIT_COLUMNS];
+    let mut all_lit = true;
+    for (c, (column, &need)) in lit.iter().zip(&ll.need).enumerate() {
+        let w = V::I::load(column, i);
+        all_lit &= V::I::all(w.and(need).eq(need));
+        if let Some(k) = words.get_mut(c) {
+            *k = w;
         }
-        let all_on = V::I::all(on);
+    }
+    for pair in &ll.pairs[..pairs] {
+        let (intensity, light, mask) = (&pair.intensity, &pair.light, pair.mask);
+        // `None`: every lane is lit by the pair; else the lanes that are.
+        let some_on = if all_lit {
+            None
+        } else {
+            let word = match words.get(pair.column) {
+                Some(&w) => w,
+                None => V::I::load(lit[pair.column], i),
+            };
+            let on = word.and(mask).eq(mask);
+            if !V::I::any(on) {
+                continue;
+            }
+            (!V::I::all(on)).then_some(on)
+        };
         let (d, base_h, factor) = match light {
             LaneLight::Directional { l, h } => {
                 let h = match ll.viewer {
@@ -490,10 +522,9 @@ fn shade_lanes<V: FloatLanes>(
         for c in 0..3 {
             // I·(k_d·d + k_s·s^m): the light's intensity multiplied in once.
             let t = intensity[c].mul(kd[c].mul(dd).add(ks[c].mul(sp)));
-            acc[c] = if all_on {
-                acc[c].add(t)
-            } else {
-                V::select(on, acc[c].add(t), acc[c])
+            acc[c] = match some_on {
+                None => acc[c].add(t),
+                Some(on) => V::select(on, acc[c].add(t), acc[c]),
             };
         }
     }
@@ -549,14 +580,19 @@ impl Kernel for FloatKernel<'_> {
         let mut i = start;
         // The staging rows of a vector's outputs, made once per call.
         let mut tmp = [[0f32; MAX_LANES]; 3];
+        // The lit columns there are (a pair whose column is missing lights no sample, nor
+        // does any pair after it), sliced once.
+        let columns = s.lit.len().min(lights.pairs.len().div_ceil(32));
+        let lit: Vec<&[i32]> = s.lit[..columns].iter().map(|c| &c[..end]).collect();
+        let pairs = lights.pairs.len().min(columns * 32);
         let ll = LaneLights::<S::F>::new(lights);
         while i + S::F::N <= end {
-            shade_lanes::<S::F>(lights, &ll, s, i, out, start, &mut tmp);
+            shade_lanes::<S::F>(lights, &ll, s, &lit, pairs, i, out, start, &mut tmp);
             i += S::F::N;
         }
         let ll = LaneLights::<f32>::new(lights);
         while i < end {
-            shade_lanes::<f32>(lights, &ll, s, i, out, start, &mut tmp);
+            shade_lanes::<f32>(lights, &ll, s, &lit, pairs, i, out, start, &mut tmp);
             i += 1;
         }
     }

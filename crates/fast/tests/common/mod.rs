@@ -405,7 +405,13 @@ pub fn float_cases() -> Vec<FloatCase> {
         let mut world = Vec::new();
         for i in 0..1003 {
             let w = random_surface(&mut rng, processor, m);
-            let lit = if i % 7 == 0 { !(1u64 << 1) } else { u64::MAX };
+            // Light pair 1 shadowed at every 7th sample of the even blocks of 16 (vectors
+            // with a lane in shadow), none in the odd blocks (vectors lit by every pair).
+            let lit = if i % 7 == 0 && (i / 16) % 2 == 0 {
+                !(1u64 << 1)
+            } else {
+                u64::MAX
+            };
             surfaces.push(&w, lit);
             world.push((w, lit));
         }
