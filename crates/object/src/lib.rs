@@ -451,10 +451,16 @@ const CHUNK_BITS: u32 = 16;
 /// The most chunks of screen triangles (u32::MAX is no id).
 const MAX_CHUNKS: u32 = (1 << (32 - CHUNK_BITS)) - 1;
 
+/// A chunk of screen triangles that is not appended to a chunk of at least as many: it is
+/// kept as made (`Tris::push`).
+const MIN_CHUNK: usize = 2048;
+
 /// The fewest screen triangles (of one kind: surfaces, or shadow polygons) the ids always
-/// hold: chunks are filled before a new one is begun, so every chunk but the last is at least
-/// half full (a job's chunk that does not fit in the last one begins one of its own).
-pub const MAX_SCREEN_TRIANGLES: u64 = (MAX_CHUNKS as u64 - 1) << (CHUNK_BITS - 1);
+/// hold. A chunk is begun after one of fewer than `MIN_CHUNK` triangles only where the new
+/// one does not fit in it, so has more than `2^CHUNK_BITS - MIN_CHUNK`: counted in pairs, every
+/// chunk but the last holds `MIN_CHUNK` on average. (About 134 million: 31 GB of screen
+/// triangles, more than the memory of the machines it runs on.)
+pub const MAX_SCREEN_TRIANGLES: u64 = (MAX_CHUNKS as u64 - 1) * MIN_CHUNK as u64;
 
 /// More screen triangles than the object stage's 32-bit ids hold.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -500,29 +506,37 @@ impl Tris {
             }
             return Ok(());
         }
-        let fits = self
+        let n = chunk.tris.len();
+        // Appended to the last chunk where it fits and one of the two is small; else kept as
+        // a chunk of its own, moved, not copied (a whole set-up job's triangles, 230 bytes
+        // each: the copy took a few milliseconds of a frame).
+        let append = self
             .chunks
             .last()
-            .is_some_and(|last| last.len() + chunk.tris.len() <= MAX);
-        if !fits {
-            if self.chunks.len() as u64 >= MAX_CHUNKS as u64 {
-                return Err(TooManyTriangles {
-                    kind,
-                    count: (self.len + chunk.tris.len()) as u64,
-                });
-            }
-            self.chunks.push(Vec::with_capacity(chunk.tris.len()));
+            .is_some_and(|last| last.len() + n <= MAX && (n < MIN_CHUNK || last.len() < MIN_CHUNK));
+        if !append && self.chunks.len() as u64 >= MAX_CHUNKS as u64 {
+            return Err(TooManyTriangles {
+                kind,
+                count: (self.len + n) as u64,
+            });
         }
-        let c = (self.chunks.len() - 1) as u32;
-        let last = self.chunks.last_mut().expect("a chunk was just ensured");
-        let base = last.len() as u32;
+        let c = (self.chunks.len() - append as usize) as u32;
+        let base = if append {
+            self.chunks[c as usize].len() as u32
+        } else {
+            0
+        };
         for (i, &(first, end)) in chunk.bands.iter().enumerate() {
             for b in &mut bins[first as usize..=end as usize] {
                 b.push(c << CHUNK_BITS | (base + i as u32));
             }
         }
-        self.len += chunk.tris.len();
-        last.extend(chunk.tris);
+        self.len += n;
+        if append {
+            self.chunks[c as usize].extend(chunk.tris);
+        } else {
+            self.chunks.push(chunk.tris);
+        }
         Ok(())
     }
 }
@@ -566,4 +580,74 @@ pub fn scene_bounds(scene: &Scene, lights: bool) -> (V3, V3) {
         return ([0.0; 3], [0.0; 3]);
     }
     (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(src: u32, band: i32) -> ScreenTri {
+        ScreenTri {
+            v: [[0, 0], [256, 0], [0, 256]],
+            area2: 65536,
+            z: [0.5; 3],
+            inv_w: [1.0; 3],
+            bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            src,
+            shadow: None,
+            rows: (band * BAND_ROWS as i32, band * BAND_ROWS as i32),
+            cols: (0, 0),
+            zplane: [0.0, 0.0, 0.5],
+        }
+    }
+
+    /// Chunks of every size pushed in turn (small ones, set-up jobs, more than a chunk holds):
+    /// each id names the triangle pushed at its place, the bins list them in order, and every
+    /// chunk but the last holds `MIN_CHUNK` on average (what `MAX_SCREEN_TRIANGLES` counts on).
+    #[test]
+    fn pushed_chunks_keep_order_ids_and_fill() {
+        let mut sizes = vec![
+            3, 4096, 4096, 17, 2047, 2048, 1, 65536, 5, 70000, 4000, 60000, 65000, 9, 2048, 0, 12,
+        ];
+        sizes.extend([1; 200]); // (per light and object: many small shadow volumes)
+        let bands = 4;
+        let (mut tris, mut bins) = (Tris::default(), vec![Vec::new(); bands]);
+        let mut next = 0u32;
+        for (k, &n) in sizes.iter().enumerate() {
+            let mut chunk = Chunk::with_capacity(n);
+            for _ in 0..n {
+                chunk.tris.push(tri(next, (next % bands as u32) as i32));
+                next += 1;
+            }
+            chunk.bin_from(0, bands);
+            tris.push(chunk, &mut bins, "test")
+                .unwrap_or_else(|e| panic!("chunk {k}: {e}"));
+        }
+        assert_eq!(tris.len(), next as usize);
+        let mut seen = 0u32;
+        for (b, bin) in bins.iter().enumerate() {
+            assert!(
+                bin.windows(2).all(|w| w[0] < w[1]),
+                "band {b}: ids not ascending"
+            );
+            for &id in bin {
+                let t = tris.get(id);
+                assert_eq!(t.src % bands as u32, b as u32, "id {id:#x} in band {b}");
+                seen += 1;
+            }
+        }
+        assert_eq!(seen, next, "every triangle in exactly one band's bin");
+        // Ids ascend in push order: the bins merged are the pushed order.
+        let mut all: Vec<u32> = bins.concat();
+        all.sort_unstable();
+        let order: Vec<u32> = all.iter().map(|&id| tris.get(id).src).collect();
+        assert!(order.iter().enumerate().all(|(i, &s)| s == i as u32));
+        let chunks = tris.chunks.len();
+        assert!(tris.chunks.iter().all(|c| c.len() <= 1 << CHUNK_BITS));
+        assert!(
+            tris.len() >= (chunks - 1) * MIN_CHUNK,
+            "{} triangles in {chunks} chunks",
+            tris.len()
+        );
+    }
 }
