@@ -10,10 +10,13 @@
 //! Generation is deterministic: a fixed number of samples per segment in f64. The same
 //! generator feeds the golden model, the fast path and the RTL's table files.
 
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
 use crate::round::shr_round_half_up;
 
 /// The functions the units tabulate, each on `x in [0, 1)`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TableFunction {
     /// `log2(1 + x)` in `[0, 1)`: the exponent unit's logarithm.
     Log2,
@@ -64,8 +67,31 @@ pub struct Table {
 }
 
 impl Table {
-    /// Generate the table of `function` for the given sizes.
+    /// Generate the table of `function` for the given sizes. A table depends on these four
+    /// alone, and each takes `2^index_bits · 257` evaluations of `function`: those made are
+    /// kept for the process (every frame of the explorer sets its units up anew).
     pub fn generate(
+        function: TableFunction,
+        index_bits: u32,
+        frac_bits: u32,
+        interpolation: bool,
+    ) -> Table {
+        type Key = (TableFunction, u32, u32, bool);
+        static MADE: OnceLock<Mutex<HashMap<Key, Table>>> = OnceLock::new();
+        let key = (function, index_bits, frac_bits, interpolation);
+        let made = MADE.get_or_init(Default::default);
+        if let Some(t) = made.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+            return t.clone();
+        }
+        let t = Table::compute(function, index_bits, frac_bits, interpolation);
+        made.lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, t.clone());
+        t
+    }
+
+    /// [`Table::generate`] without the kept tables.
+    fn compute(
         function: TableFunction,
         index_bits: u32,
         frac_bits: u32,
