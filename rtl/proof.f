@@ -16,3 +16,7 @@ proof_exponent_pipe.sv
 proof_pipelined_processor.sv
 proof_decoder.sv
 proof_pipeline.sv
+proof_segment.sv
+proof_link_tx.sv
+proof_link_rx.sv
+proof_linked_pipeline.sv
