@@ -66,6 +66,35 @@ pub fn latencies(version: ProcessorVersion, light_pairs: u16) -> Vec<u32> {
         .collect()
 }
 
+/// The inter-chip link's latency (rtl/proof_link_tx.sv, proof_link_rx.sv; docs/rtl.md "The
+/// inter-chip link"): between the last processor of one chip and the first of the next, the
+/// sending pins' DDR output registers (one clock edge) and the receiving pins' DDR input
+/// registers (one more), two cycles beside the one register a processor hands on through on one
+/// chip. Throughput is kept: a word a cycle.
+pub const LINK_LATENCY: u32 = 2;
+
+/// The latency of every processor of a pipeline of `light_pairs` pairs split over chips of
+/// `chip_pairs` pairs (chip 0 the decoder, processor 0 and pairs `1..=chip_pairs`; chip `c > 0`
+/// pairs `c·chip_pairs + 1 ..`) and chained through links of `link` cycles: the first processor
+/// of every chip but the first takes its command `link` cycles later.
+pub fn linked_latencies(
+    version: ProcessorVersion,
+    light_pairs: u16,
+    chip_pairs: u16,
+    link: u32,
+) -> Vec<u32> {
+    assert!(chip_pairs > 0, "a chip holds a pair at least");
+    let per_chip = 2 * chip_pairs as usize;
+    latencies(version, light_pairs)
+        .into_iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let first_of_a_chip = i > 1 && (i - 1) % per_chip == 0;
+            l + first_of_a_chip as u32 * link
+        })
+        .collect()
+}
+
 /// The cycles of Table 4 as the pipelined design has them for Table 5's throughput: every
 /// object one cycle in every processor and no hand-over, so that `table5` gives
 /// `Δt_pixel = 1·o·Δt` and the pipelines `p` at the design's clock. (Its `Δt_tp` then counts a
@@ -155,6 +184,23 @@ mod tests {
         assert_eq!(latencies(n, 2), vec![13, 15, 35, 15, 35]);
         // R = P = 5: 13 + 10 · 50 cycles from entering to leaving.
         assert_eq!(Pipelined::new(&latencies(n, 10)).latency(), 513);
+    }
+
+    #[test]
+    fn linked_pipeline_of_five_chips() {
+        let n = ProcessorVersion::Normalizing;
+        let l = linked_latencies(n, 10, 2, LINK_LATENCY);
+        // Chips: processors 0..=4, 5..=8, 9..=12, 13..=16, 17..=20; a link into 5, 9, 13, 17.
+        let plain = latencies(n, 10);
+        for i in 0..21 {
+            let linked = [5, 9, 13, 17].contains(&i);
+            assert_eq!(l[i], plain[i] + 2 * linked as u32, "processor {i}");
+        }
+        // 513 cycles on one chip, 4 links of 2 cycles more.
+        assert_eq!(Pipelined::new(&l).latency(), 521);
+        // One pair a chip: the version without normalization, R = 2, over 2 chips.
+        let s = linked_latencies(ProcessorVersion::Simple, 2, 1, 2);
+        assert_eq!(s, vec![4, 6, 16, 6 + 2, 16]);
     }
 
     #[test]
