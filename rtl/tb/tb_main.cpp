@@ -4,7 +4,7 @@
 // processor -- against NAME.exp (golden model + timing model). It stops at the first mismatch
 // and prints cycle, pixel, processor, field, expected and actual.
 //
-//   proof_tb --cmd NAME.cmd --exp NAME.exp --sel 0|1 [--out NAME.out]
+//   proof_tb --cmd NAME.cmd --exp NAME.exp --sel 0|1|2 [--out NAME.out]   (2: the linked pipeline)
 //
 // A line "D CYCLE" of NAME.cmd holds the next command back until CYCLE (the pipeline has
 // drained: a frame starting on an empty pipeline, as crates/timing frame.rs times it). With
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--sel")) sel = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--out")) out_path = argv[++i];
   }
-  if (!cmd_path || !exp_path || (sel != 0 && sel != 1)) Fail("usage: proof_tb --cmd F --exp F --sel 0|1");
+  if (!cmd_path || !exp_path || sel < 0 || sel > 2) Fail("usage: proof_tb --cmd F --exp F --sel 0|1|2");
 
   // ---- Read the command words and the expectations.
   std::vector<std::string> words;

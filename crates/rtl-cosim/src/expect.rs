@@ -19,6 +19,8 @@ pub enum Mutation {
     None,
     /// Expect one cycle more of every directional specular term than the RTL's profile has.
     SpecularCycle,
+    /// Expect one cycle less of every inter-chip link than the RTL has (a link of 1 cycle).
+    LinkCycle,
 }
 
 /// Which processor design the expected cycles are of (docs/rtl.md).
@@ -31,6 +33,18 @@ pub enum Design {
     /// The fully pipelined processor: a command per cycle, each processor a fixed latency
     /// (`proof_timing::Pipelined`; rtl/proof_pipelined_processor.sv).
     Pipelined,
+    /// The fully pipelined processors split over chips of `chip_pairs` light pairs and chained
+    /// through the inter-chip link (rtl/proof_linked_pipeline.sv): [`Design::Pipelined`] with
+    /// the link's latency into the first processor of every chip but the first
+    /// (`proof_timing::pipelined::linked_latencies`, `LINK_LATENCY`).
+    Linked { chip_pairs: u16 },
+}
+
+impl Design {
+    /// One command per cycle (the fully pipelined processors, linked or not).
+    pub fn pipelined(self) -> bool {
+        matches!(self, Design::Pipelined | Design::Linked { .. })
+    }
 }
 
 /// What was written.
@@ -118,7 +132,13 @@ pub fn past_the_paper(stream: &Stream) -> Option<String> {
 /// The refusal of the fully pipelined processors (rtl/proof_pipelined_processor.sv): they have
 /// the paper's light model only, so a stream past it is refused rather than shaded wrongly.
 pub fn check_design(stream: &Stream, design: Design) -> Result<()> {
-    if design == Design::Pipelined {
+    if let Design::Linked { chip_pairs } = design {
+        // rtl/tb/proof_tb_top.sv links the normalizing pipeline only.
+        if stream.header.processor != ProcessorVersion::Normalizing || chip_pairs == 0 {
+            bail!("the linked pipeline is the version including normalization, a pair a chip at least");
+        }
+    }
+    if design.pipelined() {
         if let Some(m) = past_the_paper(stream) {
             bail!(
                 "the fully pipelined RTL (Pipelined = 1) has the paper's light model only: {m}; \
@@ -172,15 +192,26 @@ pub fn prepare_design(
     let handover: Vec<u64> = cycles.handover().iter().map(|&h| h as u64).collect();
     let mut leave = vec![0u64; n];
     // The pipelined design's latencies (the mutation: one cycle more in every specular one).
-    let latency: Vec<u32> =
-        proof_timing::pipelined::latencies(header.processor, header.light_pairs)
-            .into_iter()
-            .enumerate()
-            .map(|(i, l)| {
-                let specular = proof_stream::Processor::of(i).role == proof_stream::Role::Specular;
-                l + (mutation == Mutation::SpecularCycle && specular) as u32
-            })
-            .collect();
+    let latency: Vec<u32> = match design {
+        Design::Linked { chip_pairs } => {
+            let link =
+                proof_timing::pipelined::LINK_LATENCY - (mutation == Mutation::LinkCycle) as u32;
+            proof_timing::pipelined::linked_latencies(
+                header.processor,
+                header.light_pairs,
+                chip_pairs,
+                link,
+            )
+        }
+        _ => proof_timing::pipelined::latencies(header.processor, header.light_pairs),
+    }
+    .into_iter()
+    .enumerate()
+    .map(|(i, l)| {
+        let specular = proof_stream::Processor::of(i).role == proof_stream::Role::Specular;
+        l + (mutation == Mutation::SpecularCycle && specular) as u32
+    })
+    .collect();
     let mut pipelined = Pipelined::new(&latency);
     let mut golden = Pipeline::new(header, profile);
     let mut steps: Vec<Step> = Vec::with_capacity(n);
@@ -236,7 +267,7 @@ pub fn prepare_design(
             .map_err(|m| anyhow::anyhow!("command {index} ({}): {m}", c.name()))?
             .with_context(|| format!("command {index} costs no cycles"))?
             .to_vec();
-        if design == Design::Pipelined {
+        if design.pipelined() {
             // One command per cycle, each processor its latency (proof_timing::Pipelined).
             pipelined.push(base, &mut leave);
         } else {

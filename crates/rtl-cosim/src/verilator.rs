@@ -35,6 +35,19 @@ pub fn design_sources(root: &Path) -> Vec<PathBuf> {
         .collect()
 }
 
+/// The simulation-only sources, after the design's: behavioural models of the vendor
+/// primitives the design instantiates (the inter-chip link's ECP5 DDR I/O), listed in
+/// `rtl/sim.f`; the synthesis never reads them.
+pub fn sim_sources(root: &Path) -> Vec<PathBuf> {
+    let list = root.join("rtl/sim.f");
+    let text = std::fs::read_to_string(&list).expect("rtl/sim.f");
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("//"))
+        .map(|f| root.join("rtl").join(f))
+        .collect()
+}
+
 /// A built test bench.
 #[derive(Debug, Clone)]
 pub struct Build {
@@ -56,6 +69,10 @@ pub struct Build {
     /// stream past it is refused: [`crate::expect::check_light_model`]), 1 past it (spot
     /// cones, distance attenuation, a local viewer).
     pub light_model: u8,
+    /// With `pipelined`: the light pairs a chip of the linked pipeline holds (the test bench's
+    /// `ChipPairs`, rtl/proof_linked_pipeline.sv: the normalizing pipeline split over chips and
+    /// chained through the inter-chip link, run by [`run_linked`]); 0: none built.
+    pub chip_pairs: u16,
 }
 
 /// Generate the tables of `profile` into `dir/tables` and build the test bench into `dir/obj`
@@ -132,6 +149,29 @@ pub fn build_pipelined(
     )
 }
 
+/// [`build_pipelined`] with, beside the two pipelines, the normalizing one split over chips of
+/// `chip_pairs` light pairs and chained through the inter-chip link (rtl/proof_linked_pipeline.sv;
+/// its expectations come from [`crate::expect::Design::Linked`]).
+pub fn build_linked(
+    profile: &Profile,
+    dir: &Path,
+    simple_pairs: u16,
+    normalizing_pairs: u16,
+    chip_pairs: u16,
+) -> Result<Build> {
+    build_inner(
+        profile,
+        dir,
+        simple_pairs,
+        normalizing_pairs,
+        Params {
+            pipelined: true,
+            chip_pairs,
+            ..Params::default()
+        },
+    )
+}
+
 /// The structural parameters of a build besides the pipelines' sizes (the RTL's defaults:
 /// the shared bank, the ready chain, the multi-cycle processor, past the paper's light model).
 struct Params {
@@ -139,6 +179,7 @@ struct Params {
     ready_lookahead: bool,
     pipelined: bool,
     light_model: u8,
+    chip_pairs: u16,
 }
 
 impl Default for Params {
@@ -148,6 +189,7 @@ impl Default for Params {
             ready_lookahead: false,
             pipelined: false,
             light_model: 1,
+            chip_pairs: 0,
         }
     }
 }
@@ -164,6 +206,7 @@ fn build_inner(
         ready_lookahead,
         pipelined,
         light_model,
+        chip_pairs,
     } = params;
     let root = repo_root();
     let tables = dir.join("tables");
@@ -190,6 +233,7 @@ fn build_inner(
     .arg(format!("-GReadyLookahead={}", ready_lookahead as u8))
     .arg(format!("-GPipelined={}", pipelined as u8))
     .arg(format!("-GLightModel={light_model}"))
+    .arg(format!("-GChipPairs={chip_pairs}"))
     .arg(format!("+incdir+{}", root.join("rtl").display()))
     .arg(format!("+incdir+{}", tables.display()))
     .arg("-CFLAGS")
@@ -200,6 +244,7 @@ fn build_inner(
     .arg("-Mdir")
     .arg(&obj)
     .args(design_sources(&root))
+    .args(sim_sources(&root))
     .arg(root.join("rtl/tb/proof_tb_top.sv"))
     .arg(root.join("rtl/tb/tb_main.cpp"));
     let out = cmd.output().context("running verilator")?;
@@ -219,6 +264,7 @@ fn build_inner(
         ready_lookahead,
         pipelined,
         light_model,
+        chip_pairs,
     })
 }
 
@@ -235,11 +281,13 @@ pub fn build_cached(
     let mut h = std::collections::hash_map::DefaultHasher::new();
     format!("{profile:?} {simple_pairs} {normalizing_pairs}").hash(&mut h);
     let mut files = design_sources(&root);
+    files.extend(sim_sources(&root));
     files.extend(
         [
             "rtl/tb/proof_tb_top.sv",
             "rtl/tb/tb_main.cpp",
             "rtl/proof.f",
+            "rtl/sim.f",
         ]
         .map(|f| root.join(f)),
     );
@@ -263,6 +311,7 @@ pub fn build_cached(
             ready_lookahead: false,
             pipelined: false,
             light_model: 1,
+            chip_pairs: 0,
         });
     }
     let b = build(profile, dir, simple_pairs, normalizing_pairs)?;
@@ -290,6 +339,19 @@ pub fn run_to(
     normalizing: bool,
     out: Option<&Path>,
 ) -> Result<Run> {
+    run_sel(b, cmd, exp, normalizing as u8, out)
+}
+
+/// [`run`] on the linked pipeline of a [`build_linked`] (the normalizing version over chips).
+pub fn run_linked(b: &Build, cmd: &Path, exp: &Path) -> Result<Run> {
+    if b.chip_pairs == 0 || !b.pipelined {
+        bail!("this build has no linked pipeline (build_linked)");
+    }
+    run_sel(b, cmd, exp, 2, None)
+}
+
+/// The test bench on pipeline `sel` (0 without, 1 including normalization, 2 linked).
+fn run_sel(b: &Build, cmd: &Path, exp: &Path, sel: u8, out: Option<&Path>) -> Result<Run> {
     let mut c = Command::new(&b.binary);
     if let Some(o) = out {
         c.arg("--out").arg(o);
@@ -300,7 +362,7 @@ pub fn run_to(
         .arg("--exp")
         .arg(exp)
         .arg("--sel")
-        .arg(if normalizing { "1" } else { "0" })
+        .arg(sel.to_string())
         .output()
         .context("running the test bench")?;
     let output = format!(
@@ -322,13 +384,20 @@ pub fn lint(root: &Path, tables: &Path) -> Result<String> {
 
 /// [`lint`] of `proof_pipeline` with parameters (`-GName=value`), e.g. the pipelined processors.
 pub fn lint_with(root: &Path, tables: &Path, params: &[&str]) -> Result<String> {
+    lint_top(root, tables, "proof_pipeline", params)
+}
+
+/// [`lint_with`] of another top module (e.g. `proof_linked_pipeline`), with the simulation-only
+/// models of the vendor primitives ([`sim_sources`]).
+pub fn lint_top(root: &Path, tables: &Path, top: &str, params: &[&str]) -> Result<String> {
     let out = Command::new("verilator")
-        .args(["--lint-only", "-Wall", "--top-module", "proof_pipeline"])
+        .args(["--lint-only", "-Wall", "--top-module", top])
         .args(params)
         .arg(format!("+incdir+{}", root.join("rtl").display()))
         .arg(format!("+incdir+{}", tables.display()))
         .arg(root.join("rtl/lint.vlt"))
         .args(design_sources(root))
+        .args(sim_sources(root))
         .output()
         .context("running verilator --lint-only")?;
     Ok(format!(

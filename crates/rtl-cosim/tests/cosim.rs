@@ -15,6 +15,9 @@ use std::path::PathBuf;
 /// paper's example R = P = 5 (section 4), as the recorded demo scene has.
 const SIMPLE_PAIRS: u16 = 2;
 const NORMALIZING_PAIRS: u16 = 10;
+/// Light pairs a chip of the linked pipeline holds (docs/rtl.md "Chips for real time": 2 pairs a
+/// chip within 90 % of an LFE5U-85F's flip-flops; the ten pairs over 5 chips).
+const CHIP_PAIRS: u16 = 2;
 const SEED_SIMPLE: u64 = 0x5EED_0001;
 const SEED_NORMALIZING: u64 = 0x5EED_0002;
 
@@ -37,13 +40,41 @@ fn config(v: ProcessorVersion, side: u16) -> RandomConfig {
     }
 }
 
-fn check(b: &Build, name: &str, stream: &proof_stream::Stream, p: &Profile, min_surfaces: usize) {
-    let normalizing = stream.header.processor == ProcessorVersion::Normalizing;
+/// The cycles the test bench ran ("PASS ... cycles=N").
+fn cycles_of(output: &str) -> u64 {
+    output
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("cycles="))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no cycle count in: {output}"))
+}
+
+/// The stream on the build's pipeline of its version; the cycles the test bench ran.
+fn check(
+    b: &Build,
+    name: &str,
+    stream: &proof_stream::Stream,
+    p: &Profile,
+    min_surfaces: usize,
+) -> u64 {
     let design = if b.pipelined {
         Design::Pipelined
     } else {
         Design::Multicycle
     };
+    check_on(b, name, stream, p, min_surfaces, design)
+}
+
+/// [`check`] on the pipeline of `design` (the linked one for `Design::Linked`).
+fn check_on(
+    b: &Build,
+    name: &str,
+    stream: &proof_stream::Stream,
+    p: &Profile,
+    min_surfaces: usize,
+    design: Design,
+) -> u64 {
+    let normalizing = stream.header.processor == ProcessorVersion::Normalizing;
     check_light_model(stream, b.light_model).unwrap();
     let prep = prepare_design(stream, p, &dir(), name, Mutation::None, None, design).unwrap();
     assert!(
@@ -51,7 +82,10 @@ fn check(b: &Build, name: &str, stream: &proof_stream::Stream, p: &Profile, min_
         "{name}: {} surfaces",
         prep.surfaces
     );
-    let r = verilator::run(b, &prep.cmd, &prep.exp, normalizing).unwrap();
+    let r = match design {
+        Design::Linked { .. } => verilator::run_linked(b, &prep.cmd, &prep.exp).unwrap(),
+        _ => verilator::run(b, &prep.cmd, &prep.exp, normalizing).unwrap(),
+    };
     println!(
         "rtl co-simulation {name}: {} commands, {} surfaces x {} processors, last surface out at cycle {}: {}",
         prep.commands,
@@ -61,6 +95,7 @@ fn check(b: &Build, name: &str, stream: &proof_stream::Stream, p: &Profile, min_
         r.output.trim()
     );
     assert!(r.passed, "{name}: {}", r.output);
+    cycles_of(&r.output)
 }
 
 #[test]
@@ -243,7 +278,9 @@ fn rtl_matches_golden_and_timing_models() {
 /// The fully pipelined processors (rtl/proof_pipelined_processor.sv, `Pipelined = 1`): a command
 /// per cycle, each processor a fixed latency (`proof_timing::Pipelined`). Lint of both versions,
 /// the same random streams and the demo stream as the multi-cycle design, every processor's
-/// output and cycle checked; and a wrong latency in the model must be caught.
+/// output and cycle checked; and a wrong latency in the model must be caught. In the same build
+/// the normalizing pipeline split over 5 chips of 2 pairs, chained through the inter-chip link
+/// (rtl/proof_linked_pipeline.sv): the same outputs, and every command 2 cycles later per link.
 #[test]
 fn pipelined_rtl_matches_golden_and_timing_models() {
     if !verilator::available() {
@@ -252,11 +289,12 @@ fn pipelined_rtl_matches_golden_and_timing_models() {
     }
     let root = verilator::repo_root();
     let p = Profile::default_profile();
-    let b = verilator::build_pipelined(
+    let b = verilator::build_linked(
         &p,
         &dir().join("pipelined"),
         SIMPLE_PAIRS,
         NORMALIZING_PAIRS,
+        CHIP_PAIRS,
     )
     .unwrap();
     for normalize in ["-GNormalize=0", "-GNormalize=1"] {
@@ -271,19 +309,54 @@ fn pipelined_rtl_matches_golden_and_timing_models() {
             "verilator --lint-only -Wall (Pipelined, {normalize}) is not clean:\n{lint}"
         );
     }
+    let lint = verilator::lint_top(&root, &b.tables, "proof_linked_pipeline", &[]).unwrap();
+    assert!(
+        lint.is_empty(),
+        "verilator --lint-only -Wall (proof_linked_pipeline) is not clean:\n{lint}"
+    );
+    let mut cycles = Vec::new();
     for (v, seed) in [
         (ProcessorVersion::Simple, SEED_SIMPLE),
         (ProcessorVersion::Normalizing, SEED_NORMALIZING),
     ] {
         let s = random_stream(seed, &config(v, 256));
-        check(&b, &format!("pipelined-{}", v.name()), &s, &p, 100_000);
+        cycles.push(check(
+            &b,
+            &format!("pipelined-{}", v.name()),
+            &s,
+            &p,
+            100_000,
+        ));
     }
     let path = root.join("rtl/tb/streams/demo-48x36.proofstm");
     let (scene, sp) = proof_stream::read_file(&path).unwrap();
-    check(&b, "pipelined-scene-demo", &scene, &sp, 1000);
+    cycles.push(check(&b, "pipelined-scene-demo", &scene, &sp, 1000));
+
+    // The linked pipeline: R = P = 5 over 5 chips (processors 0..=4, 5..=8, 9..=12, 13..=16,
+    // 17..=20), 4 links of 2 cycles each (an ODDRX1F and an IDDRX1F register, rtl/proof_link_*.sv):
+    // the unlinked pipeline's cycles (docs/rtl.md: 135 218 and 13 723) and 8 more.
+    let linked = Design::Linked {
+        chip_pairs: CHIP_PAIRS,
+    };
+    let s = random_stream(
+        SEED_NORMALIZING,
+        &config(ProcessorVersion::Normalizing, 256),
+    );
+    let c = check_on(&b, "linked-normalizing", &s, &p, 100_000, linked);
+    assert_eq!(
+        (cycles[1], c),
+        (135_218, 135_218 + 4 * 2),
+        "random stream, linked"
+    );
+    let c = check_on(&b, "linked-scene-demo", &scene, &sp, 1000, linked);
+    assert_eq!(
+        (cycles[2], c),
+        (13_723, 13_723 + 4 * 2),
+        "demo stream, linked"
+    );
 
     // The checker can fail: the model expects one cycle more of latency in every specular
-    // processor than the RTL has.
+    // processor than the RTL has; and, of the linked pipeline, a link of one cycle.
     let small = random_stream(7, &config(ProcessorVersion::Normalizing, 8));
     let prep = prepare_design(
         &small,
@@ -299,6 +372,23 @@ fn pipelined_rtl_matches_golden_and_timing_models() {
     println!("pipelined, wrong latency: {}", r.output.trim());
     assert!(
         !r.passed && r.output.contains("MISMATCH") && r.output.contains("field=cycle"),
+        "{}",
+        r.output
+    );
+    let prep = prepare_design(
+        &small,
+        &p,
+        &dir(),
+        "linked-mutant-link",
+        Mutation::LinkCycle,
+        None,
+        linked,
+    )
+    .unwrap();
+    let r = verilator::run_linked(&b, &prep.cmd, &prep.exp).unwrap();
+    println!("linked, a link of one cycle: {}", r.output.trim());
+    assert!(
+        !r.passed && r.output.contains("MISMATCH") && r.output.contains("processor=5 field=cycle"),
         "{}",
         r.output
     );
