@@ -49,7 +49,7 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-    /// An FPGA (ecp5-85f, ecp5-45f, ecp5-25f): print the chips the configuration takes with
+    /// An FPGA (ecp5-85f, ecp5-85f-bg756, ecp5-45f, ecp5-25f): print the chips the configuration takes with
     /// --design (docs/rtl.md "Chips for real time").
     #[arg(long, requires = "design")]
     device: Option<String>,
@@ -194,6 +194,9 @@ pub fn run(a: Args) -> Result<()> {
                 "chips_per_pipeline": c.chips_per_pipeline,
                 "segment_pairs": c.segment_pairs,
                 "chips": c.chips,
+                "link_pins": c.link_pins,
+                "io": dev.io,
+                "link_fits": c.link_fits,
             });
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
@@ -364,11 +367,27 @@ pub fn chips_text(c: &proof_timing::device::Chips, dev: &Device, d: &Design, fil
     } else {
         format!("a pipeline over {} chips", c.chips_per_pipeline)
     };
+    let link = match (c.link_pins, dev.io, d.link) {
+        (Some(p), Some(io), Some(l)) => format!(
+            "link: {p} pins a chip between two of the package's {io} I/O balls: {} ({})\n",
+            if p <= io {
+                "fits"
+            } else {
+                "DOES NOT FIT (a package with more balls, or 4:1 serialization)"
+            },
+            l.measured
+        ),
+        (Some(p), None, Some(l)) => format!(
+            "link: {p} pins a chip between two; the package's I/O balls not measured ({})\n",
+            l.measured
+        ),
+        _ => String::new(),
+    };
     format!(
         "\nChips: {} pipelines of design {}{} ({}; figures: {})\n\
          on {} ({}: {} LUT4, {} multipliers; at most {} % of the LUT4s used)\n\
          a pipeline of {} light pairs: {} LUT4, {} FF, {} multipliers → {fit}\n\
-         clock {} MHz: p = {} pipelines → {} chips\n",
+         clock {} MHz: p = {} pipelines → {} chips\n{link}",
         m.pipelines_min,
         d.name,
         if d.estimated { " (ESTIMATE)" } else { "" },

@@ -85,8 +85,9 @@ fn cost_in_chips_of_a_device() {
 
 #[test]
 fn cost_of_the_fully_pipelined_design_counts_one_cycle_an_object() {
-    // One object per cycle at the design's 64 MHz (Δt = 15.625 ns): Δt_pixel = 3·15.625 =
-    // 46.875 ns, p = ⌈46.875 / 33⌉ = 2 (exact 46.875 / 33.333 = 1.406), L = 2·21 = 42.
+    // One object per cycle at the design's 62.2 MHz (the slower measured chip; Δt = 16.077 ns):
+    // Δt_pixel = 3·16.077 = 48.232 ns, p = ⌈48.232 / 33⌉ = 2 (exact 48.232 / 33.333 = 1.447),
+    // L = 2·21 = 42. The link: 308 pins a chip, over the CABGA381's 205 I/O balls.
     let (code, out, err) = proof(&[
         "cost",
         "--device",
@@ -98,11 +99,27 @@ fn cost_of_the_fully_pipelined_design_counts_one_cycle_an_object() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(
-        (v["pixel"]["ns"].as_f64().unwrap() - 46.875).abs() < 1e-9,
+        (v["pixel"]["ns"].as_f64().unwrap() - 48.231511).abs() < 1e-6,
         "{out}"
     );
     assert_eq!(v["pipelines"]["paper"], 2, "{out}");
     assert_eq!(v["processors"]["paper"], 42, "{out}");
+    assert_eq!(v["chips"]["chips"], 10, "{out}");
+    assert_eq!(v["chips"]["link_pins"], 308, "{out}");
+    assert_eq!(v["chips"]["link_fits"], false, "{out}");
+    // The same die in the CABGA756 (365 I/O balls): the same 10 chips, linked.
+    let (code, out, err) = proof(&[
+        "cost",
+        "--device",
+        "ecp5-85f-bg756",
+        "--design",
+        "pipelined-normalizing",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["chips"]["chips"], 10, "{out}");
+    assert_eq!(v["chips"]["link_fits"], true, "{out}");
     let (code, out, err) = proof(&[
         "cost",
         "--device",

@@ -25,35 +25,56 @@ use proof_stream::ProcessorVersion;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Device {
     pub name: &'static str,
+    /// The die (devices of one die in different packages share its measured figures).
+    pub die: &'static str,
     pub description: &'static str,
     pub lut4: u32,
     pub ff: u32,
     /// 18 × 18 multipliers (ECP5 MULT18X18D).
     pub multipliers: u32,
+    /// The I/O balls of its package: the balls nextpnr-ecp5 takes as I/O sites
+    /// (rtl/synth/package-pins.sh, rtl/synth/pins-PACKAGE.txt); `None`: not measured.
+    pub io: Option<u32>,
 }
 
 /// The devices with figures: the ECP5 family that `rtl/synth/run.sh` places and routes on.
-pub const DEVICES: [Device; 3] = [
+pub const DEVICES: [Device; 4] = [
     Device {
         name: "ecp5-85f",
+        die: "LFE5U-85F",
         description: "Lattice LFE5U-85F (CABGA381)",
         lut4: 83_640,
         ff: 83_640,
         multipliers: 156,
+        io: Some(205),
+    },
+    // The same die in the package that bonds all of its 365 I/O sites.
+    Device {
+        name: "ecp5-85f-bg756",
+        die: "LFE5U-85F",
+        description: "Lattice LFE5U-85F (CABGA756)",
+        lut4: 83_640,
+        ff: 83_640,
+        multipliers: 156,
+        io: Some(365),
     },
     Device {
         name: "ecp5-45f",
+        die: "LFE5U-45F",
         description: "Lattice LFE5U-45F",
         lut4: 43_848,
         ff: 43_848,
         multipliers: 72,
+        io: None,
     },
     Device {
         name: "ecp5-25f",
+        die: "LFE5U-25F",
         description: "Lattice LFE5U-25F",
         lut4: 24_288,
         ff: 24_288,
         multipliers: 28,
+        io: None,
     },
 ];
 
@@ -92,6 +113,18 @@ pub struct Design {
     /// One chip's share of a pipeline too large for one chip, measured on its own (`None`:
     /// the split comes from the line's resources alone).
     pub segment: Option<Segment>,
+    /// The link between the chips of a split pipeline, where built (`None`: the split counts
+    /// chips only, no pins checked).
+    pub link: Option<Link>,
+}
+
+/// The inter-chip link of a design split over chips (rtl/proof_link_tx.sv, proof_link_rx.sv).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// The pins of a chip between two others: the link in and out, the clock and the reset.
+    pub pins: u32,
+    /// Where the figure comes from.
+    pub measured: &'static str,
 }
 
 /// A measured segment of a pipeline split at processor boundaries: the decoder, processor 0
@@ -155,6 +188,7 @@ pub const DESIGNS: &[Design] = &[
         estimated: false,
         throughput: Throughput::Table4,
         segment: None,
+        link: None,
     },
     Design {
         name: "multicycle-normalizing-lm",
@@ -183,6 +217,7 @@ pub const DESIGNS: &[Design] = &[
         estimated: true,
         throughput: Throughput::Table4,
         segment: None,
+        link: None,
     },
     PIPELINED_NORMALIZING,
 ];
@@ -212,8 +247,12 @@ pub const PIPELINED_NORMALIZING: Design = Design {
         ff: 229_631.0,
         multipliers: 440.0,
     },
-    fmax_mhz: 64.0,
-    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined); one chip's segment of 3 pairs packed, no legal placement (seg-norm-r3-pipelined, 95 % of the FF): 2 pairs a chip ESTIMATED from it, fmax the one pair's",
+    // The slower of the chips placed and routed one by one: the first chip's segment
+    // (seg-norm-r2-pipelined: the decoder, processor 0, 2 pairs) 62.2 MHz, a linked chip between
+    // two (chip-norm-r2-linked: the link's receiver, 2 pairs, its transmitter; CABGA756) 63.2.
+    // (The one pair's pipeline: 64.0.)
+    fmax_mhz: 62.2,
+    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined); one chip's segment of 3 pairs packed, no legal placement (seg-norm-r3-pipelined, 95 % of the FF): 2 pairs a chip ESTIMATED from it; fmax the slower of the first chip (seg-norm-r2-pipelined, 62.2 MHz) and a linked chip (chip-norm-r2-linked, 63.2 MHz), each placed and routed alone",
     estimated: true,
     throughput: Throughput::OnePerCycle,
     // rtl/synth/run.sh seg-norm-r3-pipelined (RTL of commit 4a09035, the wrapper's Unit = 2):
@@ -229,6 +268,13 @@ pub const PIPELINED_NORMALIZING: Design = Design {
             multipliers: 139.0,
         },
         places: false,
+    }),
+    // rtl/synth/run.sh chip-norm-r2-linked (proof_synth_chip: the receiver, 2 pairs, the
+    // transmitter): 153 DDR pins a direction (306 bits a cycle, two a pin), the clock and the
+    // reset, every pin located on a ball of the package.
+    link: Some(Link {
+        pins: 308,
+        measured: "a chip between two placed and routed with its pins located (rtl/synth/run.sh chip-norm-r2-linked): 2 × 153 DDR pins (ODDRX1F / IDDRX1F, 2 bits a pin a cycle), clock, reset",
     }),
 };
 
@@ -251,6 +297,12 @@ pub struct Chips {
     pub segment_pairs: Option<u32>,
     /// Chips for `model.pipelines_min` pipelines.
     pub chips: u64,
+    /// Where a pipeline is split over chips and the design has a link: the pins of a chip
+    /// between two others.
+    pub link_pins: Option<u32>,
+    /// Whether those pins fit the package's I/O balls (`None`: no link, or the package's balls
+    /// not measured).
+    pub link_fits: Option<bool>,
 }
 
 /// Table 5 for `input` at the design's clock (or `input.clock_mhz` where `fmax` is given as
@@ -300,7 +352,7 @@ pub fn chips(
     };
     let segment_k = design
         .segment
-        .filter(|s| s.device == device.name)
+        .filter(|s| self::device(s.device).map(|d| d.die) == Some(device.die))
         .and_then(|s| {
             let most = if s.places { s.pairs } else { s.pairs - 1 };
             (1..=most).rev().find(|&k| {
@@ -327,6 +379,8 @@ pub fn chips(
     } else {
         model.pipelines_min * split as u64
     };
+    let link_pins = design.link.filter(|_| split > 1).map(|l| l.pins);
+    let link_fits = link_pins.zip(device.io).map(|(p, io)| p <= io);
     Ok(Chips {
         model,
         pipeline: pipe,
@@ -334,6 +388,8 @@ pub fn chips(
         chips_per_pipeline: split,
         segment_pairs,
         chips,
+        link_pins,
+        link_fits,
     })
 }
 
@@ -379,11 +435,12 @@ mod tests {
 
     #[test]
     fn the_paper_machine_fully_pipelined() {
-        // One object per cycle at 64.0 MHz: Δt_pixel = 3 cycles = 46.9 ns > 33.3 ns, so
-        // p = 3 · 30 · 10^6 / 64 · 10^6 = 1.41, 2 pipelines; a pipeline takes 5 chips of 2
-        // pairs (the measured segment: below): 10 chips.
+        // One object per cycle at 62.2 MHz (the slower measured chip): Δt_pixel = 3 cycles =
+        // 48.2 ns > 33.3 ns, so p = 3 · 30 · 10^6 / 62.2 · 10^6 = 1.45, 2 pipelines; a pipeline
+        // takes 5 chips of 2 pairs (the measured segment: below): 10 chips.
         let d = design("pipelined-normalizing").unwrap();
         assert_eq!(d.throughput, Throughput::OnePerCycle);
+        assert_eq!(d.fmax_mhz, 62.2);
         let input = CostInput {
             clock_mhz: d.fmax_mhz,
             ..CostInput::paper_example()
@@ -408,6 +465,32 @@ mod tests {
         };
         let c = on_85f(&one, d);
         assert_eq!(c.per_chip, 2);
+        assert_eq!((c.link_pins, c.link_fits), (None, None));
+    }
+
+    #[test]
+    fn the_link_needs_the_larger_package() {
+        // A chip between two takes 308 pins: more than the CABGA381's 205 I/O balls, fewer
+        // than the CABGA756's 365; the same die, so the same 10 chips.
+        let (d, input) = at_fmax("pipelined-normalizing");
+        let c = on_85f(&input, d);
+        assert_eq!(
+            (c.chips, c.link_pins, c.link_fits),
+            (10, Some(308), Some(false))
+        );
+        let big = device("ecp5-85f-bg756").unwrap();
+        let c = chips(&input, &paper(), big, d, None, 0.9).unwrap();
+        assert_eq!(
+            (c.chips, c.link_pins, c.link_fits),
+            (10, Some(308), Some(true))
+        );
+        // The multi-cycle design has no link: on the 25F its split counts chips only.
+        let (m, input) = at_fmax("multicycle-normalizing");
+        let c = chips(&input, &paper(), device("ecp5-25f").unwrap(), m, None, 0.9).unwrap();
+        assert_eq!(
+            (c.chips_per_pipeline, c.link_pins, c.link_fits),
+            (3, None, None)
+        );
     }
 
     #[test]
