@@ -13,6 +13,7 @@
 # each place and route). By hand:
 #   rtl/synth/run.sh                                   # every design of both families
 #   PROOF_SYNTH_FAMILY=ecp5 rtl/synth/run.sh           # one family
+#   PROOF_SYNTH_DEVICE=85k-bg756 ... rtl/synth/run.sh  # one device (85k: CABGA381, 85k-bg756: CABGA756)
 #   PROOF_SYNTH_ONLY=spec-norm,pipe-norm-r10 rtl/synth/run.sh   # some designs (rows kept)
 #   rtl/synth/run.sh smoke                             # CI: one processor, Yosys only (Debian's)
 #   PROOF_SYNTH_PARTIAL=1 PROOF_SYNTH_ONLY=none rtl/synth/run.sh   # tables from the rows there are
@@ -92,8 +93,8 @@ designs=(
 devices=(
   "ice40|hx8k|--hx8k --package ct256||spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
   "ice40|up5k|--up5k --package sg48|-dsp|spec-simple diff-simple amb-simple spec-norm pipe-simple-r1 pipe-norm-r1"
+  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined seg-norm-r3-pipelined seg-norm-r2-pipelined chip-norm-r2-linked"
   "ecp5|85k-bg756|--85k --package CABGA756||chip-norm-r2-linked"
-  "ecp5|85k|--85k --package CABGA381||spec-simple diff-simple amb-simple spec-norm diff-norm amb-norm spec-norm-spot diff-norm-spot spec-norm-lm pipe-simple-r1 pipe-norm-r1 pipe-norm-r1-spot pipe-norm-r1-lm pipe-simple-r10 pipe-norm-r10 pipe-norm-r10-spot pipe-norm-r10-fast spec-norm-pipelined pipe-norm-r1-pipelined pipe-norm-r10-pipelined seg-norm-r3-pipelined seg-norm-r2-pipelined"
 )
 
 venv_bin=""
@@ -130,20 +131,21 @@ run_one() {
     local package
     package=$(grep -o -- '--package [A-Z0-9]*' <<<"$dflags" | cut -d' ' -f2)
     pins="$rtl/synth/pins-$package.txt"
-    if ! python3 - "$base.json" "$pins" "$top" >"$base.lpf" <<'PY'
+    local short
+    if ! short=$(python3 - "$base.json" "$pins" "$top" 2>&1 >"$base.lpf" <<'PY'
 import json, sys
 net, pins, top = json.load(open(sys.argv[1])), open(sys.argv[2]).read().split(), sys.argv[3]
 bits = [f"{n}[{i}]" if len(p["bits"]) > 1 else n
         for n, p in net["modules"][top]["ports"].items() for i in range(len(p["bits"]))]
 if len(bits) > len(pins):
-    sys.exit(f"run.sh: {len(bits)} pins, the package has {len(pins)} I/O balls")
+    sys.exit(f"{len(bits)} pins, {len(pins)} I/O balls")
 print(f"# {len(bits)} of the {len(pins)} I/O balls of {sys.argv[2]}, in port order (rtl/synth/run.sh)")
 for b, p in zip(bits, pins):
     print(f'LOCATE COMP "{b}" SITE "{p}";')
     print(f'IOBUF PORT "{b}" IO_TYPE=LVCMOS33;')
 PY
-    then
-      echo "| $what | $dname | does not fit (pins: $(grep -c . "$pins") I/O balls) | | | | |" >"$row.row"; : >"$row.path"
+    ); then
+      echo "| $what | $dname | does not fit ($short) | | | | |" >"$row.row"; : >"$row.path"
       cat "$row.row"; return
     fi
     lpf=(--lpf "$base.lpf")
@@ -200,6 +202,7 @@ only=",${PROOF_SYNTH_ONLY:-},"
 for dev in "${devices[@]}"; do
   IFS='|' read -r fam dname dflags synthflags names <<<"$dev"
   [[ -z ${PROOF_SYNTH_FAMILY:-} || $fam == "$PROOF_SYNTH_FAMILY" ]] || continue
+  [[ -z ${PROOF_SYNTH_DEVICE:-} || $dname == "$PROOF_SYNTH_DEVICE" ]] || continue
   for d in "${designs[@]}"; do
     IFS='|' read -r name params what top <<<"$d"
     [[ " $names " == *" $name "* ]] || continue
