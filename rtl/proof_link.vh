@@ -1,9 +1,8 @@
 // proof_link.vh: the word of the inter-chip link (proof_link_tx.sv, proof_link_rx.sv) as
 // localparam items of a parameter port list, included after proof_profile.vh (its bus offsets)
-// and a comma. What crosses a chip boundary of a
-// fully pipelined pipeline is what the processors after it read, and the end of the stage takes
-// (docs/rtl.md "The inter-chip link"; every read of proof_pipelined_processor.sv and
-// proof_pipeline.sv's end):
+// and a comma. What crosses a chip boundary of a fully pipelined pipeline is what the
+// processors after it read and what the end of the stage takes (docs/rtl.md "The inter-chip
+// link"; every read of proof_pipelined_processor.sv and proof_pipeline.sv's end):
 //   op, new pixel                         BOp .. BFlags      in_op, in_pixel; the end's OpSurface
 //   slot, light kind, half, opens         BSlot .. BOpens    in_mine, the light registers, the counter
 //   the light's intensity I               BLInt              the light registers

@@ -4,8 +4,8 @@
 // restored from the link word (proof_link.vh: the fields not sent are 0), valid where op is not
 // 0. From the sending processor's output register to this output: ODDRX1F's input registers
 // (one edge), the pin, IDDRX1F's output registers (one edge more): the next processor's input
-// register takes the bus LinkLatency = 2 cycles later than on one chip. FirstIndex is the
-// index of the processor it feeds: not processor 0 (k_a does not cross).
+// register takes the bus 2 cycles later than on one chip (proof_timing::pipelined::LINK_LATENCY).
+// FirstIndex is the index of the processor it feeds: not processor 0 (k_a does not cross).
 module proof_link_rx #(
   parameter integer FirstIndex = 1,
   `include "proof_profile.vh"

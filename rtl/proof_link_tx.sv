@@ -6,8 +6,8 @@
 // odd bit) in the low half. One word a cycle: the link keeps the pipeline's object per cycle.
 // No fabric register of its own: the ODDRX1F's input registers take the processor's output
 // registers (the bit selection is wiring; an invalid cycle's op forced to 0 is an AND).
-// proof_link_rx.sv restores the bus LinkLatency = 2 cycles later than the next processor would
-// have taken it on the same chip. For simulation the vendor primitive is a behavioural model
+// proof_link_rx.sv restores the bus 2 cycles later than the next processor would have taken it
+// on the same chip (proof_timing::pipelined::LINK_LATENCY). For simulation the vendor primitive is a behavioural model
 // (rtl/sim/proof_ecp5_ddr_sim.sv, not in rtl/proof.f: the synthesis maps ODDRX1F to the I/O
 // logic of the pin).
 module proof_link_tx #(

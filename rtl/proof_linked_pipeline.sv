@@ -6,7 +6,7 @@
 // proof_link_tx behind. What one chip hands the next goes through link[c] (LinkPins wires, two
 // bits each a cycle); the end of the stage is proof_pipeline.sv's. The same commands, outputs and
 // one command per cycle as proof_pipeline.sv with Pipelined = 1: every processor past a chip
-// boundary puts each command out LinkLatency (2) cycles later per boundary before it (the
+// boundary puts each command out 2 cycles later per boundary before it (LINK_LATENCY; the
 // co-simulation's expectations, proof_timing::pipelined::linked_latencies).
 module proof_linked_pipeline #(
   parameter integer LightPairs = 10,
