@@ -219,6 +219,31 @@ pub const DESIGNS: &[Design] = &[
         segment: None,
         link: None,
     },
+    Design {
+        name: "multicycle-simple",
+        description: "the paper's multi-cycle processor without normalization (Table 4 cycles, one shared bank of 3 multipliers; every light directional, Table 3)",
+        version: ProcessorVersion::Simple,
+        // Measured: rtl/synth/run.sh pipe-simple-r1 (RTL of commit 8403e82: 2,408 LUT4,
+        // 1,740 FF, 7 MULT18X18D, 39.8 MHz) and pipe-simple-r10 (R = 10, 21 processors; the
+        // RTL of issue 12's branch, the same multi-cycle processor), placed and routed:
+        // 19,605 LUT4, 11,359 FF, 61 MULT18X18D, 34.7 MHz.
+        one_pair: Resources {
+            lut4: 2_408.0,
+            ff: 1_740.0,
+            multipliers: 7.0,
+        },
+        ten_pairs: Resources {
+            lut4: 19_605.0,
+            ff: 11_359.0,
+            multipliers: 61.0,
+        },
+        fmax_mhz: 34.7,
+        measured: "one pair and ten pairs placed and routed (rtl/synth/run.sh pipe-simple-r1, pipe-simple-r10)",
+        estimated: false,
+        throughput: Throughput::Table4,
+        segment: None,
+        link: None,
+    },
     PIPELINED_NORMALIZING,
 ];
 
@@ -491,6 +516,25 @@ mod tests {
             (c.chips_per_pipeline, c.link_pins, c.link_fits),
             (3, None, None)
         );
+    }
+
+    #[test]
+    fn the_version_without_normalization_ten_directional_lights() {
+        // R = 10 directional (Table 3: no positional light), o = 3, 7 cycles an object (the
+        // directional specular term) at 34.7 MHz: p = 7 · 3 · 30 · 10^6 / 34.7 · 10^6 = 18.16,
+        // 19 pipelines; a pipeline 19,605 LUT4, 11,359 FF, 61 multipliers: 156 / 61 = 2.6, so
+        // two a chip (the multipliers; LUT4 3.8, FF 6.6), ⌈19 / 2⌉ = 10 chips.
+        let (d, input) = at_fmax("multicycle-simple");
+        let input = CostInput {
+            version: ProcessorVersion::Simple,
+            directional: 10,
+            positional: 0,
+            ..input
+        };
+        let c = on_85f(&input, d);
+        assert_eq!(c.model.pipelines_min, 19);
+        assert!((c.pipeline.lut4 - 19_605.0).abs() < 1e-6);
+        assert_eq!((c.per_chip, c.chips), (2, 10));
     }
 
     #[test]
