@@ -114,7 +114,8 @@ run_one() {
   # Yosys 0.71's $scopeinfo cells are not known to Debian's nextpnr-ice40 0.4; harmless to drop.
   if ! $yosys -q -l "$base.yosys.log" -p "$read_rtl; hierarchy -top $top $params;
       $synth -top $top $synthflags; delete t:\$scopeinfo; write_json $base.json" >/dev/null 2>&1; then
-    echo "| $what | $dname | synthesis failed | | | | |" >"$row.row"; : >"$row.path"; return
+    local empty="| | | |"; [[ $fam == ecp5 ]] && empty="| | | | |"
+    echo "| $what | $dname | synthesis failed $empty" >"$row.row"; : >"$row.path"; return
   fi
   # PROOF_SYNTH_PNR=0: Yosys only (the cell counts of its log, no place and route, no row).
   if [[ ${PROOF_SYNTH_PNR:-1} == 0 ]]; then
@@ -186,7 +187,9 @@ PY
          | awk -F'[:/]' '$2 + 0 > $3 + 0 { print; exit }' || true)
     if [[ -z $lc ]] && grep -q "Unable to find legal placement" "$base.pnr.log"; then lc="no legal placement"; fi
     if [[ -n $lc ]]; then
-      echo "| $what | $dname | does not fit ($lc) | | | | |" >"$row.row"
+      # The iCE40 table has a column fewer (no block RAM column).
+      local empty="| | | |"; [[ $fam == ecp5 ]] && empty="| | | | |"
+      echo "| $what | $dname | does not fit ($lc) $empty" >"$row.row"
     else
       local why="exit $rc"
       ((rc == 124)) && why="timed out after ${PROOF_SYNTH_TIMEOUT:-10800} s"
