@@ -5,8 +5,8 @@
 # whatever the package (so its own assignment proves nothing about a package); a LOCATE on a ball
 # the package does not bond as I/O fails ("... which does not exist for package"). So: every ball
 # name of the package's grid, located on a design of as many inputs, nextpnr's packer run, the
-# ball it refuses dropped, until it refuses none (one run a refused ball: CABGA381 about 4
-# minutes, CABGA756 about 20 on two shared cores).
+# ball it refuses dropped, until it refuses none (one run a refused ball: CABGA381 3 min 10,
+# CABGA756 15 min at nice 19 on two shared cores; both lists as committed).
 #   rtl/synth/package-pins.sh CABGA381 > rtl/synth/pins-CABGA381.txt   # 205 balls
 #   rtl/synth/package-pins.sh CABGA756 > rtl/synth/pins-CABGA756.txt   # 365 balls
 set -euo pipefail
