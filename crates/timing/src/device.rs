@@ -277,7 +277,7 @@ pub const PIPELINED_NORMALIZING: Design = Design {
     // two (chip-norm-r2-linked: the link's receiver, 2 pairs, its transmitter; CABGA756) 63.2.
     // (The one pair's pipeline: 64.0.)
     fmax_mhz: 62.2,
-    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined); one chip's segment of 3 pairs packed, no legal placement (seg-norm-r3-pipelined, 95 % of the FF): 2 pairs a chip ESTIMATED from it; fmax the slower of the first chip (seg-norm-r2-pipelined, 62.2 MHz) and a linked chip (chip-norm-r2-linked, 63.2 MHz), each placed and routed alone",
+    measured: "one pair placed and routed (rtl/synth/run.sh pipe-norm-r1-pipelined); ten pairs synthesized only (Yosys, pipe-norm-r10-pipelined); one chip's segment of 3 pairs packed, no legal placement (seg-norm-r3-pipelined, 95 % of the FF): 2 pairs a chip, as the segment of 2 pairs placed and routed (seg-norm-r2-pipelined, 65 % of the FF); fmax the slower of the first chip (seg-norm-r2-pipelined, 62.2 MHz) and a linked chip (chip-norm-r2-linked, 63.2 MHz), each placed and routed alone",
     estimated: true,
     throughput: Throughput::OnePerCycle,
     // rtl/synth/run.sh seg-norm-r3-pipelined (RTL of commit 4a09035, the wrapper's Unit = 2):
