@@ -24,23 +24,22 @@ pub fn available() -> bool {
 }
 
 /// The RTL sources of the design (not the test bench), in the order of the one file list
-/// `rtl/proof.f` that every flow reads (`//` comments and blank lines skipped).
+/// `rtl/proof.f` that every flow reads.
 pub fn design_sources(root: &Path) -> Vec<PathBuf> {
-    let list = root.join("rtl/proof.f");
-    let text = std::fs::read_to_string(&list).expect("rtl/proof.f");
-    text.lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with("//"))
-        .map(|f| root.join("rtl").join(f))
-        .collect()
+    file_list(root, "proof.f")
 }
 
 /// The simulation-only sources, after the design's: behavioural models of the vendor
 /// primitives the design instantiates (the inter-chip link's ECP5 DDR I/O), listed in
 /// `rtl/sim.f`; the synthesis never reads them.
 pub fn sim_sources(root: &Path) -> Vec<PathBuf> {
-    let list = root.join("rtl/sim.f");
-    let text = std::fs::read_to_string(&list).expect("rtl/sim.f");
+    file_list(root, "sim.f")
+}
+
+/// The files a list under `rtl/` names, in its order (`//` comments and blank lines skipped).
+fn file_list(root: &Path, name: &str) -> Vec<PathBuf> {
+    let list = root.join("rtl").join(name);
+    let text = std::fs::read_to_string(&list).unwrap_or_else(|e| panic!("rtl/{name}: {e}"));
     text.lines()
         .map(str::trim)
         .filter(|l| !l.is_empty() && !l.starts_with("//"))
