@@ -129,28 +129,10 @@ pub fn build_variant(
     )
 }
 
-/// [`build`] of the fully pipelined processors (`Pipelined` = 1 in both pipelines).
-pub fn build_pipelined(
-    profile: &Profile,
-    dir: &Path,
-    simple_pairs: u16,
-    normalizing_pairs: u16,
-) -> Result<Build> {
-    build_inner(
-        profile,
-        dir,
-        simple_pairs,
-        normalizing_pairs,
-        Params {
-            pipelined: true,
-            ..Params::default()
-        },
-    )
-}
-
-/// [`build_pipelined`] with, beside the two pipelines, the normalizing one split over chips of
-/// `chip_pairs` light pairs and chained through the inter-chip link (rtl/proof_linked_pipeline.sv;
-/// its expectations come from [`crate::expect::Design::Linked`]).
+/// [`build`] of the fully pipelined processors (`Pipelined` = 1 in both pipelines) with, beside
+/// them, the normalizing one split over chips of `chip_pairs` light pairs and chained through
+/// the inter-chip link (rtl/proof_linked_pipeline.sv; its expectations come from
+/// [`crate::expect::Design::Linked`]).
 pub fn build_linked(
     profile: &Profile,
     dir: &Path,
