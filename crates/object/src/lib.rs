@@ -18,8 +18,10 @@ use proof_stream::WorldLight;
 use raster::ScreenTri;
 pub use raster::{Band, Fragment, ShadowFragment, SurfaceFragment};
 
-/// Rows per band: the unit of work of one thread.
-pub const BAND_ROWS: u32 = 8;
+/// Rows per band: the unit of work of one thread. (Each shadow polygon's set-up is made once
+/// a band it touches: 16 rows make a demo frame's shadow scan a few per cent cheaper than 8,
+/// the lists the same.)
+pub const BAND_ROWS: u32 = 16;
 
 /// A triangle of the scene in world space, as the shading stage's inputs need it.
 #[derive(Debug, Clone, Copy)]
@@ -88,20 +90,31 @@ impl Casting {
 
     /// The count a surface of source triangle `tri` must see for light `l` (slot − 1), from
     /// the walls in front of it: `walls` of every set, `own` of the triangle's own group.
-    /// `faces`: its interpolated normal faces the light (the smooth surface is lit there);
-    /// only then is it spared its own volumes (the terminator technique).
+    /// `faces`: whether its interpolated normal faces the light (the smooth surface is lit
+    /// there); only then is it spared its own volumes (the terminator technique). It is asked
+    /// only where that would spare it something (most surfaces, for most lights, have no own
+    /// volume in front of them: the dot product is not made).
     #[inline]
-    pub fn count(&self, tri: usize, l: usize, walls: i32, own: i32, faces: bool) -> i32 {
+    pub fn count(
+        &self,
+        tri: usize,
+        l: usize,
+        walls: i32,
+        own: i32,
+        faces: impl FnOnce() -> bool,
+    ) -> i32 {
         let mut d = self.eye_total[l] + walls;
-        if faces && self.front_seen[tri] {
-            let g = self.group[tri];
-            if g != shadow::EVERYONE {
-                // Its own component's band and front sets (its own triangle's volume among
-                // them where that is in the band set).
-                d -= self.eye_group[g as usize * self.lights + l] + own;
-            }
-            if (self.back[tri * self.words + l / 64] >> (l % 64)) & 1 == 1 {
-                d -= 1; // its own deep triangle's volume, which the eye ray enters before it
+        // (Only a surface that may be spared anything: `spares`.)
+        if self.spares(tri) {
+            // Its own component's band and front sets (its own triangle's volume among them
+            // where that is in the band set), and its own deep triangle's volume, which the
+            // eye ray enters before it.
+            let g = self.group[tri] as usize;
+            let own_sets = self.eye_group[g * self.lights + l] + own;
+            let deep = ((self.back[tri * self.words + l / 64] >> (l % 64)) & 1) as i32;
+            let spared = own_sets + deep;
+            if spared != 0 && faces() {
+                d -= spared;
             }
         }
         // (A count below 0 is rounding at a silhouette: the walls of a volume the surface
@@ -111,20 +124,16 @@ impl Casting {
 }
 
 impl ObjectStage {
-    /// Per light (bit `l`, slot − 1): whether the interpolated normal of surface `f` faces
-    /// the light (`N·L > 0`, `L` towards the light from `P`).
-    pub fn faces_lights(&self, f: &SurfaceFragment) -> u64 {
-        let (n, p) = self.interpolated(f);
-        let mut bits = 0u64;
-        for (l, light) in self.lights.iter().enumerate().take(64) {
-            let towards = match *light {
-                WorldLight::Directional { direction, .. } => direction,
-                WorldLight::Positional { position, .. } => math::sub(position, p),
-                WorldLight::Ambient { .. } => continue,
-            };
-            bits |= ((math::dot(n, towards) > 0.0) as u64) << l;
-        }
-        bits
+    /// Whether the interpolated normal `n` at `p` (`interpolated`) faces light `l` (slot − 1):
+    /// `N·L > 0`, `L` towards the light from `P` (never the ambient light).
+    #[inline]
+    pub fn faces_light(&self, (n, p): &(V3, V3), l: usize) -> bool {
+        let towards = match self.lights[l] {
+            WorldLight::Directional { direction, .. } => direction,
+            WorldLight::Positional { position, .. } => math::sub(position, *p),
+            WorldLight::Ambient { .. } => return false,
+        };
+        math::dot(*n, towards) > 0.0
     }
 }
 

@@ -1182,7 +1182,10 @@ impl ObjectStage {
         let (start, sorted) = (&sc.shadow_start, &sc.shadow_sorted);
         let (surfaces, touched, list) = (&sc.surfaces, &sc.touched_pixels, &mut sc.list);
         let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
-        let mut fragments: Vec<Fragment> = Vec::with_capacity(surfaces.len());
+        // (Room for the shadow polygons kept too, so that the list does not grow part-way: a
+        // kept one changes a counter, which a wall met must have changed first, but for the
+        // volumes that contain the eye; most walls net out.)
+        let mut fragments: Vec<Fragment> = Vec::with_capacity(surfaces.len() + sorted.len());
         let casting = self
             .casting
             .as_ref()
@@ -1534,10 +1537,9 @@ impl Counts {
             .as_ref()
             .expect("shadow polygons without casting data");
         let tri = sf.tri as usize;
-        // Which lights its smooth normal faces (only where it could be spared anything, and
-        // found at the first light that asks).
-        let spares = casting.spares(tri);
-        let mut faces: Option<u64> = None;
+        // Its smooth normal and point, for the lights that ask whether it faces them (made
+        // at the first that asks).
+        let mut smooth = None;
         let group = casting.group[tri];
         // Per light, the net count of its own group's walls so far (one pass over them).
         if group != EVERYONE && !self.groups.is_empty() {
@@ -1559,11 +1561,11 @@ impl Counts {
                 } else {
                     0
                 };
-                let lit =
-                    spares && (*faces.get_or_insert_with(|| stage.faces_lights(sf)) >> l) & 1 == 1;
+                let faces =
+                    || stage.faces_light(smooth.get_or_insert_with(|| stage.interpolated(sf)), l);
                 // Only zero or not matters to the counter (section 3.3): a surface in several
                 // volumes needs it at 1, not at their number (interpretation 23).
-                let want = casting.count(tri, l, self.walls[l], own, lit).min(1);
+                let want = casting.count(tri, l, self.walls[l], own, faces).min(1);
                 // (The counter and `want` are 0 or 1: one shadow polygon at most.)
                 let step = want - self.counter[l];
                 if step != 0 {
