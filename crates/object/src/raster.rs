@@ -653,18 +653,26 @@ fn mark(bits: &mut [u64], lo: usize, hi: usize) {
 /// (step > 0) or `x >= E/step` (step < 0), `E = e_k(0) + reach_k` (exact integers), within
 /// `cols` (which must hold every such pixel, or be where they are wanted). `E` grows by
 /// `rise` a row, so its quotient and remainder by `|step|` are carried from row to row
-/// (exactly: two divisions per edge, not one a row), and the bounds are taken by masks, not
-/// by branches on the edges' directions.
+/// (exactly: two divisions per edge, not one a row).
 struct Spans {
     q: [i64; 3],
     r: [i64; 3],
     dq: [i64; 3],
     dr: [i64; 3],
     d: [i64; 3],
-    above: [i64; 3],
-    below: [i64; 3],
-    flat: [bool; 3],
+    bound: [Bound; 3],
     cols: (i64, i64),
+}
+
+/// Which side of a row's range an edge bounds.
+#[derive(Clone, Copy)]
+enum Bound {
+    /// step > 0: `x <= q`.
+    Above,
+    /// step < 0: `x >= -q`.
+    Below,
+    /// A horizontal edge: the whole row where `E >= 0` (`r` holds `E`), none elsewhere.
+    Flat,
 }
 
 impl Spans {
@@ -681,10 +689,11 @@ impl Spans {
             dq: [0; 3],
             dr: [0; 3],
             d,
-            // Which edges bound x above (step > 0) and below (step < 0), as masks.
-            above: map3(step, |s| -((s > 0) as i64)),
-            below: map3(step, |s| -((s < 0) as i64)),
-            flat: map3(step, |s| s == 0),
+            bound: map3(step, |s| match s.signum() {
+                1 => Bound::Above,
+                -1 => Bound::Below,
+                _ => Bound::Flat,
+            }),
             cols,
         };
         for k in 0..3 {
@@ -702,26 +711,40 @@ impl Spans {
         s
     }
 
-    /// This row's range (empty where `lo > hi`), and on to the next row.
+    /// The ranges of the next `out.len()` rows (each empty where `lo > hi`), and on past
+    /// them: edge by edge, each edge's carry kept in registers over the rows.
     #[inline(always)]
-    fn next(&mut self) -> (i64, i64) {
-        let (mut lo, mut hi) = self.cols;
-        let mut none = false;
+    fn rows(&mut self, out: &mut [(i64, i64)]) {
+        out.fill(self.cols);
         for k in 0..3 {
-            hi = hi.min((self.q[k] & self.above[k]) | (i64::MAX & !self.above[k]));
-            lo = lo.max((self.q[k].wrapping_neg() & self.below[k]) | (i64::MIN & !self.below[k]));
-            none |= self.flat[k] & (self.r[k] < 0);
+            let (mut q, mut r, dq, dr, d) =
+                (self.q[k], self.r[k], self.dq[k], self.dr[k], self.d[k]);
             // The next row's: r stays in 0..d with one carry at most.
-            self.q[k] += self.dq[k];
-            self.r[k] += self.dr[k];
-            let carry = ((self.d[k] != 0) & (self.r[k] >= self.d[k])) as i64;
-            self.q[k] += carry;
-            self.r[k] -= carry * self.d[k];
-        }
-        if none {
-            (1, 0)
-        } else {
-            (lo, hi)
+            let carry = |q: &mut i64, r: &mut i64| {
+                *q += dq;
+                *r += dr;
+                let c = (*r >= d) as i64;
+                *q += c;
+                *r -= c * d;
+            };
+            match self.bound[k] {
+                Bound::Above => out.iter_mut().for_each(|o| {
+                    o.1 = o.1.min(q);
+                    carry(&mut q, &mut r);
+                }),
+                Bound::Below => out.iter_mut().for_each(|o| {
+                    o.0 = o.0.max(q.wrapping_neg());
+                    carry(&mut q, &mut r);
+                }),
+                // (Empty stays empty under the other edges' `min` and `max`.)
+                Bound::Flat => out.iter_mut().for_each(|o| {
+                    if r < 0 {
+                        *o = (1, 0);
+                    }
+                    r += dr;
+                }),
+            }
+            (self.q[k], self.r[k]) = (q, r);
         }
     }
 }
@@ -1085,9 +1108,10 @@ impl ObjectStage {
             let reach = map3(edges, |(u, v)| {
                 (v[0] - u[0]) * half - (v[1] - u[1]) * half - !owns_edge(u, v) as i64
             });
-            let mut spans = Spans::new(edges, reach, ya, cols);
-            for y in ya..yb + 1 {
-                let (xa, xb) = spans.next();
+            let mut spans = [(0, 0); BAND_ROWS as usize];
+            let spans = &mut spans[..(yb - ya + 1) as usize];
+            Spans::new(edges, reach, ya, cols).rows(spans);
+            for (y, &(xa, xb)) in (ya..).zip(spans.iter()) {
                 if xa > xb {
                     continue;
                 }
@@ -1285,9 +1309,10 @@ impl ObjectStage {
             // Per edge the largest subsample offset: the row's x range per edge below is that
             // of its most favourable subsample, so that no covering pixel is left out.
             let reach = map3([0, 1, 2], |k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
-            let mut spans = Spans::new(edges, reach, ya, (bx0, bx1));
-            for y in ya..=yb {
-                let (xa, xb) = spans.next();
+            let mut spans = [(0, 0); BAND_ROWS as usize];
+            let spans = &mut spans[..(yb - ya + 1) as usize];
+            Spans::new(edges, reach, ya, (bx0, bx1)).rows(spans);
+            for (y, &(xa, xb)) in (ya..).zip(spans.iter()) {
                 if xa > xb {
                     continue;
                 }
@@ -2026,9 +2051,12 @@ mod tests {
                 (w[0] - u[0]) * half - (w[1] - u[1]) * half - !owns_edge(u, w) as i64
             });
             let y0 = lcg(&mut seed) % 80 - 10;
+            // (Carried over two calls of 20 rows.)
             let mut spans = Spans::new(edges, reach, y0, (0, width as i64 - 1));
-            for y in y0..y0 + 40 {
-                let (lo, hi) = spans.next();
+            let mut rows = [(0, 0); 40];
+            spans.rows(&mut rows[..20]);
+            spans.rows(&mut rows[20..]);
+            for (y, &(lo, hi)) in (y0..).zip(&rows) {
                 let (a, b) = t.centre_span(y, width);
                 assert_eq!(lo > hi, a > b, "{v:?} row {y}");
                 if a <= b {
