@@ -556,6 +556,8 @@ struct Scratch {
     shadow_start: Vec<u32>,
     shadow_sorted: Vec<ShadowFragment>,
     list: Vec<Fragment>,
+    /// Phase 4's place of each of a pixel's shadow polygons among its surfaces.
+    gaps: Vec<usize>,
     owned: Vec<(u32, u64, [f64; 2], f64, f64)>,
     /// The farthest last surface per tile of `TILE` pixels: the band's, then each row's.
     tile_max: Vec<f64>,
@@ -1194,17 +1196,16 @@ impl ObjectStage {
         }
     }
 
-    /// Phase 4: per touched pixel, its surfaces and shadow polygons front to back (at equal
-    /// depth a surface before a shadow polygon: each list its surfaces, then its shadow
-    /// polygons in the order found, sorted stably by depth), walked with the shadow counts so
-    /// that before each surface only the shadow polygons that bring the counters to what it
-    /// must see are emitted (`Counts`). Every shadow polygon kept is on a touched pixel (the
+    /// Phase 4: per touched pixel, its surfaces front to back (sorted stably by depth), each
+    /// after the shadow polygons in front of it (at equal depth a surface before a shadow
+    /// polygon), walked with the shadow counts so that before each surface only the shadow
+    /// polygons that bring the counters to what it must see are emitted (`Counts`). Every shadow polygon kept is on a touched pixel (the
     /// others' last depth is -inf), and every touched pixel has a surface.
     #[inline(never)]
     fn merge(&self, y0: u32, y1: u32, pixels: usize, sc: &mut Scratch) -> Band {
-        let shadow = |f: &Fragment| matches!(f, Fragment::Shadow(_));
         let (start, sorted) = (&sc.shadow_start, &sc.shadow_sorted);
         let (surfaces, touched, list) = (&sc.surfaces, &sc.touched_pixels, &mut sc.list);
+        let gaps = &mut sc.gaps;
         let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
         // (Room for the shadow polygons kept too, so that the list does not grow part-way: a
         // kept one changes a counter, which a wall met must have changed first, but for the
@@ -1230,19 +1231,23 @@ impl ObjectStage {
                 counts.surface(self, only, &mut fragments);
                 continue;
             }
+            // The surfaces front to back; each shadow polygon's place among them: after those
+            // no farther than it. (The walls between two surfaces are counted in the order
+            // found: a count and a greatest depth do not depend on it.)
             list.clear();
             list.extend_from_slice(surf);
-            list.extend(shad.iter().map(|&s| Fragment::Shadow(s)));
-            sort_stable(list, |a, b| {
-                a.depth()
-                    .total_cmp(&b.depth())
-                    .then_with(|| shadow(a).cmp(&shadow(b)))
-            });
-            for f in list.iter() {
-                match f {
-                    Fragment::Shadow(s) => counts.wall(s),
-                    Fragment::Surface(_) => counts.surface(self, f, &mut fragments),
+            sort_stable(list, |a, b| a.depth().total_cmp(&b.depth()));
+            gaps.clear();
+            gaps.extend(shad.iter().map(|s| {
+                list.iter()
+                    .take_while(|f| f.depth().total_cmp(&s.depth).is_le())
+                    .count()
+            }));
+            for (i, f) in list.iter().enumerate() {
+                for (s, _) in shad.iter().zip(gaps.iter()).filter(|(_, &g)| g == i) {
+                    counts.wall(s);
                 }
+                counts.surface(self, f, &mut fragments);
             }
             // (Shadow polygons behind the last surface change nothing.)
         }
