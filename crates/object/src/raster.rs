@@ -551,7 +551,14 @@ struct Scratch {
     /// Phase 2's surfaces, pixel after pixel, and each touched pixel with where its begin.
     surfaces: Vec<Fragment>,
     touched_pixels: Vec<(u32, u32)>,
-    /// Phase 3's shadow polygons in the order found, then bucketed by pixel.
+    /// Phase 2's group of each pixel's only surface (`SEVERAL`: it has several, or none).
+    solo: Vec<u32>,
+    /// Phase 3's shadow polygons of the pixels of one surface, summed as they are found
+    /// (`Summed`: per light, pixel after pixel), when `summing`; and per pixel the lights met.
+    summed: Vec<Summed>,
+    summed_met: Vec<u64>,
+    summing: bool,
+    /// Phase 3's other shadow polygons in the order found, then bucketed by pixel.
     shadows: Vec<(u32, ShadowFragment)>,
     shadow_start: Vec<u32>,
     shadow_sorted: Vec<ShadowFragment>,
@@ -561,6 +568,31 @@ struct Scratch {
     owned: Vec<(u32, u64, [f64; 2], f64, f64)>,
     /// The farthest last surface per tile of `TILE` pixels: the band's, then each row's.
     tile_max: Vec<f64>,
+}
+
+/// `Scratch::solo` of a pixel with several surfaces (or none).
+const SEVERAL: u32 = u32::MAX - 1;
+
+/// The most `Scratch::summed` entries (lights × pixels of a band, 16 bytes each) a band sums
+/// into; past them (or past 64 lights) every shadow polygon is listed and bucketed.
+const MAX_SUMMED: usize = 1 << 19;
+
+/// What `Counts::wall` makes of a pixel's shadow polygons of one light, for a pixel of one
+/// surface (where they all lie in front of it, in no order that matters): their net count
+/// (of every set), the net count of those of the surface's own group, the greatest depth.
+#[derive(Clone, Copy)]
+struct Summed {
+    walls: i32,
+    own: i32,
+    depth: f64,
+}
+
+impl Summed {
+    const NONE: Summed = Summed {
+        walls: 0,
+        own: 0,
+        depth: f64::NEG_INFINITY,
+    };
 }
 
 /// How many triangles of a bin ahead of the one rasterized are fetched into the cache: a
@@ -912,6 +944,15 @@ impl ObjectStage {
             refill(&mut sc.zbuf, pixels * n, f64::INFINITY);
             refill(&mut sc.owner, pixels * n, u32::MAX);
             refill(&mut sc.touched, words, 0);
+            sc.summed.clear();
+            sc.summed_met.clear();
+        }
+        // (Phase 4 leaves every sum it read as `Summed::NONE`.)
+        let lights = self.lights.len();
+        sc.summing = lights <= 64 && lights * pixels <= MAX_SUMMED;
+        if sc.summing && (sc.summed.len() < lights * pixels || sc.summed_met.len() < pixels) {
+            refill(&mut sc.summed, lights * pixels, Summed::NONE);
+            refill(&mut sc.summed_met, pixels, 0);
         }
         sc.dirty = true;
     }
@@ -974,17 +1015,22 @@ impl ObjectStage {
     }
 
     /// Phase 2, last: per pixel the groups (mod 64) of its surfaces seen from their front, into
-    /// `sc.groups`. The tagged walls of other groups are not collected there (no surface would
-    /// see them).
+    /// `sc.groups`, and the group of its only surface, into `sc.solo`. The tagged walls of
+    /// other groups are not collected there (no surface would see them).
     #[inline(never)]
     fn groups_shown(&self, pixels: usize, sc: &mut Scratch) {
         refill(&mut sc.groups, pixels, 0);
+        refill(&mut sc.solo, pixels, SEVERAL);
         let Some(c) = &self.casting else {
             return;
         };
         let (touched, surfaces) = (&sc.touched_pixels, &sc.surfaces);
         for (i, &(pix, first)) in touched.iter().enumerate() {
             let end = touched.get(i + 1).map_or(surfaces.len(), |t| t.1 as usize);
+            if let [Fragment::Surface(sf)] = &surfaces[first as usize..end] {
+                debug_assert!(c.group[sf.tri as usize] < SEVERAL);
+                sc.solo[pix as usize] = c.group[sf.tri as usize];
+            }
             for f in &surfaces[first as usize..end] {
                 if let Fragment::Surface(sf) = f {
                     let tri = sf.tri as usize;
@@ -1033,6 +1079,9 @@ impl ObjectStage {
         let w = self.width as usize;
         let tiles = w.div_ceil(TILE);
         let (last_depth, groups, tile_max) = (&sc.last_depth, &sc.groups, &sc.tile_max);
+        let (solo, summing) = (&sc.solo, sc.summing);
+        let (summed, summed_met) = (&mut sc.summed, &mut sc.summed_met);
+        let pixels = (y1 - y0) as usize * w;
         let shadows = &mut sc.shadows;
         let s = SUBPIXEL as f64;
         let centre = |v: i64| (v * SUBPIXEL + SUBPIXEL / 2) as f64 / s;
@@ -1141,6 +1190,26 @@ impl ObjectStage {
                         // (No depth is nearer than a pixel without surfaces' -inf.) A tagged
                         // wall counts only where its group shows.
                         if depth < last {
+                            let shows = tagged && (shown >> (t.src % 64)) & 1 == 1;
+                            let only = solo[pix];
+                            if summing && only != SEVERAL {
+                                // A pixel of one surface: what `Counts::wall` would make of
+                                // it, made here.
+                                if everyone || shows {
+                                    let l = light as usize - 1;
+                                    let sum = &mut summed[l * pixels + pix];
+                                    summed_met[pix] |= 1 << l;
+                                    sum.depth = sum.depth.max(depth);
+                                    let k = if opens { 1 } else { -1 };
+                                    if everyone {
+                                        sum.walls += k;
+                                    }
+                                    if shows && t.src == only {
+                                        sum.own += k;
+                                    }
+                                }
+                                continue;
+                            }
                             let hit = |group| {
                                 (
                                     pix as u32,
@@ -1155,7 +1224,7 @@ impl ObjectStage {
                             if everyone {
                                 shadows.push(hit(EVERYONE));
                             }
-                            if tagged && (shown >> (t.src % 64)) & 1 == 1 {
+                            if shows {
                                 shadows.push(hit(t.src));
                             }
                         }
@@ -1206,11 +1275,12 @@ impl ObjectStage {
         let (start, sorted) = (&sc.shadow_start, &sc.shadow_sorted);
         let (surfaces, touched, list) = (&sc.surfaces, &sc.touched_pixels, &mut sc.list);
         let gaps = &mut sc.gaps;
+        let (summing, summed, summed_met) = (sc.summing, &mut sc.summed, &mut sc.summed_met);
         let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
         // (Room for the shadow polygons kept too, so that the list does not grow part-way: a
         // kept one changes a counter, which a wall met must have changed first, but for the
         // volumes that contain the eye; most walls net out.)
-        let mut fragments: Vec<Fragment> = Vec::with_capacity(surfaces.len() + sorted.len());
+        let mut fragments: Vec<Fragment> = Vec::with_capacity(4 * surfaces.len() + sorted.len());
         let casting = self
             .casting
             .as_ref()
@@ -1226,7 +1296,11 @@ impl ObjectStage {
             let shad = &sorted[shadow_begin..start[pix] as usize];
             counts.clear();
             if let [only] = surf {
-                // One surface (most pixels): every shadow polygon kept lies in front of it.
+                // One surface (most pixels): every shadow polygon kept lies in front of it
+                // (summed in phase 3, or listed).
+                if summing {
+                    counts.take(summed, &mut summed_met[pix], pix, pixels);
+                }
                 shad.iter().for_each(|s| counts.wall(s));
                 counts.surface(self, only, &mut fragments);
                 continue;
@@ -1487,8 +1561,10 @@ struct Counts {
     depth: Vec<f64>,
     /// `(group, light, net)` of the walls of groups so far.
     groups: Vec<(u32, u16, i32)>,
-    /// Per light, a surface's own group's net count (`surface`'s working vector).
+    /// Per light, a surface's own group's net count (`surface`'s working vector, or what
+    /// `take` found, where `summed_own`).
     own: Vec<i32>,
+    summed_own: bool,
     /// Bit per light: a wall of it met since the pixel began (`walls`, `groups`, `depth` and
     /// `counter` are their initial values for every other light).
     met: Vec<u64>,
@@ -1513,6 +1589,7 @@ impl Counts {
             depth: vec![f64::NEG_INFINITY; lights],
             groups: Vec::new(),
             own: vec![0; lights],
+            summed_own: false,
             met: vec![0; words],
             eye,
         }
@@ -1532,6 +1609,30 @@ impl Counts {
             }
         }
         self.groups.clear();
+        self.summed_own = false;
+    }
+
+    /// The walls of a pixel of one surface as phase 3 summed them (`Summed`, light `l`'s at
+    /// `summed[l · pixels + pix]`; `met`: the lights met), for a cleared `Counts`: what
+    /// `wall` makes of them one by one. The sums are left `Summed::NONE`, `met` 0.
+    #[inline]
+    fn take(&mut self, summed: &mut [Summed], met: &mut u64, pix: usize, pixels: usize) {
+        let mut bits = std::mem::take(met);
+        self.met[0] |= bits;
+        while bits != 0 {
+            let l = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let sum = std::mem::replace(&mut summed[l * pixels + pix], Summed::NONE);
+            self.walls[l] = sum.walls;
+            self.depth[l] = sum.depth;
+            if sum.own != 0 {
+                if !self.summed_own {
+                    self.own.fill(0);
+                    self.summed_own = true;
+                }
+                self.own[l] = sum.own;
+            }
+        }
     }
 
     /// A wall on the pixel centre's ray (a tagged one counts only for its group's lit
@@ -1571,8 +1672,11 @@ impl Counts {
         // at the first that asks).
         let mut smooth = None;
         let group = casting.group[tri];
-        // Per light, the net count of its own group's walls so far (one pass over them).
-        if group != EVERYONE && !self.groups.is_empty() {
+        // Per light, the net count of its own group's walls so far (one pass over them, or
+        // as summed).
+        let from_groups = group != EVERYONE && !self.groups.is_empty();
+        let use_own = from_groups || (group != EVERYONE && self.summed_own);
+        if from_groups {
             self.own.fill(0);
             for g in self.groups.iter().filter(|g| g.0 == group) {
                 self.own[g.1 as usize - 1] += g.2;
@@ -1586,11 +1690,7 @@ impl Counts {
             while bits != 0 {
                 let l = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let own = if group != EVERYONE && !self.groups.is_empty() {
-                    self.own[l]
-                } else {
-                    0
-                };
+                let own = if use_own { self.own[l] } else { 0 };
                 let faces =
                     || stage.faces_light(smooth.get_or_insert_with(|| stage.interpolated(sf)), l);
                 // Only zero or not matters to the counter (section 3.3): a surface in several
