@@ -1277,9 +1277,8 @@ impl ObjectStage {
         let gaps = &mut sc.gaps;
         let (summing, summed, summed_met) = (sc.summing, &mut sc.summed, &mut sc.summed_met);
         let mut offsets: Vec<u32> = Vec::with_capacity(pixels + 1);
-        // (Room for the shadow polygons kept too, so that the list does not grow part-way: a
-        // kept one changes a counter, which a wall met must have changed first, but for the
-        // volumes that contain the eye; most walls net out.)
+        // (Room for the shadow polygons kept too, so that the list seldom grows part-way: most
+        // walls net out, leaving a few a surface — the demo keeps 2.5 a surface.)
         let mut fragments: Vec<Fragment> = Vec::with_capacity(4 * surfaces.len() + sorted.len());
         let casting = self
             .casting
