@@ -483,16 +483,82 @@ pub fn srgb(x: f32) -> f32 {
     }
 }
 
-/// Linear RGB as sRGB 8-bit RGB bytes, as the PNG stores them; the transfer function (a
-/// `powf` per channel) on every core.
+/// The 8-bit sRGB code of a linear intensity as the PNG stores it: `srgb` of it clamped to
+/// [0, 1], scaled to 255 and rounded (a `powf`).
+pub fn srgb8_of(v: f32) -> u8 {
+    (srgb(v.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8
+}
+
+/// `srgb8_of` by tables made from it once a process (the same code for every `f32`: a test
+/// runs each of [0, 1]): the code where each block of floats begins (a block: one sign,
+/// exponent and first 7 mantissa bits), and each code's least float. The code rises with the
+/// intensity, so a float's code is its block's, stepped past the least floats it reaches
+/// (one at most: a block is 1/128 of an octave, over which the codes rise by less than one).
+struct Srgb8 {
+    first: Vec<u8>,
+    /// `least[k]`: the least float of code `k` or more (`least[256]`: +inf).
+    least: [f32; 257],
+}
+
+/// Blocks of the non-negative floats up to 1.0 (`1.0f32.to_bits() >> 16` is the last).
+const SRGB8_BLOCKS: usize = (0x3f80_0000 >> 16) + 1;
+
+impl Srgb8 {
+    fn get() -> &'static Srgb8 {
+        static TABLES: std::sync::OnceLock<Srgb8> = std::sync::OnceLock::new();
+        TABLES.get_or_init(|| {
+            let first = (0..SRGB8_BLOCKS)
+                .map(|b| srgb8_of(f32::from_bits((b as u32) << 16)))
+                .collect();
+            let mut least = [f32::INFINITY; 257];
+            for (k, l) in least.iter_mut().enumerate().take(256) {
+                // Bisection over the bits of [0, 1], which order as the floats do.
+                let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+                if srgb8_of(1.0) < k as u8 {
+                    continue;
+                }
+                while lo < hi {
+                    let mid = lo + (hi - lo) / 2;
+                    if srgb8_of(f32::from_bits(mid)) >= k as u8 {
+                        hi = mid;
+                    } else {
+                        lo = mid + 1;
+                    }
+                }
+                *l = f32::from_bits(lo);
+            }
+            Srgb8 { first, least }
+        })
+    }
+
+    #[inline]
+    fn code(&self, v: f32) -> u8 {
+        // (0, the negatives and NaN, and 1 and above, as `srgb8_of` clamps them.)
+        if !(v > 0.0) || v >= 1.0 {
+            return srgb8_of(v);
+        }
+        let mut c = self.first[(v.to_bits() >> 16) as usize];
+        while v >= self.least[c as usize + 1] {
+            c += 1;
+        }
+        c
+    }
+}
+
+/// Linear RGB as sRGB 8-bit RGB bytes, as the PNG stores them (`srgb8_of`, by its tables),
+/// on every core.
 pub fn srgb8(pixels: &[[f32; 3]]) -> Vec<u8> {
     use rayon::prelude::*;
+    let tables = Srgb8::get();
     let mut bytes = vec![0u8; pixels.len() * 3];
-    bytes.par_chunks_mut(3).zip(pixels).for_each(|(b, p)| {
-        for (b, &v) in b.iter_mut().zip(p) {
-            *b = (srgb(v.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8;
-        }
-    });
+    bytes
+        .par_chunks_mut(3 * 4096)
+        .zip(pixels.par_chunks(4096))
+        .for_each(|(b, p)| {
+            for (b, &v) in b.iter_mut().zip(p.iter().flatten()) {
+                *b = tables.code(v);
+            }
+        });
     bytes
 }
 
@@ -522,6 +588,39 @@ pub fn encode_png(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The tables give `srgb8_of`'s code for every float of [0, 1] (all 1,065,353,217 of
+    /// them, on every core), and for the clamped ones around it.
+    #[test]
+    fn srgb8_tables_give_every_floats_code() {
+        use rayon::prelude::*;
+        let t = Srgb8::get();
+        let last = 1.0f32.to_bits();
+        let wrong = (0..=last / 65536)
+            .into_par_iter()
+            .map(|hi| {
+                (hi * 65536..=(hi * 65536 + 65535).min(last))
+                    .map(f32::from_bits)
+                    .filter(|&v| t.code(v) != srgb8_of(v))
+                    .count()
+            })
+            .sum::<usize>();
+        assert_eq!(wrong, 0, "floats of [0, 1] whose code the tables get wrong");
+        for v in [
+            -0.0,
+            -1e-30,
+            -1.0,
+            f32::NAN,
+            1.0 + f32::EPSILON,
+            2.0,
+            f32::INFINITY,
+        ] {
+            assert_eq!(t.code(v), srgb8_of(v), "{v}");
+        }
+        // (The codes rise through every value: each least float is a code's.)
+        assert_eq!(srgb8_of(t.least[255]), 255);
+        assert_eq!(srgb8_of(f32::from_bits(t.least[255].to_bits() - 1)), 254);
+    }
 
     #[test]
     fn bands_assemble_into_the_frames_offsets_and_entries() {
