@@ -534,7 +534,7 @@ impl Srgb8 {
     #[inline]
     fn code(&self, v: f32) -> u8 {
         // (0, the negatives and NaN, and 1 and above, as `srgb8_of` clamps them.)
-        if !(v > 0.0) || v >= 1.0 {
+        if v.is_nan() || v <= 0.0 || v >= 1.0 {
             return srgb8_of(v);
         }
         let mut c = self.first[(v.to_bits() >> 16) as usize];
