@@ -145,7 +145,8 @@ impl Casters {
         // 0. Vertices welded by exact position: meshes built from patches (the teapot) repeat
         //    a seam's vertices, and an edge between two triangles must be one edge whatever
         //    indices the file gave its ends (and whichever sign its zero coordinates have).
-        let mut canonical: Map<[u64; 3], u32> = Map::default();
+        let mut canonical: Map<[u64; 3], u32> =
+            Map::with_capacity_and_hasher(mesh.positions.len(), Default::default());
         let weld: Vec<u32> = mesh
             .positions
             .iter()
@@ -201,7 +202,9 @@ impl Casters {
         }
         // 3. A component is closed when every directed edge of its triangles is met once, and
         //    its reverse once (a consistently wound, closed, manifold surface).
-        let mut edges: Map<(u32, u32), i32> = Map::default();
+        // (Made at its size: it would grow through several sizes otherwise.)
+        let mut edges: Map<(u32, u32), i32> =
+            Map::with_capacity_and_hasher(3 * tris.len(), Default::default());
         for (t, g) in tris.iter().zip(&normals) {
             if *g == [0.0; 3] {
                 continue;
@@ -305,7 +308,10 @@ impl Casters {
         }
         // 1. Directed edges of each set's triangles, wound counter-clockwise as seen from the
         //    light; opposite pairs cancel, equal ones add (a fold: multiplicity 2).
-        let mut edges: Map<(u32, u32, u32), i32> = Map::default();
+        // (At most 6 entries a triangle, most shared: made at the size of 3, so that it need
+        // not grow through several sizes.)
+        let mut edges: Map<(u32, u32, u32), i32> =
+            Map::with_capacity_and_hasher(3 * sets.len(), Default::default());
         for (i, set) in sets.iter().enumerate() {
             // Every set's walls count for every surface (`EVERYONE`); the band and front sets'
             // again, tagged with the group, for the group's lit surfaces to take off.
