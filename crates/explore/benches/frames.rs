@@ -4,9 +4,9 @@
 //!
 //! `cargo bench -p proof-explore --bench frames` (`PROOF_BENCH_FRAMES=N`, default 20).
 
-use proof_explore::api::encode;
+use proof_explore::api::{encode, set_up};
 use proof_explore::Explorer;
-use proof_render::{Frame, Options};
+use proof_render::Options;
 use std::time::{Duration, Instant};
 
 fn main() {
@@ -24,8 +24,9 @@ fn main() {
         let mut v = ex.initial_view(512);
         v.samples = samples;
         v.choice = "exact".into();
-        // Phases: the view's scene (TOML edited, parsed), the object stage set up, the shading
-        // and filter stages, the PNG.
+        // Phases: the view's scene (TOML edited, parsed; its shadow world, kept from the first
+        // frame on: only the camera moves), the object stage set up, the shading and filter
+        // stages, the PNG.
         let mut t = [Duration::ZERO; 4];
         let all = Instant::now();
         for k in 0..frames {
@@ -33,10 +34,10 @@ fn main() {
             let (r, h) = (13.5f64, 6.0);
             v.eye = [r * a.sin(), h, r * a.cos()];
             let t0 = Instant::now();
-            let scene = ex.scene(&v).unwrap();
+            let (scene, world) = ex.scene_and_world(&v).unwrap();
             let profile = ex.profile(&v).unwrap();
             let t1 = Instant::now();
-            let frame = Frame::new(&scene, &profile, v.shadows).unwrap();
+            let frame = set_up(&scene, &profile, &v, world.as_deref()).unwrap();
             let t2 = Instant::now();
             let img = frame.render(Options::default(), &|| {}).unwrap().image;
             let t3 = Instant::now();

@@ -6,14 +6,14 @@
 //! exports (`/api/export`) renders in `proof render` to the same bytes as the page's frame.
 
 use proof_fixed::Profile;
-use proof_render::{Frame, Options, PixelTrace, TracedObject};
+use proof_render::{Frame, Options, PixelTrace, ShadowWorld, TracedObject};
 use proof_scene::{Scene, ShadingChoice};
 use proof_stream::{Stream, WorldLight};
 use proof_timing::{simulate, table5, CostInput, SimConfig};
 use serde::Deserialize;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// The largest side of a frame the page may ask for (the page shows 512×512 by default).
 pub const MAX_SIDE: u32 = 2048;
@@ -119,6 +119,9 @@ pub struct Explorer {
     pub scene: Scene,
     /// The last scene parsed at the file's camera, by its text ([`Explorer::scene`]).
     cache: Mutex<Option<(String, Scene)>>,
+    /// The shadow world of the last scene framed with shadows, by the same text: the views
+    /// of one scene differ in their cameras alone, which play no part in it.
+    world: Mutex<Option<(String, Arc<ShadowWorld>)>>,
 }
 
 impl Explorer {
@@ -152,6 +155,7 @@ impl Explorer {
             dir,
             scene,
             cache: Mutex::new(None),
+            world: Mutex::new(None),
         })
     }
 
@@ -329,6 +333,12 @@ impl Explorer {
     /// copy, checked as the loader checks it; a camera it would refuse goes through the loader
     /// for its message.
     pub fn scene(&self, v: &View) -> Result<Scene, Refused> {
+        self.scene_keyed(v).map(|(scene, _)| scene)
+    }
+
+    /// `scene`, and the text at the file's camera it was parsed from where it is that scene
+    /// at the view's camera (`None`: parsed from the view's own text).
+    fn scene_keyed(&self, v: &View) -> Result<(Scene, Option<String>), Refused> {
         // 1. The scene at the file's camera, from the cache or the loader.
         let file = &self.scene.camera;
         let mut at_file = v.clone();
@@ -345,7 +355,8 @@ impl Explorer {
             None => {
                 let s = Scene::parse(&key, &self.file, &self.dir)
                     .map_err(|e| Refused(e.to_string()))?;
-                *self.cache.lock().unwrap_or_else(|e| e.into_inner()) = Some((key, s.clone()));
+                *self.cache.lock().unwrap_or_else(|e| e.into_inner()) =
+                    Some((key.clone(), s.clone()));
                 s
             }
         };
@@ -356,10 +367,33 @@ impl Explorer {
             .all(|x| x.is_finite());
         if finite && proof_scene::math::look_at(v.eye, v.target, v.up).is_some() {
             (scene.camera.eye, scene.camera.target, scene.camera.up) = (v.eye, v.target, v.up);
-            return Ok(scene);
+            return Ok((scene, Some(key)));
         }
         let text = self.scene_text(v)?;
-        Scene::parse(&text, &self.file, &self.dir).map_err(|e| Refused(e.to_string()))
+        let scene =
+            Scene::parse(&text, &self.file, &self.dir).map_err(|e| Refused(e.to_string()))?;
+        Ok((scene, None))
+    }
+
+    /// The view's scene (`scene`) and, where the view casts shadows, its shadow world: the
+    /// last one made where only the camera differs, or made anew (and kept).
+    pub fn scene_and_world(&self, v: &View) -> Result<(Scene, Option<Arc<ShadowWorld>>), Refused> {
+        let (scene, key) = self.scene_keyed(v)?;
+        let Some(key) = key.filter(|_| v.shadows) else {
+            return Ok((scene, None));
+        };
+        let kept = {
+            let w = self.world.lock().unwrap_or_else(|e| e.into_inner());
+            w.as_ref()
+                .filter(|(k, _)| *k == key)
+                .map(|(_, w)| w.clone())
+        };
+        let world = kept.unwrap_or_else(|| {
+            let made = Arc::new(ShadowWorld::new(&scene));
+            *self.world.lock().unwrap_or_else(|e| e.into_inner()) = Some((key, made.clone()));
+            made
+        });
+        Ok((scene, Some(world)))
     }
 
     /// The view's profile: the page's own text (refused with the TOML loader's message), a
@@ -403,9 +437,9 @@ impl Explorer {
 
     /// The view's frame, set up.
     pub fn frame(&self, v: &View) -> Result<(Scene, Frame), Refused> {
-        let scene = self.scene(v)?;
+        let (scene, world) = self.scene_and_world(v)?;
         let profile = self.profile(v)?;
-        let frame = Frame::new(&scene, &profile, v.shadows).map_err(|e| Refused(e.to_string()))?;
+        let frame = set_up(&scene, &profile, v, world.as_deref())?;
         Ok((scene, frame))
     }
 
@@ -618,6 +652,21 @@ impl Explorer {
             }
         }))
     }
+}
+
+/// The frame of `scene` (`Explorer::scene_and_world`'s) under `profile`, with the view's
+/// shadows, from its shadow world where it has one.
+pub fn set_up(
+    scene: &Scene,
+    profile: &Profile,
+    v: &View,
+    world: Option<&ShadowWorld>,
+) -> Result<Frame, Refused> {
+    match world {
+        Some(w) => Frame::with_world(scene, profile, v.shadows, w),
+        None => Frame::new(scene, profile, v.shadows),
+    }
+    .map_err(|e| Refused(e.to_string()))
 }
 
 /// The PNG `proof render` writes for an sRGB 8-bit scene.

@@ -143,7 +143,18 @@ impl ObjectStage {
     /// Refused only past [`MAX_SCREEN_TRIANGLES`] screen triangles (surfaces or shadow
     /// polygons), far more than memory holds.
     pub fn new(scene: &Scene, shadows: bool) -> Result<ObjectStage, TooManyTriangles> {
-        Self::build(scene, shadows, true)
+        Self::build(scene, shadows, true, None)
+    }
+
+    /// `new`, the shadow polygons made from `world` (`ShadowWorld::new` of a scene that
+    /// differs from `scene` in its camera alone, as the explorer's frames do): the same stage.
+    /// A `world` of other meshes or lights is not taken (it is made anew).
+    pub fn with_world(
+        scene: &Scene,
+        shadows: bool,
+        world: &ShadowWorld,
+    ) -> Result<ObjectStage, TooManyTriangles> {
+        Self::build(scene, shadows, true, Some(world))
     }
 
     /// `new` with each wall's shadow polygons scanned over the whole wall, not only within
@@ -153,7 +164,7 @@ impl ObjectStage {
         scene: &Scene,
         shadows: bool,
     ) -> Result<ObjectStage, TooManyTriangles> {
-        Self::build(scene, shadows, false)
+        Self::build(scene, shadows, false, None)
     }
 
     /// The (shadow polygon, band) pairs the bands scan (for the tests).
@@ -162,7 +173,12 @@ impl ObjectStage {
         self.shadow_bins.iter().map(|b| b.len()).sum()
     }
 
-    fn build(scene: &Scene, shadows: bool, reach: bool) -> Result<ObjectStage, TooManyTriangles> {
+    fn build(
+        scene: &Scene,
+        shadows: bool,
+        reach: bool,
+        world: Option<&ShadowWorld>,
+    ) -> Result<ObjectStage, TooManyTriangles> {
         let img = &scene.image;
         let cam = &scene.camera;
         // Clip-space transform: gluPerspective · gluLookAt.
@@ -256,31 +272,23 @@ impl ObjectStage {
             let diameter = scene_diameter(scene);
             let length = 2.0 * (diameter + math::length(math::sub(cam.eye, centre)));
             let reach = reach.then(|| raster::ReachBox::new(lo, hi, cam.eye, cam.fov_y, h));
-            // 1. The casting meshes, their open components numbered across the scene.
-            let casting: Vec<usize> = (0..scene.objects.len())
-                .filter(|&o| scene.objects[o].casts_shadows)
-                .collect();
-            let mut casters = par_map(&casting, |&o| {
-                shadow::Casters::new(&scene.objects[o].mesh, 0)
-            });
-            let mut groups = 0u32;
-            for c in &mut casters {
-                for g in c.group.iter_mut().filter(|g| **g != shadow::EVERYONE) {
-                    *g += groups;
+            // 1–2. The casting meshes, and per light and mesh its sets and boundary edges.
+            let made;
+            let world = match world.filter(|w| w.fits(scene)) {
+                Some(w) => w,
+                None => {
+                    made = ShadowWorld::new(scene);
+                    &made
                 }
-                c.first = groups;
-                groups += c.components;
-            }
-            // 2. Per light and casting mesh: the walls, the volumes that contain the eye, and
-            //    which triangles are in the back set.
+            };
+            let (casting, casters, groups) = (&world.casting, &world.casters, world.groups);
+            // 3. Per light and casting mesh: the walls (the boundary extruded past every
+            //    surface and the eye), the volumes that contain the eye, and which triangles
+            //    are in the back set.
             let nl = stage.lights.len();
-            let pairs: Vec<(usize, usize)> = (0..nl)
-                .flat_map(|li| (0..casters.len()).map(move |ci| (li, ci)))
-                .collect();
-            let walls = par_map(&pairs, |&(li, ci)| {
-                let (light, c) = (&stage.lights[li], &casters[ci]);
-                let sets = c.sets(light);
-                let walls = c.walls_of(&sets, light, length);
+            let walls = par_map(&world.made, |(li, ci, sets, boundary)| {
+                let (li, light, c) = (*li, &stage.lights[*li], &casters[*ci]);
+                let walls = c.extrude(boundary, light, length);
                 let mut out = Chunk::with_capacity(walls.len());
                 for wall in &walls {
                     // Only the screen triangles within the wall's reach, cut to it.
@@ -311,12 +319,12 @@ impl ObjectStage {
                     out.tris.truncate(kept);
                     out.bin_from(from, bands);
                 }
-                let eye = c.containing_of(&sets, light, cam.eye);
+                let eye = c.containing_of(sets, light, cam.eye);
                 let back: Vec<bool> = sets.iter().map(|&s| s == shadow::Set::Deep).collect();
                 let triangles = walls.iter().map(|w| w.triangles()).sum::<usize>();
                 (triangles, out, eye, back)
             });
-            // 3. Per source triangle: the side the eye sees, its group, its back set lights.
+            // 4. Per source triangle: the side the eye sees, its group, its back set lights.
             let words = nl.div_ceil(64).max(1);
             let total = stage.sources.len();
             let mut cast = Casting {
@@ -341,7 +349,8 @@ impl ObjectStage {
                     cast.group[base + i] = c.group[i];
                 }
             }
-            for (&(li, ci), (count, sts, (back, front), faces)) in pairs.iter().zip(walls) {
+            for (&(li, ci, ..), (count, sts, (back, front), faces)) in world.made.iter().zip(walls)
+            {
                 stage.shadow_triangles += count;
                 stage
                     .shadows
@@ -385,6 +394,89 @@ impl ObjectStage {
     /// Number of surface triangles after clipping.
     pub fn surface_triangles(&self) -> usize {
         self.surfaces.len()
+    }
+}
+
+/// What the shadow polygons need of a scene that no camera changes (`ObjectStage::with_world`):
+/// the casting meshes prepared (`shadow::Casters`), their open components numbered across the
+/// scene, and per light and casting mesh its triangles' sets and its volumes' boundary edges.
+/// A frame that differs from another in its camera alone (the explorer's, as the view turns)
+/// takes the other's instead of making it again.
+pub struct ShadowWorld {
+    /// The objects that cast shadows, and their meshes prepared.
+    casting: Vec<usize>,
+    casters: Vec<shadow::Casters>,
+    groups: u32,
+    /// Per (light, casting mesh) pair, light-major: the light (slot − 1), the mesh (in
+    /// `casting`), its triangles' sets and its volumes' boundary edges.
+    made: Vec<(usize, usize, Vec<shadow::Set>, Vec<shadow::Boundary>)>,
+    /// Per casting mesh its triangles, and the lights that take a pair: what `fits` checks.
+    triangles: Vec<usize>,
+    lights: usize,
+}
+
+impl ShadowWorld {
+    /// The world of `scene`'s casting meshes and lights (its camera plays no part).
+    pub fn new(scene: &Scene) -> ShadowWorld {
+        let lights: Vec<WorldLight> = scene
+            .lights
+            .iter()
+            .filter(|l| !matches!(l, WorldLight::Ambient { .. }))
+            .copied()
+            .collect();
+        // 1. The casting meshes, their open components numbered across the scene.
+        let casting: Vec<usize> = (0..scene.objects.len())
+            .filter(|&o| scene.objects[o].casts_shadows)
+            .collect();
+        let mut casters = par_map(&casting, |&o| {
+            shadow::Casters::new(&scene.objects[o].mesh, 0)
+        });
+        let mut groups = 0u32;
+        for c in &mut casters {
+            for g in c.group.iter_mut().filter(|g| **g != shadow::EVERYONE) {
+                *g += groups;
+            }
+            c.first = groups;
+            groups += c.components;
+        }
+        // 2. Per light and casting mesh: which set each triangle is in, and the edges that
+        //    bound the sets' volumes.
+        let pairs: Vec<(usize, usize)> = (0..lights.len())
+            .flat_map(|li| (0..casters.len()).map(move |ci| (li, ci)))
+            .collect();
+        let made = par_map(&pairs, |&(li, ci)| {
+            let sets = casters[ci].sets(&lights[li]);
+            let boundary = casters[ci].boundary(&sets);
+            (li, ci, sets, boundary)
+        });
+        let triangles = casting
+            .iter()
+            .map(|&o| scene.objects[o].mesh.triangles.len())
+            .collect();
+        ShadowWorld {
+            casting,
+            casters,
+            groups,
+            made,
+            triangles,
+            lights: lights.len(),
+        }
+    }
+
+    /// Whether `scene` has the casting meshes (by their triangles' counts) and the lights
+    /// (by their number) the world was made of: a check against a world of another scene,
+    /// not a proof that it is this one's (which the caller vouches for).
+    fn fits(&self, scene: &Scene) -> bool {
+        let lights = scene
+            .lights
+            .iter()
+            .filter(|l| !matches!(l, WorldLight::Ambient { .. }))
+            .count();
+        let casting = (0..scene.objects.len()).filter(|&o| scene.objects[o].casts_shadows);
+        lights == self.lights
+            && casting
+                .map(|o| scene.objects[o].mesh.triangles.len())
+                .eq(self.triangles.iter().copied())
     }
 }
 

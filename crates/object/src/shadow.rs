@@ -94,6 +94,19 @@ pub struct Wall {
     pub shared: bool,
 }
 
+/// An edge that bounds a light's volumes (`Casters::boundary`): welded vertices `lo < hi`,
+/// the group whose walls it makes (`EVERYONE`: every set's), its multiplicity (signed: the
+/// direction `lo → hi` its triangles traverse it in, counter-clockwise from the light, where
+/// positive), and whether it is a tagged edge that is also every set's (`Wall::shared`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Boundary {
+    pub lo: u32,
+    pub hi: u32,
+    pub group: u32,
+    pub multiplicity: i32,
+    pub shared: bool,
+}
+
 impl Wall {
     /// The wall triangles it stands for: two where it is shared.
     pub fn triangles(&self) -> usize {
@@ -306,6 +319,12 @@ impl Casters {
         if matches!(light, WorldLight::Ambient { .. }) {
             return Vec::new();
         }
+        self.extrude(&self.boundary(sets), light, length)
+    }
+
+    /// The edges that bound the volumes of the triangles' sets `sets` (what `walls_of` makes
+    /// walls of, no camera in it), in a stable order.
+    pub fn boundary(&self, sets: &[Set]) -> Vec<Boundary> {
         // 1. Directed edges of each set's triangles, wound counter-clockwise as seen from the
         //    light; opposite pairs cancel, equal ones add (a fold: multiplicity 2).
         // (At most 6 entries a triangle, most shared: made at the size of 3, so that it need
@@ -339,19 +358,40 @@ impl Casters {
         boundary.sort_unstable();
         // A tagged edge and the same edge of every set, with the same multiplicity, one wall:
         // an edge is of one component, so its tagged entry is just before its `EVERYONE` one.
-        let mut merged: Vec<((u32, u32, u32), i32, bool)> = Vec::with_capacity(boundary.len());
-        for (key, m) in boundary {
+        let mut merged: Vec<Boundary> = Vec::with_capacity(boundary.len());
+        for ((lo, hi, group), m) in boundary {
             match merged.last_mut() {
-                Some((k, n, shared))
-                    if key.2 == EVERYONE && !*shared && (k.0, k.1) == (key.0, key.1) && *n == m =>
+                Some(e)
+                    if group == EVERYONE
+                        && !e.shared
+                        && (e.lo, e.hi) == (lo, hi)
+                        && e.multiplicity == m =>
                 {
-                    *shared = true;
+                    e.shared = true;
                 }
-                _ => merged.push((key, m, false)),
+                _ => merged.push(Boundary {
+                    lo,
+                    hi,
+                    group,
+                    multiplicity: m,
+                    shared: false,
+                }),
             }
         }
-        let mut out = Vec::with_capacity(merged.len() * 2);
-        for ((lo, hi, group), m, shared) in merged {
+        merged
+    }
+
+    /// The walls of the edges `boundary` (`boundary`'s) of `light`'s volumes, `length` long.
+    pub fn extrude(&self, boundary: &[Boundary], light: &WorldLight, length: f64) -> Vec<Wall> {
+        let mut out = Vec::with_capacity(boundary.len() * 2);
+        for &Boundary {
+            lo,
+            hi,
+            group,
+            multiplicity: m,
+            shared,
+        } in boundary
+        {
             // The edge a → b as its triangles traverse it (counter-clockwise from the light).
             let (ia, ib) = if m > 0 { (lo, hi) } else { (hi, lo) };
             let (a, b) = (self.positions[ia as usize], self.positions[ib as usize]);

@@ -56,3 +56,41 @@ fn the_walls_reach_leaves_every_list_as_it_was() {
         "the reach cut the scan in only {fewer} of 18 views"
     );
 }
+
+/// A shadow world made at one camera (`ShadowWorld`) gives every other camera's stage the lists
+/// of its own (`ObjectStage::new`): no camera plays a part in it (that the world's volumes
+/// are right is `visibility.rs`'s to show). Among the views, one with the eye inside them.
+#[test]
+fn a_shadow_world_serves_every_camera() {
+    use proof_object::ShadowWorld;
+    let world = ShadowWorld::new(&Scene::demo().unwrap());
+    let views = [
+        ([0.6, 6.0, 13.5], [0.0, 1.3, 0.0], 36.0),
+        ([10.0, 4.0, -8.0], [0.0, 1.3, 0.0], 36.0),
+        ([0.3, 0.15, 0.2], [3.0, 0.5, 3.0], 70.0),
+        ([-6.0, 2.0, 6.0], [0.0, 1.0, 0.0], 100.0),
+    ];
+    let mut eye_inside = false;
+    for (k, (eye, target, fov)) in views.into_iter().enumerate() {
+        let s = demo(eye, target, fov, 96, 72, 4);
+        let own = ObjectStage::new(&s, true).unwrap();
+        let taken = ObjectStage::with_world(&s, true, &world).unwrap();
+        eye_inside |= own.casting.as_ref().is_some_and(|c| c.any_eye);
+        assert_eq!(own.shadow_pairs(), taken.shadow_pairs(), "view {k}");
+        for (b, (o, t)) in bands(&own).iter().zip(bands(&taken)).enumerate() {
+            assert_eq!(o.offsets, t.offsets, "view {k}: band {b}");
+            assert_eq!(o.fragments, t.fragments, "view {k}: band {b}");
+        }
+    }
+    assert!(eye_inside, "no view has the eye inside a volume");
+    // A world of another scene (the demo with an object less) is not taken.
+    let mut fewer = Scene::demo().unwrap();
+    fewer.objects.pop();
+    let s = demo([0.6, 6.0, 13.5], [0.0, 1.3, 0.0], 36.0, 96, 72, 4);
+    let other = ShadowWorld::new(&fewer);
+    let own = ObjectStage::new(&s, true).unwrap();
+    let taken = ObjectStage::with_world(&s, true, &other).unwrap();
+    for (o, t) in bands(&own).iter().zip(bands(&taken)) {
+        assert_eq!(o.fragments, t.fragments);
+    }
+}

@@ -24,6 +24,7 @@ use proof_fast::{FastPipeline, Simd};
 use proof_filter::{BoxFilter, FilterStage, ReconstructionFilter, Resolved};
 use proof_fixed::Profile;
 use proof_object::stream::StreamEncoder;
+pub use proof_object::ShadowWorld;
 use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment, BAND_ROWS};
 use proof_reference::Model;
 use proof_scene::math::V3;
@@ -165,7 +166,25 @@ impl Frame {
     /// Set up the object stage for `scene` (with `shadows` off it makes no shadow polygon) and
     /// the stream's encoding under `profile`.
     pub fn new(scene: &Scene, profile: &Profile, shadows: bool) -> Result<Frame, FrameError> {
-        let stage = ObjectStage::new(scene, shadows)?;
+        Self::set_up(ObjectStage::new(scene, shadows)?, scene, profile)
+    }
+
+    /// `new`, the shadow polygons made from `world`, the `ShadowWorld` of a scene that
+    /// differs from `scene` in its camera alone (`ObjectStage::with_world`): the same frame.
+    pub fn with_world(
+        scene: &Scene,
+        profile: &Profile,
+        shadows: bool,
+        world: &ShadowWorld,
+    ) -> Result<Frame, FrameError> {
+        Self::set_up(
+            ObjectStage::with_world(scene, shadows, world)?,
+            scene,
+            profile,
+        )
+    }
+
+    fn set_up(stage: ObjectStage, scene: &Scene, profile: &Profile) -> Result<Frame, FrameError> {
         let choice = scene.shading.choice;
         let processor = if choice == ShadingChoice::Simple {
             ProcessorVersion::Simple
