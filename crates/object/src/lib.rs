@@ -18,10 +18,21 @@ use proof_stream::WorldLight;
 use raster::ScreenTri;
 pub use raster::{Band, Fragment, ShadowFragment, SurfaceFragment};
 
-/// Rows per band: the unit of work of one thread. (Each shadow polygon's set-up is made once
-/// a band it touches: 16 rows make a demo frame's shadow scan a few per cent cheaper than 8,
-/// the lists the same.)
-pub const BAND_ROWS: u32 = 16;
+/// The most rows a band has (`ObjectStage::band_rows`).
+pub const MAX_BAND_ROWS: u32 = 16;
+
+/// Rows per band, the unit of work of one thread, at `width` pixels of `samples` subsamples:
+/// 16 where a band's z-buffer stays within 4,096 subsamples a row (each shadow polygon's
+/// set-up is made once a band it touches: 16 rows make the explorer's 512 × 512 × 4 frame a
+/// few per cent cheaper than 8), 8 where it is wider (the dragon's 1280 × 1024 × 4 frame: its
+/// z-buffer no longer in the cache). The lists are the same either way.
+pub fn band_rows(width: u32, samples: u32) -> u32 {
+    if width as u64 * samples as u64 <= 4096 {
+        MAX_BAND_ROWS
+    } else {
+        MAX_BAND_ROWS / 2
+    }
+}
 
 /// A triangle of the scene in world space, as the shading stage's inputs need it.
 #[derive(Debug, Clone, Copy)]
@@ -39,6 +50,8 @@ pub struct ObjectStage {
     pub width: u32,
     pub height: u32,
     pub samples: u32,
+    /// Rows per band (`band_rows`).
+    pub band_rows: u32,
     /// Subsample offsets in 1/256 pixel.
     pub pattern: Vec<(i64, i64)>,
     pub interpolation: Interpolation,
@@ -201,8 +214,15 @@ impl ObjectStage {
             ambient: None,
             surfaces: Tris::default(),
             shadows: Tris::default(),
-            surface_bins: vec![Vec::new(); img.height.div_ceil(BAND_ROWS) as usize],
-            shadow_bins: vec![Vec::new(); img.height.div_ceil(BAND_ROWS) as usize],
+            band_rows: band_rows(img.width, img.samples),
+            surface_bins: vec![
+                Vec::new();
+                img.height.div_ceil(band_rows(img.width, img.samples)) as usize
+            ],
+            shadow_bins: vec![
+                Vec::new();
+                img.height.div_ceil(band_rows(img.width, img.samples)) as usize
+            ],
             shadow_triangles: 0,
             casting: None,
         };
@@ -222,7 +242,7 @@ impl ObjectStage {
         // order (the same screen triangles, in the same order, as one thread's). The set-up
         // reads the meshes, not `sources`, so that the two are built side by side.
         let (w, h) = (img.width, img.height);
-        let bands = stage.surface_bins.len();
+        let (bands, rows_a_band) = (stage.surface_bins.len(), stage.band_rows);
         let mut jobs = vec![Job::Sources];
         let mut first = 0u32;
         for (oi, o) in scene.objects.iter().enumerate() {
@@ -247,7 +267,7 @@ impl ObjectStage {
                     ];
                     let from = out.tris.len();
                     raster::setup_refs(&clip, p, w, h, first + i as u32, None, &mut out.tris);
-                    out.bin_from(from, bands);
+                    out.bin_from(from, bands, rows_a_band);
                 }
                 Done::Setup(out)
             }
@@ -317,7 +337,7 @@ impl ObjectStage {
                         }
                     }
                     out.tris.truncate(kept);
-                    out.bin_from(from, bands);
+                    out.bin_from(from, bands, rows_a_band);
                 }
                 let eye = c.containing_of(sets, light, cam.eye);
                 let back: Vec<bool> = sets.iter().map(|&s| s == shadow::Set::Deep).collect();
@@ -371,7 +391,7 @@ impl ObjectStage {
     }
 
     pub fn bands(&self) -> u32 {
-        self.height.div_ceil(BAND_ROWS)
+        self.height.div_ceil(self.band_rows)
     }
 
     /// The world-space `N` (interpolated, not normalized), `P` and material of a fragment.
@@ -510,11 +530,11 @@ impl Chunk {
         }
     }
 
-    /// The bands of the triangles from `from` on, of `bins` bands.
-    fn bin_from(&mut self, from: usize, bins: usize) {
+    /// The bands of the triangles from `from` on, of `bins` bands of `rows` rows.
+    fn bin_from(&mut self, from: usize, bins: usize, rows: u32) {
         for t in &self.tris[from..] {
-            let first = (t.rows.0 / BAND_ROWS as i32).max(0);
-            let last = (t.rows.1 / BAND_ROWS as i32).min(bins as i32 - 1);
+            let first = (t.rows.0 / rows as i32).max(0);
+            let last = (t.rows.1 / rows as i32).min(bins as i32 - 1);
             self.bands.push(if last < first {
                 (1, 0)
             } else {
@@ -696,7 +716,7 @@ mod tests {
             bary: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             src,
             shadow: None,
-            rows: (band * BAND_ROWS as i32, band * BAND_ROWS as i32),
+            rows: (band * 8, band * 8),
             cols: (0, 0),
             zplane: [0.0, 0.0, 0.5],
         }
@@ -720,7 +740,7 @@ mod tests {
                 chunk.tris.push(tri(next, (next % bands as u32) as i32));
                 next += 1;
             }
-            chunk.bin_from(0, bands);
+            chunk.bin_from(0, bands, 8);
             tris.push(chunk, &mut bins, "test")
                 .unwrap_or_else(|e| panic!("chunk {k}: {e}"));
         }

@@ -7,7 +7,7 @@
 //! triangles sharing an edge never both cover, nor both miss, a subsample on it.
 
 use crate::shadow::EVERYONE;
-use crate::{Casting, ObjectStage, BAND_ROWS};
+use crate::{Casting, ObjectStage, MAX_BAND_ROWS};
 use proof_fixed::round::round_half_away;
 use proof_scene::math::{mul_h, M4, V3};
 use proof_scene::samples::SUBPIXEL;
@@ -894,7 +894,7 @@ impl ScreenTri {
 }
 
 impl ObjectStage {
-    /// Rasterize band `b` (rows `b·BAND_ROWS ..`): z-resolve per subsample, then the shadow
+    /// Rasterize band `b` (rows `b·band_rows ..`): z-resolve per subsample, then the shadow
     /// polygons on each pixel centre's ray.
     pub fn band(&self, b: u32) -> Band {
         SCRATCH.with(|s| self.band_with(b, &mut s.borrow_mut()))
@@ -903,8 +903,8 @@ impl ObjectStage {
     /// `band` on this thread's buffers, phase by phase (each phase kept out of line, so that
     /// a profile names it).
     fn band_with(&self, b: u32, sc: &mut Scratch) -> Band {
-        let y0 = b * BAND_ROWS;
-        let y1 = (y0 + BAND_ROWS).min(self.height);
+        let y0 = b * self.band_rows;
+        let y1 = (y0 + self.band_rows).min(self.height);
         let pixels = self.width as usize * (y1 - y0) as usize;
         let words = pixels.div_ceil(64);
         self.begin(sc, pixels, words);
@@ -1159,7 +1159,7 @@ impl ObjectStage {
             let reach = map3(edges, |(u, v)| {
                 (v[0] - u[0]) * half - (v[1] - u[1]) * half - !owns_edge(u, v) as i64
             });
-            let mut spans = [(0, 0); BAND_ROWS as usize];
+            let mut spans = [(0, 0); MAX_BAND_ROWS as usize];
             let spans = &mut spans[..(yb - ya + 1) as usize];
             Spans::new(edges, reach, ya, cols).rows(spans);
             for (y, &(xa, xb)) in (ya..).zip(spans.iter()) {
@@ -1387,7 +1387,7 @@ impl ObjectStage {
             // Per edge the largest subsample offset: the row's x range per edge below is that
             // of its most favourable subsample, so that no covering pixel is left out.
             let reach = map3([0, 1, 2], |k| offs.iter().map(|o| o[k]).max().unwrap_or(0));
-            let mut spans = [(0, 0); BAND_ROWS as usize];
+            let mut spans = [(0, 0); MAX_BAND_ROWS as usize];
             let spans = &mut spans[..(yb - ya + 1) as usize];
             Spans::new(edges, reach, ya, (bx0, bx1)).rows(spans);
             for (y, &(xa, xb)) in (ya..).zip(spans.iter()) {
@@ -1823,11 +1823,13 @@ mod tests {
 
     /// An object stage of the screen triangles `tris` alone (no sources, lights or shadows).
     fn stage_of(width: u32, height: u32, samples: u32, tris: &[ScreenTri]) -> ObjectStage {
-        let bands = height.div_ceil(BAND_ROWS) as usize;
+        let band_rows = crate::band_rows(width, samples);
+        let bands = height.div_ceil(band_rows) as usize;
         let mut stage = ObjectStage {
             width,
             height,
             samples,
+            band_rows,
             pattern: proof_scene::samples::pattern(samples),
             interpolation: Interpolation::Linear,
             sources: Vec::new(),
@@ -1842,7 +1844,7 @@ mod tests {
         };
         let mut chunk = crate::Chunk::with_capacity(tris.len());
         chunk.tris.extend_from_slice(tris);
-        chunk.bin_from(0, bands);
+        chunk.bin_from(0, bands, band_rows);
         stage
             .surfaces
             .push(chunk, &mut stage.surface_bins, "surfaces")
@@ -2032,7 +2034,7 @@ mod tests {
     #[test]
     fn netting_shadow_runs_leaves_every_surfaces_count() {
         let (w, lights, mut seed) = (8u32, 3usize, 0x9e77_u64);
-        let mut stage = stage_of(w, BAND_ROWS, 1, &[]);
+        let mut stage = stage_of(w, MAX_BAND_ROWS, 1, &[]);
         let light = WorldLight::Directional {
             direction: [0.0, 1.0, 0.0],
             intensity: [0.1; 3],
@@ -2048,7 +2050,7 @@ mod tests {
             lights,
             any_eye: false,
         });
-        let pixels = (w * BAND_ROWS) as usize;
+        let pixels = (w * MAX_BAND_ROWS) as usize;
         for _ in 0..300 {
             let mut sc = Scratch::default();
             // Per pixel 1 to 4 surfaces (some at equal depths), walls in front of the last.
@@ -2088,7 +2090,7 @@ mod tests {
                 }
             }
             stage.bucket_shadows(pixels, &mut sc);
-            let band = stage.merge(0, BAND_ROWS, pixels, &mut sc);
+            let band = stage.merge(0, MAX_BAND_ROWS, pixels, &mut sc);
             for (pix, walls) in walls.iter().enumerate() {
                 let (x, y) = (pix as u32 % w, pix as u32 / w);
                 let list = band.pixel(x, y);

@@ -21,7 +21,7 @@
 //! times `max(N·L, 0)` of the unit interpolated normal: white surfaces, diffuse only) and the
 //! disagreements (red: other, yellow: silhouette, blue: by design), as PNGs.
 
-use proof_object::{Fragment, ObjectStage, BAND_ROWS};
+use proof_object::{Fragment, ObjectStage};
 use proof_scene::math::{add, cross, dot, normalize, scale, sub, V3};
 use proof_scene::{Object, Scene};
 use proof_stream::WorldLight;
@@ -262,7 +262,8 @@ fn check(name: &str, scene: &Scene) -> Tally {
     let mut pixels: Vec<Pixel> = Vec::with_capacity((w * h) as usize);
     for b in 0..stage.bands() {
         let band = stage.band(b);
-        for y in b * BAND_ROWS..((b + 1) * BAND_ROWS).min(h) {
+        let rows = stage.band_rows;
+        for y in b * rows..((b + 1) * rows).min(h) {
             for x in 0..w {
                 let mut counter = vec![0i32; nl];
                 let mut px = Pixel {

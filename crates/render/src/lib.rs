@@ -25,7 +25,7 @@ use proof_filter::{BoxFilter, FilterStage, ReconstructionFilter, Resolved};
 use proof_fixed::Profile;
 use proof_object::stream::StreamEncoder;
 pub use proof_object::ShadowWorld;
-use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment, BAND_ROWS};
+use proof_object::{Band, Fragment, ObjectStage, SurfaceFragment};
 use proof_reference::Model;
 use proof_scene::math::V3;
 use proof_scene::{Filter, Material, Scene, ShadingChoice};
@@ -355,7 +355,7 @@ impl Frame {
         let w = self.width as usize;
         let mut image = vec![[0.0f32; 3]; w * self.height as usize];
         let outs: Vec<Result<BandOut, FrameError>> = image
-            .par_chunks_mut(w * BAND_ROWS as usize)
+            .par_chunks_mut(w * self.stage.band_rows as usize)
             .enumerate()
             .map(|(b, rows)| {
                 let mut out = self.shade_band(b as u32, &lanes, &base, opts)?;

@@ -4,7 +4,7 @@
 //! timing model (Table 4).
 
 use crate::{Frame, FrameError};
-use proof_object::{Fragment, BAND_ROWS};
+use proof_object::Fragment;
 use proof_scene::math::V3;
 use proof_shading::Step;
 use proof_timing::Cycles;
@@ -74,7 +74,7 @@ impl Frame {
     pub fn trace(&self, x: u32, y: u32) -> Result<PixelTrace, FrameError> {
         // 1. The pixel's object list, and its commands as the stream carries them.
         let stage = &self.stage;
-        let band = stage.band(y / BAND_ROWS);
+        let band = stage.band(y / stage.band_rows);
         let list = band.pixel(x, y);
         let mut cmds = Vec::new();
         self.enc
