@@ -272,6 +272,13 @@ impl ObjectStage {
                 Done::Setup(out)
             }
         });
+        reserve_bins(
+            &mut stage.surface_bins,
+            done.iter().filter_map(|d| match d {
+                Done::Setup(out) => Some(&out.bands[..]),
+                Done::Sources(_) => None,
+            }),
+        );
         for d in done {
             match d {
                 Done::Sources(s) => stage.sources = s,
@@ -369,6 +376,7 @@ impl ObjectStage {
                     cast.group[base + i] = c.group[i];
                 }
             }
+            reserve_bins(&mut stage.shadow_bins, walls.iter().map(|w| &w.1.bands[..]));
             for (&(li, ci, ..), (count, sts, (back, front), faces)) in world.made.iter().zip(walls)
             {
                 stage.shadow_triangles += count;
@@ -659,6 +667,22 @@ impl Tris {
             self.chunks.push(chunk.tris);
         }
         Ok(())
+    }
+}
+
+/// Room in each of `bins` for the triangles of `chunks` (their bands, `Chunk::bands`) that
+/// `Tris::push` will bin there: made at once, not grown through a dozen sizes each frame.
+fn reserve_bins<'a>(bins: &mut [Vec<u32>], chunks: impl Iterator<Item = &'a [(u32, u32)]>) {
+    // (Per band the triangles from it on, less those past it: a running sum.)
+    let mut starts = vec![0i64; bins.len() + 1];
+    for &(first, last) in chunks.flatten().filter(|b| b.0 <= b.1) {
+        starts[first as usize] += 1;
+        starts[last as usize + 1] -= 1;
+    }
+    let mut n = 0;
+    for (bin, d) in bins.iter_mut().zip(starts) {
+        n += d;
+        bin.reserve(n as usize);
     }
 }
 
