@@ -161,7 +161,8 @@ impl ObjectStage {
 
     /// `new`, the shadow polygons made from `world` (`ShadowWorld::new` of a scene that
     /// differs from `scene` in its camera alone, as the explorer's frames do): the same stage.
-    /// A `world` of other meshes or lights is not taken (it is made anew).
+    /// A `world` whose casting meshes' triangle counts or lights' number differ from the
+    /// scene's is not taken (it is made anew); the rest the caller vouches for.
     pub fn with_world(
         scene: &Scene,
         shadows: bool,
