@@ -577,9 +577,10 @@ const SEVERAL: u32 = u32::MAX - 1;
 /// into; past them (or past 64 lights) every shadow polygon is listed and bucketed.
 const MAX_SUMMED: usize = 1 << 19;
 
-/// What `Counts::wall` makes of a pixel's shadow polygons of one light, for a pixel of one
-/// surface (where they all lie in front of it, in no order that matters): their net count
-/// (of every set), the net count of those of the surface's own group, the greatest depth.
+/// A pixel's walls of one light so far, in no order that matters: their net count (of every
+/// set), the net count of those of its surface's own group (summed so only at a pixel of one
+/// surface, in phase 3; `Counts` finds it from its groups otherwise), the greatest depth since
+/// the last surface (-inf: none).
 #[derive(Clone, Copy)]
 struct Summed {
     walls: i32,
@@ -593,6 +594,15 @@ impl Summed {
         own: 0,
         depth: f64::NEG_INFINITY,
     };
+
+    /// A wall at `depth` that opens (`k` = 1) or closes (`k` = −1): counted in `walls` where
+    /// it counts for every surface, in `own` where it is of the surface's own group.
+    #[inline]
+    fn wall(&mut self, depth: f64, k: i32, every: bool, own: bool) {
+        self.depth = self.depth.max(depth);
+        self.walls += if every { k } else { 0 };
+        self.own += if own { k } else { 0 };
+    }
 }
 
 /// How many triangles of a bin ahead of the one rasterized are fetched into the cache: a
@@ -1197,16 +1207,14 @@ impl ObjectStage {
                                 // it, made here.
                                 if everyone || shows {
                                     let l = light as usize - 1;
-                                    let sum = &mut summed[l * pixels + pix];
                                     summed_met[pix] |= 1 << l;
-                                    sum.depth = sum.depth.max(depth);
                                     let k = if opens { 1 } else { -1 };
-                                    if everyone {
-                                        sum.walls += k;
-                                    }
-                                    if shows && t.src == only {
-                                        sum.own += k;
-                                    }
+                                    summed[l * pixels + pix].wall(
+                                        depth,
+                                        k,
+                                        everyone,
+                                        shows && t.src == only,
+                                    );
                                 }
                                 continue;
                             }
@@ -1268,8 +1276,9 @@ impl ObjectStage {
     /// Phase 4: per touched pixel, its surfaces front to back (sorted stably by depth), each
     /// after the shadow polygons in front of it (at equal depth a surface before a shadow
     /// polygon), walked with the shadow counts so that before each surface only the shadow
-    /// polygons that bring the counters to what it must see are emitted (`Counts`). Every shadow polygon kept is on a touched pixel (the
-    /// others' last depth is -inf), and every touched pixel has a surface.
+    /// polygons that bring the counters to what it must see are emitted (`Counts`). Every
+    /// shadow polygon kept is on a touched pixel (the others' last depth is -inf), and every
+    /// touched pixel has a surface.
     #[inline(never)]
     fn merge(&self, y0: u32, y1: u32, pixels: usize, sc: &mut Scratch) -> Band {
         let (start, sorted) = (&sc.shadow_start, &sc.shadow_sorted);
@@ -1553,19 +1562,16 @@ impl ObjectStage {
 /// surface's own volumes and for those that contain the eye). A wall entered and left again
 /// in front of every surface leaves the stream.
 struct Counts {
-    /// Per light (slot − 1): the walls' net count so far, the counter's value, the depth of
-    /// the run's last wall (-inf: none since the last surface).
-    walls: Vec<i32>,
+    /// Per light (slot − 1): its walls so far (`Summed`), the counter's value.
+    sums: Vec<Summed>,
     counter: Vec<i32>,
-    depth: Vec<f64>,
     /// `(group, light, net)` of the walls of groups so far.
     groups: Vec<(u32, u16, i32)>,
-    /// Per light, a surface's own group's net count (`surface`'s working vector, or what
-    /// `take` found, where `summed_own`).
+    /// Per light, a surface's own group's net count from `groups` (`surface`'s working
+    /// vector).
     own: Vec<i32>,
-    summed_own: bool,
-    /// Bit per light: a wall of it met since the pixel began (`walls`, `groups`, `depth` and
-    /// `counter` are their initial values for every other light).
+    /// Bit per light: a wall of it met since the pixel began (`sums`, `groups` and `counter`
+    /// are their initial values for every other light).
     met: Vec<u64>,
     /// Bit per light: a volume of it contains the eye (`Casting::eye_total` not zero). A
     /// light in neither set needs no shadow polygon: its count is 0.
@@ -1583,12 +1589,10 @@ impl Counts {
             eye[l / 64] |= 1 << (l % 64);
         }
         Counts {
-            walls: vec![0; lights],
+            sums: vec![Summed::NONE; lights],
             counter: vec![0; lights],
-            depth: vec![f64::NEG_INFINITY; lights],
             groups: Vec::new(),
             own: vec![0; lights],
-            summed_own: false,
             met: vec![0; words],
             eye,
         }
@@ -1602,18 +1606,16 @@ impl Counts {
             while bits != 0 {
                 let l = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                self.walls[l] = 0;
+                self.sums[l] = Summed::NONE;
                 self.counter[l] = 0;
-                self.depth[l] = f64::NEG_INFINITY;
             }
         }
         self.groups.clear();
-        self.summed_own = false;
     }
 
-    /// The walls of a pixel of one surface as phase 3 summed them (`Summed`, light `l`'s at
+    /// The walls of a pixel of one surface as phase 3 summed them (light `l`'s at
     /// `summed[l · pixels + pix]`; `met`: the lights met), for a cleared `Counts`: what
-    /// `wall` makes of them one by one. The sums are left `Summed::NONE`, `met` 0.
+    /// `wall` would make of them one by one. The sums are left `Summed::NONE`, `met` 0.
     #[inline]
     fn take(&mut self, summed: &mut [Summed], met: &mut u64, pix: usize, pixels: usize) {
         let mut bits = std::mem::take(met);
@@ -1621,16 +1623,7 @@ impl Counts {
         while bits != 0 {
             let l = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            let sum = std::mem::replace(&mut summed[l * pixels + pix], Summed::NONE);
-            self.walls[l] = sum.walls;
-            self.depth[l] = sum.depth;
-            if sum.own != 0 {
-                if !self.summed_own {
-                    self.own.fill(0);
-                    self.summed_own = true;
-                }
-                self.own[l] = sum.own;
-            }
+            self.sums[l] = std::mem::replace(&mut summed[l * pixels + pix], Summed::NONE);
         }
     }
 
@@ -1641,10 +1634,9 @@ impl Counts {
         let l = s.light as usize - 1;
         let k = if s.opens { 1 } else { -1 };
         self.met[l / 64] |= 1 << (l % 64);
-        self.depth[l] = self.depth[l].max(s.depth);
-        if s.group == EVERYONE {
-            self.walls[l] += k;
-        } else {
+        // (A tagged wall's count is its group's: in `groups`, not in the sums' `own`.)
+        self.sums[l].wall(s.depth, k, s.group == EVERYONE, false);
+        if s.group != EVERYONE {
             match self
                 .groups
                 .iter_mut()
@@ -1672,9 +1664,8 @@ impl Counts {
         let mut smooth = None;
         let group = casting.group[tri];
         // Per light, the net count of its own group's walls so far (one pass over them, or
-        // as summed).
+        // as summed: then there are no groups).
         let from_groups = group != EVERYONE && !self.groups.is_empty();
-        let use_own = from_groups || (group != EVERYONE && self.summed_own);
         if from_groups {
             self.own.fill(0);
             for g in self.groups.iter().filter(|g| g.0 == group) {
@@ -1689,16 +1680,20 @@ impl Counts {
             while bits != 0 {
                 let l = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let own = if use_own { self.own[l] } else { 0 };
+                let own = if from_groups {
+                    self.own[l]
+                } else {
+                    self.sums[l].own
+                };
                 let faces =
                     || stage.faces_light(smooth.get_or_insert_with(|| stage.interpolated(sf)), l);
                 // Only zero or not matters to the counter (section 3.3): a surface in several
                 // volumes needs it at 1, not at their number (interpretation 23).
-                let want = casting.count(tri, l, self.walls[l], own, faces).min(1);
+                let want = casting.count(tri, l, self.sums[l].walls, own, faces).min(1);
                 // (The counter and `want` are 0 or 1: one shadow polygon at most.)
                 let step = want - self.counter[l];
                 if step != 0 {
-                    let depth = match self.depth[l] {
+                    let depth = match self.sums[l].depth {
                         d if d == f64::NEG_INFINITY => sf.depth,
                         d => d,
                     };
@@ -1710,7 +1705,7 @@ impl Counts {
                     }));
                 }
                 self.counter[l] = want;
-                self.depth[l] = f64::NEG_INFINITY;
+                self.sums[l].depth = f64::NEG_INFINITY;
             }
         }
         if out.len() - first > 1 {
