@@ -204,6 +204,7 @@ impl ObjectStage {
             cam.far,
         );
         let clip = math::mul(&proj, &view);
+        let rows_a_band = band_rows(img.width, img.samples);
         let mut stage = ObjectStage {
             width: img.width,
             height: img.height,
@@ -215,35 +216,27 @@ impl ObjectStage {
             ambient: None,
             surfaces: Tris::default(),
             shadows: Tris::default(),
-            band_rows: band_rows(img.width, img.samples),
-            surface_bins: vec![
-                Vec::new();
-                img.height.div_ceil(band_rows(img.width, img.samples)) as usize
-            ],
-            shadow_bins: vec![
-                Vec::new();
-                img.height.div_ceil(band_rows(img.width, img.samples)) as usize
-            ],
+            band_rows: rows_a_band,
+            surface_bins: vec![Vec::new(); img.height.div_ceil(rows_a_band) as usize],
+            shadow_bins: vec![Vec::new(); img.height.div_ceil(rows_a_band) as usize],
             shadow_triangles: 0,
             casting: None,
         };
         // Lights: ambient ones summed into slot 0, the others one pair each.
         for l in &scene.lights {
-            match *l {
-                WorldLight::Ambient { intensity } => {
-                    let a = stage.ambient.get_or_insert([0.0; 3]);
-                    for c in 0..3 {
-                        a[c] = (a[c] + intensity[c]).min(1.0);
-                    }
+            if let WorldLight::Ambient { intensity } = *l {
+                let a = stage.ambient.get_or_insert([0.0; 3]);
+                for c in 0..3 {
+                    a[c] = (a[c] + intensity[c]).min(1.0);
                 }
-                _ => stage.lights.push(*l),
             }
         }
+        stage.lights = paired_lights(scene).copied().collect();
         // Surfaces: every triangle of every object, set up in parallel chunks and binned in
         // order (the same screen triangles, in the same order, as one thread's). The set-up
         // reads the meshes, not `sources`, so that the two are built side by side.
         let (w, h) = (img.width, img.height);
-        let (bands, rows_a_band) = (stage.surface_bins.len(), stage.band_rows);
+        let bands = stage.surface_bins.len();
         let mut jobs = vec![Job::Sources];
         let mut first = 0u32;
         for (oi, o) in scene.objects.iter().enumerate() {
@@ -447,16 +440,9 @@ pub struct ShadowWorld {
 impl ShadowWorld {
     /// The world of `scene`'s casting meshes and lights (its camera plays no part).
     pub fn new(scene: &Scene) -> ShadowWorld {
-        let lights: Vec<WorldLight> = scene
-            .lights
-            .iter()
-            .filter(|l| !matches!(l, WorldLight::Ambient { .. }))
-            .copied()
-            .collect();
+        let lights: Vec<WorldLight> = paired_lights(scene).copied().collect();
         // 1. The casting meshes, their open components numbered across the scene.
-        let casting: Vec<usize> = (0..scene.objects.len())
-            .filter(|&o| scene.objects[o].casts_shadows)
-            .collect();
+        let casting: Vec<usize> = casting_objects(scene).collect();
         let mut casters = par_map(&casting, |&o| {
             shadow::Casters::new(&scene.objects[o].mesh, 0)
         });
@@ -496,17 +482,25 @@ impl ShadowWorld {
     /// (by their number) the world was made of: a check against a world of another scene,
     /// not a proof that it is this one's (which the caller vouches for).
     fn fits(&self, scene: &Scene) -> bool {
-        let lights = scene
-            .lights
-            .iter()
-            .filter(|l| !matches!(l, WorldLight::Ambient { .. }))
-            .count();
-        let casting = (0..scene.objects.len()).filter(|&o| scene.objects[o].casts_shadows);
-        lights == self.lights
-            && casting
+        paired_lights(scene).count() == self.lights
+            && casting_objects(scene)
                 .map(|o| scene.objects[o].mesh.triangles.len())
                 .eq(self.triangles.iter().copied())
     }
+}
+
+/// The lights of `scene` that take a processor pair (every one but the ambient ones, which
+/// slot 0 sums), in scene order: slot `i + 1` is the `i`-th.
+fn paired_lights(scene: &Scene) -> impl Iterator<Item = &WorldLight> {
+    scene
+        .lights
+        .iter()
+        .filter(|l| !matches!(l, WorldLight::Ambient { .. }))
+}
+
+/// The objects of `scene` that cast shadows, by index.
+fn casting_objects(scene: &Scene) -> impl Iterator<Item = usize> + '_ {
+    (0..scene.objects.len()).filter(|&o| scene.objects[o].casts_shadows)
 }
 
 /// Source triangles per job of the parallel set-up.
