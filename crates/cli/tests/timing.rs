@@ -10,6 +10,14 @@ fn tmp(name: &str) -> PathBuf {
     common::tmp("timing", name)
 }
 
+/// `proof ARGS --json`, which must succeed, its output parsed.
+fn json(args: &[&str]) -> serde_json::Value {
+    let args = [args, &["--json"]].concat();
+    let (code, out, err) = proof(&args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}: {out}"))
+}
+
 #[test]
 fn cost_prints_the_worked_example() {
     let (code, out, err) = proof(&["cost"]);
@@ -28,9 +36,7 @@ fn cost_prints_the_worked_example() {
 
 #[test]
 fn cost_as_json() {
-    let (code, out, err) = proof(&["cost", "--json"]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = json(&["cost"]);
     assert_eq!(v["pixel"]["ns"], 1950.0);
     assert_eq!(v["pipelines"]["exact"], 58.5);
     assert_eq!(v["pipelines"]["paper"], 60);
@@ -57,7 +63,7 @@ fn cost_in_chips_of_a_device() {
     assert!(out.contains("pipelines →"), "{out}");
     let plot = std::fs::read_to_string(&svg).unwrap();
     assert!(plot.starts_with("<svg") && plot.contains("multicycle-normalizing"));
-    let (code, out, err) = proof(&[
+    let v = json(&[
         "cost",
         "--device",
         "ecp5-85f",
@@ -65,10 +71,7 @@ fn cost_in_chips_of_a_device() {
         "multicycle-normalizing",
         "--per-chip",
         "3",
-        "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let p = v["pipelines"]["min"].as_u64().unwrap();
     assert_eq!(v["chips"]["chips"].as_u64().unwrap(), p.div_ceil(3));
     // An unknown device is refused with the known ones.
@@ -88,38 +91,32 @@ fn cost_of_the_fully_pipelined_design_counts_one_cycle_an_object() {
     // One object per cycle at the design's 62.2 MHz (the slower measured chip; Δt = 16.077 ns):
     // Δt_pixel = 3·16.077 = 48.232 ns, p = ⌈48.232 / 33⌉ = 2 (exact 48.232 / 33.333 = 1.447),
     // L = 2·21 = 42. The link: 308 pins a chip, over the CABGA381's 205 I/O balls.
-    let (code, out, err) = proof(&[
+    let v = json(&[
         "cost",
         "--device",
         "ecp5-85f",
         "--design",
         "pipelined-normalizing",
-        "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(
         (v["pixel"]["ns"].as_f64().unwrap() - 48.231511).abs() < 1e-6,
-        "{out}"
+        "{v}"
     );
-    assert_eq!(v["pipelines"]["paper"], 2, "{out}");
-    assert_eq!(v["processors"]["paper"], 42, "{out}");
-    assert_eq!(v["chips"]["chips"], 10, "{out}");
-    assert_eq!(v["chips"]["link_pins"], 308, "{out}");
-    assert_eq!(v["chips"]["link_fits"], false, "{out}");
+    assert_eq!(v["pipelines"]["paper"], 2, "{v}");
+    assert_eq!(v["processors"]["paper"], 42, "{v}");
+    assert_eq!(v["chips"]["chips"], 10, "{v}");
+    assert_eq!(v["chips"]["link_pins"], 308, "{v}");
+    assert_eq!(v["chips"]["link_fits"], false, "{v}");
     // The same die in the CABGA756 (365 I/O balls): the same 10 chips, linked.
-    let (code, out, err) = proof(&[
+    let v = json(&[
         "cost",
         "--device",
         "ecp5-85f-bg756",
         "--design",
         "pipelined-normalizing",
-        "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["chips"]["chips"], 10, "{out}");
-    assert_eq!(v["chips"]["link_fits"], true, "{out}");
+    assert_eq!(v["chips"]["chips"], 10, "{v}");
+    assert_eq!(v["chips"]["link_fits"], true, "{v}");
     let (code, out, err) = proof(&[
         "cost",
         "--device",
@@ -135,7 +132,7 @@ fn cost_of_the_fully_pipelined_design_counts_one_cycle_an_object() {
 fn cost_of_other_configurations() {
     // Simple, R = 2, o = 1, 1280x1024 at 60 fps, Δt = 25 ns: Δt_pixel = 7·25 = 175 ns;
     // Δt_tp = (28 + 4)·25 = 800 ns; p = 7·60·1310720 / 40e6 = 13.76256; L = 14·5 = 70.
-    let (code, out, err) = proof(&[
+    let v = json(&[
         "cost",
         "--version",
         "simple",
@@ -149,10 +146,7 @@ fn cost_of_other_configurations() {
         "60",
         "--cycle-ns",
         "25",
-        "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["pixel"]["ns"], 175.0);
     assert_eq!(v["throughput"]["ns"], 800.0);
     assert!((v["pipelines"]["exact"].as_f64().unwrap() - 13.76256).abs() < 1e-9);
@@ -200,16 +194,13 @@ fn small_stream() -> PathBuf {
 fn simulate_a_stream_with_pictures() {
     let stream = small_stream();
     let dir = tmp("pictures");
-    let (code, out, err) = proof(&[
+    let v = json(&[
         "simulate",
         "--stream",
         stream.to_str().unwrap(),
         "--out",
         dir.to_str().unwrap(),
-        "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let f = &v["frames"][0];
     // 12 surfaces through 4, 1 + 6, 7 cycles: 18 + 11 · 7 = 95 cycles on one pipeline.
     assert_eq!(f["one_pipeline"]["cycles"], 95);
@@ -298,7 +289,7 @@ fn simulate_a_scene_times_the_stream_proof_render_records() {
 
     // `--shading simple` records the processor without normalization (which has no positional
     // pairs: the directional-only scene).
-    let (code, out, err) = proof(&[
+    let v = json(&[
         "simulate",
         &scene("small-directional.toml"),
         "--size",
@@ -308,10 +299,7 @@ fn simulate_a_scene_times_the_stream_proof_render_records() {
         "--shading",
         "simple",
         "--no-shadows",
-        "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["version"], "simple");
     assert_eq!(v["frames"][0]["shadows"], 0);
 }
