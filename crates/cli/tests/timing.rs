@@ -250,9 +250,7 @@ fn simulate_a_scene_times_the_stream_proof_render_records() {
     // `proof render --stream` records with the same options.
     let small = scene("small.toml");
     let opts = ["--size", "16x12", "--samples", "4"];
-    let (code, out, err) = proof(&[&["simulate", &small, "--json"][..], &opts].concat());
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = json(&[&["simulate", &small][..], &opts].concat());
     let f = &v["frames"][0];
     assert_eq!(f["pixels"], 192);
     assert_eq!(
