@@ -4,9 +4,9 @@
 //!
 //! `cargo bench -p proof-explore --bench frames` (`PROOF_BENCH_FRAMES=N`, default 20).
 
-use proof_explore::api::{encode, set_up};
+use proof_explore::api::encode;
 use proof_explore::Explorer;
-use proof_render::Options;
+use proof_render::{Frame, Options};
 use std::time::{Duration, Instant};
 
 fn main() {
@@ -37,7 +37,7 @@ fn main() {
             let (scene, world) = ex.scene_and_world(&v).unwrap();
             let profile = ex.profile(&v).unwrap();
             let t1 = Instant::now();
-            let frame = set_up(&scene, &profile, &v, world.as_deref()).unwrap();
+            let frame = Frame::with_world(&scene, &profile, v.shadows, world.as_deref()).unwrap();
             let t2 = Instant::now();
             let img = frame.render(Options::default(), &|| {}).unwrap().image;
             let t3 = Instant::now();

@@ -439,7 +439,8 @@ impl Explorer {
     pub fn frame(&self, v: &View) -> Result<(Scene, Frame), Refused> {
         let (scene, world) = self.scene_and_world(v)?;
         let profile = self.profile(v)?;
-        let frame = set_up(&scene, &profile, v, world.as_deref())?;
+        let frame = Frame::with_world(&scene, &profile, v.shadows, world.as_deref())
+            .map_err(|e| Refused(e.to_string()))?;
         Ok((scene, frame))
     }
 
@@ -652,21 +653,6 @@ impl Explorer {
             }
         }))
     }
-}
-
-/// The frame of `scene` (`Explorer::scene_and_world`'s) under `profile`, with the view's
-/// shadows, from its shadow world where it has one.
-pub fn set_up(
-    scene: &Scene,
-    profile: &Profile,
-    v: &View,
-    world: Option<&ShadowWorld>,
-) -> Result<Frame, Refused> {
-    match world {
-        Some(w) => Frame::with_world(scene, profile, v.shadows, w),
-        None => Frame::new(scene, profile, v.shadows),
-    }
-    .map_err(|e| Refused(e.to_string()))
 }
 
 /// The PNG `proof render` writes for an sRGB 8-bit scene.

@@ -159,16 +159,16 @@ impl ObjectStage {
         Self::build(scene, shadows, true, None)
     }
 
-    /// `new`, the shadow polygons made from `world` (`ShadowWorld::new` of a scene that
-    /// differs from `scene` in its camera alone, as the explorer's frames do): the same stage.
-    /// A `world` whose casting meshes' triangle counts or lights' number differ from the
-    /// scene's is not taken (it is made anew); the rest the caller vouches for.
+    /// `new`, the shadow polygons made from `world` where given (`ShadowWorld::new` of a
+    /// scene that differs from `scene` in its camera alone, as the explorer's frames do): the
+    /// same stage. A `world` whose casting meshes' triangle counts or lights' number differ
+    /// from the scene's is not taken (it is made anew); the rest the caller vouches for.
     pub fn with_world(
         scene: &Scene,
         shadows: bool,
-        world: &ShadowWorld,
+        world: Option<&ShadowWorld>,
     ) -> Result<ObjectStage, TooManyTriangles> {
-        Self::build(scene, shadows, true, Some(world))
+        Self::build(scene, shadows, true, world)
     }
 
     /// `new` with each wall's shadow polygons scanned over the whole wall, not only within

@@ -74,7 +74,7 @@ fn a_shadow_world_serves_every_camera() {
     for (k, (eye, target, fov)) in views.into_iter().enumerate() {
         let s = demo(eye, target, fov, 96, 72, 4);
         let own = ObjectStage::new(&s, true).unwrap();
-        let taken = ObjectStage::with_world(&s, true, &world).unwrap();
+        let taken = ObjectStage::with_world(&s, true, Some(&world)).unwrap();
         eye_inside |= own.casting.as_ref().is_some_and(|c| c.any_eye);
         assert_eq!(own.shadow_pairs(), taken.shadow_pairs(), "view {k}");
         for (b, (o, t)) in bands(&own).iter().zip(bands(&taken)).enumerate() {
@@ -89,7 +89,7 @@ fn a_shadow_world_serves_every_camera() {
     let s = demo([0.6, 6.0, 13.5], [0.0, 1.3, 0.0], 36.0, 96, 72, 4);
     let other = ShadowWorld::new(&fewer);
     let own = ObjectStage::new(&s, true).unwrap();
-    let taken = ObjectStage::with_world(&s, true, &other).unwrap();
+    let taken = ObjectStage::with_world(&s, true, Some(&other)).unwrap();
     for (o, t) in bands(&own).iter().zip(bands(&taken)) {
         assert_eq!(o.fragments, t.fragments);
     }

@@ -166,25 +166,19 @@ impl Frame {
     /// Set up the object stage for `scene` (with `shadows` off it makes no shadow polygon) and
     /// the stream's encoding under `profile`.
     pub fn new(scene: &Scene, profile: &Profile, shadows: bool) -> Result<Frame, FrameError> {
-        Self::set_up(ObjectStage::new(scene, shadows)?, scene, profile)
+        Self::with_world(scene, profile, shadows, None)
     }
 
-    /// `new`, the shadow polygons made from `world`, the `ShadowWorld` of a scene that
-    /// differs from `scene` in its camera alone (`ObjectStage::with_world`): the same frame.
+    /// `new`, the shadow polygons made from `world` where given, the `ShadowWorld` of a
+    /// scene that differs from `scene` in its camera alone (`ObjectStage::with_world`): the
+    /// same frame.
     pub fn with_world(
         scene: &Scene,
         profile: &Profile,
         shadows: bool,
-        world: &ShadowWorld,
+        world: Option<&ShadowWorld>,
     ) -> Result<Frame, FrameError> {
-        Self::set_up(
-            ObjectStage::with_world(scene, shadows, world)?,
-            scene,
-            profile,
-        )
-    }
-
-    fn set_up(stage: ObjectStage, scene: &Scene, profile: &Profile) -> Result<Frame, FrameError> {
+        let stage = ObjectStage::with_world(scene, shadows, world)?;
         let choice = scene.shading.choice;
         let processor = if choice == ShadingChoice::Simple {
             ProcessorVersion::Simple
