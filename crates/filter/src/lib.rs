@@ -510,13 +510,15 @@ impl Srgb8 {
             let first = (0..SRGB8_BLOCKS)
                 .map(|b| srgb8_of(f32::from_bits((b as u32) << 16)))
                 .collect();
+            // (The codes 0 ..= that of 1.0, 255, are those a float of [0, 1] has.)
             let mut least = [f32::INFINITY; 257];
-            for (k, l) in least.iter_mut().enumerate().take(256) {
+            for (k, l) in least
+                .iter_mut()
+                .enumerate()
+                .take(srgb8_of(1.0) as usize + 1)
+            {
                 // Bisection over the bits of [0, 1], which order as the floats do.
                 let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
-                if srgb8_of(1.0) < k as u8 {
-                    continue;
-                }
                 while lo < hi {
                     let mid = lo + (hi - lo) / 2;
                     if srgb8_of(f32::from_bits(mid)) >= k as u8 {
