@@ -367,10 +367,10 @@ pub fn chips_text(c: &proof_timing::device::Chips, dev: &Device, d: &Design, fil
     } else {
         format!("a pipeline over {} chips", c.chips_per_pipeline)
     };
-    let link = match (c.link_pins, dev.io, d.link) {
-        (Some(p), Some(io), Some(l)) => format!(
+    let link = match (c.link_pins, c.link_fits.zip(dev.io), d.link) {
+        (Some(p), Some((fits, io)), Some(l)) => format!(
             "link: {p} pins a chip between two of the package's {io} I/O balls: {} ({})\n",
-            if p <= io {
+            if fits {
                 "fits"
             } else {
                 "DOES NOT FIT (a package with more balls, or 4:1 serialization)"
